@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.18)
+project(itsph VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+# System dependencies, from Debian. A missing one stops here, naming its package.
+find_package(Eigen3 3.3 NO_MODULE QUIET)
+if(NOT Eigen3_FOUND)
+  message(FATAL_ERROR "itsph needs Eigen 3: install the Debian package libeigen3-dev (sudo apt-get install libeigen3-dev)")
+endif()
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(BULLET QUIET IMPORTED_TARGET bullet-float64)
+endif()
+if(NOT BULLET_FOUND)
+  message(FATAL_ERROR "itsph needs Bullet in double precision (pkg-config module bullet-float64): install the Debian packages libbullet-dev and pkg-config (sudo apt-get install libbullet-dev pkg-config)")
+endif()
+find_package(OpenMP QUIET COMPONENTS CXX)
+if(NOT OpenMP_CXX_FOUND)
+  message(FATAL_ERROR "itsph needs OpenMP: install g++ (Debian package g++, which ships libgomp)")
+endif()
+
+# The engine. No -march=native: wheels stay portable and results reproducible.
+file(GLOB ITSPH_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/*.cpp)
+add_library(itsph_engine STATIC ${ITSPH_ENGINE_SOURCES})
+target_include_directories(itsph_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
+target_link_libraries(itsph_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE PkgConfig::BULLET)
+target_compile_options(itsph_engine PRIVATE -Wall -Wextra)
+
+# The Python extension module itsph._core.
+find_package(Python 3.10 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG REQUIRED)
+file(GLOB ITSPH_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/bindings/*.cpp)
+pybind11_add_module(_core ${ITSPH_BINDING_SOURCES})
+target_link_libraries(_core PRIVATE itsph_engine)
+
+# The benchmark executable.
+add_executable(itsph-bench ${CMAKE_CURRENT_SOURCE_DIR}/bench/itsph_bench.cpp)
+target_link_libraries(itsph-bench PRIVATE itsph_engine)
+
+if(DEFINED SKBUILD_PROJECT_NAME)
+  install(TARGETS _core DESTINATION itsph)
+  install(TARGETS itsph-bench DESTINATION ${SKBUILD_SCRIPTS_DIR})
+else()
+  install(TARGETS itsph-bench DESTINATION bin)
+endif()

@@ -1,0 +1,76 @@
+// Bindings of the stand-alone building blocks, for tests against NumPy references.
+#include <pybind11/stl.h>
+
+#include "../boundary.hpp"
+#include "../kernel.hpp"
+#include "../neighbor_grid.hpp"
+#include "../wcsph.hpp"
+#include "arrays.hpp"
+
+namespace py = pybind11;
+using namespace itsph;
+using namespace itsph::bindings;
+
+void register_kernels(py::module_& m) {
+    m.def(
+        "kernel_w",
+        [](py::array_t<Real, py::array::c_style | py::array::forcecast> r, Real h) {
+            const CubicSplineKernel k(h);
+            py::array_t<Real> out(r.size());
+            const Real* in = r.data();
+            Real* o = out.mutable_data();
+            for (py::ssize_t i = 0; i < r.size(); ++i) o[i] = k.w(in[i]);
+            return out;
+        },
+        py::arg("r"), py::arg("h"), "cubic spline W(r) for distances r (flattened)");
+    m.def(
+        "kernel_grad_w",
+        [](py::handle x, Real h) {
+            const CubicSplineKernel k(h);
+            std::vector<Vec3> xs = to_vec3s(x, "x");
+            for (Vec3& v : xs) v = k.grad_w(v);
+            py::array_t<Real> out({static_cast<py::ssize_t>(xs.size()), py::ssize_t(3)});
+            auto o = out.mutable_unchecked<2>();
+            for (std::size_t i = 0; i < xs.size(); ++i)
+                for (int a = 0; a < 3; ++a) o(i, a) = xs[i][a];
+            return out;
+        },
+        py::arg("x"), py::arg("h"), "cubic spline gradient at offsets x (N, 3)");
+    m.def(
+        "find_neighbors",
+        [](py::handle query, py::handle points, Real h, const Box& domain, std::optional<std::vector<Index>> rows) {
+            const std::vector<Vec3> q = to_vec3s(query, "query"), x = to_vec3s(points, "points");
+            if (rows)
+                for (Index r : *rows)
+                    if (r >= q.size()) throw py::value_error("rows: index " + std::to_string(r) + " out of range");
+            NeighborGrid grid(domain, h);
+            grid.build(x);
+            NeighborList out;
+            grid.find_neighbors(q, x, rows ? &*rows : nullptr, out);
+            return py::make_tuple(py::array_t<Index>(out.offsets.size(), out.offsets.data()),
+                                  py::array_t<Index>(out.indices.size(), out.indices.data()));
+        },
+        py::arg("query"), py::arg("points"), py::arg("h"), py::arg("domain"), py::arg("rows") = py::none(),
+        "CSR neighbour lists of query points (or the subset `rows`) among points, |x_ij| < h");
+    m.def(
+        "akinci_volumes",
+        [](py::handle x, Real h) {
+            const std::vector<Real> v = akinci_volumes(to_vec3s(x, "x"), CubicSplineKernel(h));
+            return py::array_t<Real>(v.size(), v.data());
+        },
+        py::arg("x"), py::arg("h"));
+    m.def(
+        "sample_box_surface",
+        [](const Box& b, Real spacing, bool open_top) {
+            const std::vector<Vec3> p = sample_box_surface(b, spacing, open_top);
+            py::array_t<Real> out({static_cast<py::ssize_t>(p.size()), py::ssize_t(3)});
+            auto o = out.mutable_unchecked<2>();
+            for (std::size_t i = 0; i < p.size(); ++i)
+                for (int a = 0; a < 3; ++a) o(i, a) = p[i][a];
+            return out;
+        },
+        py::arg("box"), py::arg("spacing"), py::arg("open_top") = false);
+    m.def(
+        "lattice_kernel_sum", [](Real h, Real spacing) { return lattice_kernel_sum(CubicSplineKernel(h), spacing); },
+        py::arg("h"), py::arg("spacing"));
+}

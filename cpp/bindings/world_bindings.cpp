@@ -1,0 +1,96 @@
+// Bindings of the World: stepping, state views, reports.
+#include <pybind11/stl.h>
+
+#include "../world.hpp"
+#include "arrays.hpp"
+
+namespace py = pybind11;
+using namespace itsph;
+using namespace itsph::bindings;
+
+namespace {
+
+py::dict stage_dict(const StageSeconds& s) {
+    py::dict d;
+    for (int k = 0; k < kStageCount; ++k) d[stage_name(static_cast<Stage>(k))] = s[k];
+    return d;
+}
+
+py::dict report_dict(const StepReport& r) {
+    py::dict d;
+    d["step"] = r.step;
+    d["t"] = r.t;
+    d["dt"] = r.dt;
+    d["v_max"] = r.extrema.v_max;
+    d["a_max"] = r.extrema.a_max;
+    d["max_density_error"] = r.extrema.max_density_error;
+    d["boundary_corrections"] = r.boundary_corrections;
+    d["stage_s"] = stage_dict(r.stage_seconds);
+    return d;
+}
+
+py::tuple csr(const NeighborList& n) {
+    return py::make_tuple(py::array_t<Index>(n.offsets.size(), n.offsets.data()),
+                          py::array_t<Index>(n.indices.size(), n.indices.data()));
+}
+
+}  // namespace
+
+void register_world(py::module_& m) {
+    static py::exception<BlowUpError> blow_up(m, "BlowUpError", PyExc_RuntimeError);
+    (void)blow_up;
+
+    py::class_<World>(m, "World", "A running simulation: fluid, solids, neighbour search and clock")
+        .def(py::init<const SimParams&, const SceneSetup&>(), py::arg("params"), py::arg("setup"))
+        .def(py::init([](const SimParams& p, const Box& domain, py::handle x, py::handle v, py::handle xb) {
+                 return std::make_unique<World>(p, domain, to_vec3s(x, "positions"), to_vec3s(v, "velocities"),
+                                                to_vec3s(xb, "boundary_positions"));
+             }),
+             py::arg("params"), py::arg("domain"), py::arg("positions"), py::arg("velocities"),
+             py::arg("boundary_positions"))
+        .def("step", &World::step, py::arg("max_dt") = std::numeric_limits<Real>::infinity(),
+             py::call_guard<py::gil_scoped_release>())
+        .def("advance_to", &World::advance_to, py::arg("until"), py::call_guard<py::gil_scoped_release>())
+        .def("build_grid", &World::build_grid)
+        .def("find_neighbors", &World::find_neighbors)
+        .def("compute_density_pressure", &World::compute_density_pressure)
+        .def("compute_accelerations", &World::compute_accelerations)
+        .def("reorder", &World::reorder)
+        .def_property_readonly("params", &World::params)
+        .def_property_readonly("time", &World::time)
+        .def_property_readonly("step_count", &World::step_count)
+        .def_property_readonly("mass", [](const World& w) { return w.constants().mass; }, "fluid particle mass [kg]")
+        .def_property_readonly("total_mass", &World::total_mass)
+        .def_property_readonly("domain", [](const World& w) { return w.domain(); })
+        .def_property_readonly("fluid_count", [](const World& w) { return w.fluid().size(); })
+        .def_property_readonly("boundary_count", [](const World& w) { return w.boundary().size(); })
+        .def_property_readonly("positions", [](py::object self) { return vec3_view(self.cast<World&>().fluid().x, self, true); })
+        .def_property_readonly("velocities", [](py::object self) { return vec3_view(self.cast<World&>().fluid().v, self, true); })
+        .def_property_readonly("accelerations", [](py::object self) { return vec3_view(self.cast<World&>().fluid().a, self, false); })
+        .def_property_readonly("densities", [](py::object self) { return scalar_view(self.cast<World&>().fluid().rho, self, false); })
+        .def_property_readonly("pressures", [](py::object self) { return scalar_view(self.cast<World&>().fluid().p, self, false); })
+        .def_property_readonly("ids", [](py::object self) { return scalar_view(self.cast<World&>().fluid().id, self, false); })
+        .def_property_readonly("boundary_positions", [](py::object self) {
+            return vec3_view(const_cast<std::vector<Vec3>&>(self.cast<World&>().boundary().x), self, false);
+        })
+        .def_property_readonly("boundary_volumes", [](py::object self) {
+            return scalar_view(const_cast<std::vector<Real>&>(self.cast<World&>().boundary().volume), self, false);
+        })
+        .def("fluid_neighbors", [](const World& w) { return csr(w.fluid_neighbors()); },
+             "CSR (offsets, indices) of the fluid neighbours of every fluid particle (itself included)")
+        .def("boundary_neighbors", [](const World& w) { return csr(w.boundary_neighbors()); },
+             "CSR (offsets, indices) of the boundary neighbours of every fluid particle")
+        .def_property_readonly("last_report", [](const World& w) { return report_dict(w.last_report()); })
+        .def_property_readonly("stats", [](const World& w) {
+            const RunStats& s = w.stats();
+            py::dict d;
+            d["steps"] = s.steps;
+            d["sim_time"] = s.sim_time;
+            d["avg_dt"] = s.avg_dt();
+            d["max_density_error"] = s.max_density_error;
+            d["boundary_corrections"] = s.boundary_corrections;
+            d["wall_s"] = s.wall_seconds();
+            d["stage_s"] = stage_dict(s.stage_seconds);
+            return d;
+        });
+}

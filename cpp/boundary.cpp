@@ -1,0 +1,89 @@
+#include "boundary.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "neighbor_grid.hpp"
+#include "parallel.hpp"
+
+namespace itsph {
+
+std::vector<Vec3> sample_box_surface(const Box& box, Real spacing, bool open_top) {
+    if (!(spacing > 0)) throw std::invalid_argument("boundary spacing must be > 0");
+    const Vec3 size = box.size();
+    std::array<int, 3> n;
+    for (int a = 0; a < 3; ++a) {
+        if (!(size[a] >= 0)) throw std::invalid_argument("box must have hi >= lo on every axis");
+        n[a] = size[a] > 0 ? std::max(1, static_cast<int>(std::ceil(size[a] / spacing - 1e-9))) : 0;
+    }
+    std::vector<Vec3> out;
+    for (int k = 0; k <= n[2]; ++k)
+        for (int j = 0; j <= n[1]; ++j)
+            for (int i = 0; i <= n[0]; ++i) {
+                const bool side = i == 0 || i == n[0] || k == 0 || k == n[2];
+                const bool bottom = j == 0;
+                const bool top = j == n[1];
+                if (!(side || bottom || (top && !open_top))) continue;
+                out.emplace_back(box.lo[0] + (n[0] ? size[0] * i / n[0] : 0), box.lo[1] + (n[1] ? size[1] * j / n[1] : 0),
+                                 box.lo[2] + (n[2] ? size[2] * k / n[2] : 0));
+            }
+    return out;
+}
+
+bool SolidGeometry::enforce(Vec3& x, Vec3& v) const {
+    bool corrected = false;
+    if (has_container) {
+        for (int a = 0; a < 3; ++a) {
+            if (x[a] < container.lo[a]) {
+                x[a] = container.lo[a];
+                v[a] = std::max<Real>(v[a], 0);
+                corrected = true;
+            }
+            if (x[a] > container.hi[a] && !(a == 1 && open_top)) {
+                x[a] = container.hi[a];
+                v[a] = std::min<Real>(v[a], 0);
+                corrected = true;
+            }
+        }
+    }
+    for (const Box& o : obstacles) {
+        if (!((x.array() > o.lo.array()).all() && (x.array() < o.hi.array()).all())) continue;
+        // Out through the nearest face.
+        int axis = 0;
+        bool upper = false;
+        Real best = std::numeric_limits<Real>::infinity();
+        for (int a = 0; a < 3; ++a) {
+            if (x[a] - o.lo[a] < best) best = x[a] - o.lo[a], axis = a, upper = false;
+            if (o.hi[a] - x[a] < best) best = o.hi[a] - x[a], axis = a, upper = true;
+        }
+        x[axis] = upper ? o.hi[axis] : o.lo[axis];
+        v[axis] = upper ? std::max<Real>(v[axis], 0) : std::min<Real>(v[axis], 0);
+        corrected = true;
+    }
+    return corrected;
+}
+
+std::vector<Real> akinci_volumes(const std::vector<Vec3>& x, const CubicSplineKernel& kernel) {
+    std::vector<Real> volume(x.size(), 0);
+    if (x.empty()) return volume;
+    Box bounds{x[0], x[0]};
+    for (const Vec3& p : x) {
+        bounds.lo = bounds.lo.cwiseMin(p);
+        bounds.hi = bounds.hi.cwiseMax(p);
+    }
+    NeighborGrid grid(bounds, kernel.h());
+    grid.build(x);
+    const Real h2 = kernel.h2();
+    parallel_for(x.size(), [&](std::size_t b) {
+        Real sum = 0;
+        grid.for_each_candidate(x[b], [&](Index k) {
+            const Vec3 d = x[b] - x[k];
+            const Real r2 = d.squaredNorm();
+            if (r2 < h2) sum += kernel.w(std::sqrt(r2));
+        });
+        volume[b] = 1 / sum;
+    });
+    return volume;
+}
+
+}  // namespace itsph

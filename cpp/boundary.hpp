@@ -1,0 +1,55 @@
+// itsph — solids as boundary particles (Akinci et al. 2012, paper Section IV).
+//
+// A solid is represented by one layer of particles on its surface. Each boundary
+// particle b carries the volume V_b = 1 / Σ_k W_bk, the sum running over the
+// boundary particles k of its set (itself included), so that an unevenly sampled
+// surface still contributes the right amount: Ψ_b = ρ0 V_b (Eq. 8) replaces the
+// mass in the density (Eq. 9), the pressure force (Eq. 10) and friction (Eq. 11).
+//
+// All static solids (container walls and obstacles) form one set, so an obstacle
+// standing on the floor, whose bottom face coincides with floor particles, is not
+// counted twice.
+#pragma once
+
+#include "kernel.hpp"
+#include "types.hpp"
+
+namespace itsph {
+
+/// Boundary particles of the static solids; structure of arrays.
+struct BoundarySet {
+    std::vector<Vec3> x;       ///< positions [m], (B,)
+    std::vector<Real> volume;  ///< Akinci volume V_b [m^3], (B,)
+    std::vector<Real> psi;     ///< Ψ_b = γ_b ρ0 V_b [kg], (B,)
+    std::vector<Vec3> v;       ///< velocity [m/s], (B,); zero for static solids
+
+    std::size_t size() const { return x.size(); }
+};
+
+/// The surfaces of the static solids, for the non-penetration guard (Ihmsen et al.
+/// 2010, the paper's ref. [19]): a fluid particle that an explicit step carried
+/// through a wall is put back onto the wall and loses its velocity into it.
+/// Particles bounce off the boundary particles long before in any resolved flow;
+/// the guard catches the rest (a droplet whose density is below ρ0 feels no
+/// boundary pressure at all), and every correction is counted.
+struct SolidGeometry {
+    bool has_container = false;  ///< false for worlds built from raw particles
+    Box container;               ///< the fluid stays inside [m]
+    bool open_top = true;        ///< no wall at y = container.hi.y
+    std::vector<Box> obstacles;  ///< the fluid stays outside [m]
+
+    /// Move x back into the fluid region and remove the velocity component into
+    /// the solid; returns true when it corrected anything.
+    bool enforce(Vec3& x, Vec3& v) const;
+};
+
+/// Points on the surface of `box`, on a lattice of spacing ≤ `spacing` per axis
+/// (a zero extent on an axis gives a single plane)
+/// (corners and edges included once). With `open_top` the face y = hi.y is left out
+/// (its rim, which belongs to the side walls, stays).
+std::vector<Vec3> sample_box_surface(const Box& box, Real spacing, bool open_top);
+
+/// Akinci volumes V_b = 1 / Σ_k W(|x_b − x_k|) over all the points `x` (B,).
+std::vector<Real> akinci_volumes(const std::vector<Vec3>& x, const CubicSplineKernel& kernel);
+
+}  // namespace itsph

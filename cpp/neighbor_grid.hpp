@@ -1,0 +1,94 @@
+// itsph — uniform-grid neighbour search.
+//
+// The domain box is cut into cubic cells of edge h (the kernel support), so the
+// neighbours of a point lie in its own cell and the 26 around it. Cells are
+// numbered in Z-order (Morton order of their integer coordinates), and particles
+// are sorted by cell with a stable, parallel counting sort: particles close in
+// space are close in the sorted order, which is the order the World periodically
+// gives its arrays (see World::reorder) so that neighbour loops stream memory.
+//
+// Neighbour lists are kept in CSR form (offsets + indices), for every particle or
+// for a given subset of query points only: individual time stepping rebuilds the
+// lists of its active particles alone. Inside a list, neighbours come in a fixed
+// order (cell by cell, then by sorted position), independent of the thread count.
+#pragma once
+
+#include <array>
+
+#include "types.hpp"
+
+namespace itsph {
+
+/// Neighbour lists in compressed-sparse-row form: the neighbours of row r are
+/// indices[offsets[r] .. offsets[r+1]).
+struct NeighborList {
+    std::vector<Index> offsets{0};  ///< (rows + 1,)
+    std::vector<Index> indices;     ///< (total neighbours,)
+
+    std::size_t rows() const { return offsets.size() - 1; }
+    Index begin(std::size_t r) const { return offsets[r]; }
+    Index end(std::size_t r) const { return offsets[r + 1]; }
+};
+
+class NeighborGrid {
+   public:
+    /// A grid over `domain` with cell edge `cell_size` [m]. Points outside the
+    /// domain are clamped into its border cells (the World reports them as a
+    /// blow-up before they get here).
+    NeighborGrid(const Box& domain, Real cell_size);
+
+    /// Sort the points `x` (N,) by cell: stable counting sort, parallel.
+    void build(const std::vector<Vec3>& x);
+
+    /// Particle indices sorted by cell (N,). After World::reorder this is the identity.
+    const std::vector<Index>& order() const { return m_order; }
+    /// Mark the stored points as already sorted: order() becomes the identity.
+    void set_sorted();
+
+    /// Neighbour lists of the points `query` among the stored points `x`: every
+    /// stored j with |query_r − x_j|² < h², the point itself included when it is
+    /// stored. `rows` selects the query points (all of them when null).
+    void find_neighbors(const std::vector<Vec3>& query, const std::vector<Vec3>& x,
+                        const std::vector<Index>* rows, NeighborList& out) const;
+
+    /// f(j) for every stored point j in the 27 cells around p (a superset of the neighbours).
+    template <class F>
+    void for_each_candidate(const Vec3& p, F&& f) const {
+        const std::array<int, 3> c = cell_coords(p);
+        for (int dz = -1; dz <= 1; ++dz) {
+            const int z = c[2] + dz;
+            if (z < 0 || z >= m_dims[2]) continue;
+            for (int dy = -1; dy <= 1; ++dy) {
+                const int y = c[1] + dy;
+                if (y < 0 || y >= m_dims[1]) continue;
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const int x = c[0] + dx;
+                    if (x < 0 || x >= m_dims[0]) continue;
+                    const std::uint32_t cell = m_zrank[linear(x, y, z)];
+                    for (Index k = m_cell_start[cell]; k < m_cell_start[cell + 1]; ++k) f(m_order[k]);
+                }
+            }
+        }
+    }
+
+    Real cell_size() const { return m_cell_size; }
+    std::size_t cell_count() const { return m_zrank.size(); }
+
+   private:
+    std::array<int, 3> cell_coords(const Vec3& p) const;
+    std::size_t linear(int x, int y, int z) const {
+        return static_cast<std::size_t>(x) + static_cast<std::size_t>(m_dims[0]) *
+                                                 (static_cast<std::size_t>(y) + static_cast<std::size_t>(m_dims[1]) * z);
+    }
+
+    Vec3 m_origin;
+    Real m_cell_size, m_inv_cell;
+    std::array<int, 3> m_dims{};
+    std::vector<std::uint32_t> m_zrank;       ///< linear cell index -> Z-order rank (cells,)
+    std::vector<Index> m_cell_start;          ///< first sorted slot of each cell, by Z rank (cells + 1,)
+    std::vector<Index> m_order;               ///< sorted slot -> particle index (N,)
+    std::vector<std::uint32_t> m_cell_of;     ///< particle -> Z rank of its cell (N,), scratch
+    std::vector<Index> m_histogram;           ///< per-chunk cell counts (chunks × cells,), scratch
+};
+
+}  // namespace itsph

@@ -1,0 +1,52 @@
+// itsph — the one wrapper over OpenMP.
+//
+// Every per-particle loop of the engine goes through parallel_for with a static
+// schedule. Each iteration writes only its own outputs (gather, never scatter),
+// so results do not depend on the number of threads.
+#pragma once
+
+#include <cstddef>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace itsph {
+
+inline int thread_count() {
+#ifdef _OPENMP
+    return omp_get_max_threads();
+#else
+    return 1;
+#endif
+}
+
+inline int thread_index() {
+#ifdef _OPENMP
+    return omp_get_thread_num();
+#else
+    return 0;
+#endif
+}
+
+/// f(i) for i in [0, n), in parallel; iterations must be independent.
+template <class F>
+void parallel_for(std::size_t n, F&& f) {
+    const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t i = 0; i < count; ++i) f(static_cast<std::size_t>(i));
+}
+
+/// f(begin, end, chunk) on `chunks` contiguous chunks of [0, n), one per thread.
+/// Chunk c covers [n*c/chunks, n*(c+1)/chunks): the split depends only on `chunks`.
+template <class F>
+void parallel_chunks(std::size_t n, int chunks, F&& f) {
+#pragma omp parallel for schedule(static, 1) num_threads(chunks)
+    for (int c = 0; c < chunks; ++c) {
+        const std::size_t b = n * static_cast<std::size_t>(c) / static_cast<std::size_t>(chunks);
+        const std::size_t e = n * static_cast<std::size_t>(c + 1) / static_cast<std::size_t>(chunks);
+        f(b, e, c);
+    }
+}
+
+}  // namespace itsph

@@ -1,0 +1,59 @@
+// itsph — weakly compressible SPH (Becker & Teschner 2007) with Akinci boundaries.
+//
+// Density (Eq. 9), with the particle itself among its fluid neighbours:
+//   ρ_i = Σ_j m W_ij + Σ_k Ψ_k W_ik,  Ψ_k = γ_b ρ0 V_k (γ_b: SimParams::boundary_volume_factor)
+// Tait equation of state:  p_i = B((ρ_i/ρ0)^γ − 1), B = ρ0 c²/γ (p < 0 clamped to 0 by default).
+// Acceleration of fluid particle i:
+//   a_i = − Σ_j m (p_i/ρ_i² + p_j/ρ_j²) ∇W_ij           pressure, Eq. 5
+//         − Σ_j m Π_ij ∇W_ij                            artificial viscosity
+//         − k p_i/ρ_i² Σ_k Ψ_k ∇W_ik                     boundary pressure, Eq. 10 (k = 2 for p ≥ 0)
+//         − Σ_k Ψ_k Π_ik ∇W_ik                           boundary friction, Eq. 11
+//         + g
+// with Π_ij = −ν min(v_ij·x_ij, 0)/(|x_ij|² + εh²), ε = 0.01, and
+//   ν = 2αhc/(ρ_i + ρ_j) between fluid particles, ν = σhc/(2ρ_i) at a boundary (Akinci 2012).
+//
+// Both stages work on the rows of neighbour lists: row r is particle rows[r] (or r
+// when rows is null), so the same code serves all particles or a subset.
+#pragma once
+
+#include "boundary.hpp"
+#include "fluid_state.hpp"
+#include "kernel.hpp"
+#include "neighbor_grid.hpp"
+#include "params.hpp"
+
+namespace itsph {
+
+/// The constants of the WCSPH formulas, derived once from SimParams.
+struct WcsphConstants {
+    explicit WcsphConstants(const SimParams& p);
+
+    CubicSplineKernel kernel;
+    Real mass;          ///< fluid particle mass m = ρ0 / Σ W on the initial lattice [kg]
+    Real rest_density;  ///< ρ0 [kg/m^3]
+    Real stiffness;     ///< B [Pa]
+    Real gamma;         ///< γ [-]
+    Real alpha;         ///< α [-]
+    Real sigma;         ///< σ [-]
+    Real sound_speed;   ///< c [m/s]
+    bool clamp;         ///< clamp p < 0
+    Real adhesion;      ///< k for p < 0
+    Vec3 gravity;       ///< g [m/s^2]
+
+    Real pressure(Real rho) const;  ///< Tait equation [Pa]
+};
+
+/// Σ_j W(|x_j|) over an infinite cubic lattice of spacing d with support h.
+Real lattice_kernel_sum(const CubicSplineKernel& kernel, Real spacing);
+
+/// ρ and p of the particles in `rows` (all when null), Eq. 9 and Tait.
+void compute_density_pressure(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
+                              const NeighborList& boundary_nbrs, const std::vector<Index>* rows,
+                              const WcsphConstants& k);
+
+/// a of the particles in `rows` (all when null), Eqs. 5, 10, 11, viscosity, gravity.
+void compute_accelerations(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
+                           const NeighborList& boundary_nbrs, const std::vector<Index>* rows,
+                           const WcsphConstants& k);
+
+}  // namespace itsph

@@ -1,0 +1,245 @@
+#include "world.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <sstream>
+
+#include "parallel.hpp"
+
+namespace itsph {
+
+const char* stage_name(Stage s) {
+    switch (s) {
+        case Stage::Grid: return "grid";
+        case Stage::NeighborLists: return "neighbor_lists";
+        case Stage::DensityPressure: return "density_pressure";
+        case Stage::Accelerations: return "accelerations";
+        case Stage::TimeStep: return "time_step";
+        case Stage::Integrate: return "integrate";
+        case Stage::Count: break;
+    }
+    return "?";
+}
+
+double RunStats::wall_seconds() const {
+    double s = 0;
+    for (double x : stage_seconds) s += x;
+    return s;
+}
+
+namespace {
+
+void check_box(const Box& b, const std::string& field) {
+    for (int a = 0; a < 3; ++a) {
+        if (!std::isfinite(b.lo[a]) || !std::isfinite(b.hi[a]) || !(b.hi[a] > b.lo[a])) {
+            std::ostringstream msg;
+            msg.precision(17);
+            msg << field << " must have finite lo < hi on every axis, got lo = (" << b.lo.transpose() << "), hi = ("
+                << b.hi.transpose() << ")";
+            throw std::invalid_argument(msg.str());
+        }
+    }
+}
+
+/// The region particles may occupy: the container grown by h (and, with an open
+/// top, by its own height upwards, room for splashes).
+Box domain_of(const SceneSetup& s, Real h) {
+    Box d{s.container.lo - Vec3::Constant(h), s.container.hi + Vec3::Constant(h)};
+    if (s.open_top) d.hi[1] += s.container.size()[1];
+    return d;
+}
+
+/// Lattice points of spacing d inside `block`, at least r = d/2 from its faces,
+/// kept only where they are inside the container and not within r of an obstacle.
+void fill_block(const Box& block, const SceneSetup& s, Real d, std::vector<Vec3>& out) {
+    const Real r = d / 2;
+    const Real tol = 1e-9 * d;
+    std::array<long, 3> n;
+    for (int a = 0; a < 3; ++a) n[a] = static_cast<long>(std::floor((block.size()[a] - d) / d + 1e-6)) + 1;
+    for (long k = 0; k < n[2]; ++k)
+        for (long j = 0; j < n[1]; ++j)
+            for (long i = 0; i < n[0]; ++i) {
+                const Vec3 p = block.lo + Vec3(r + d * i, r + d * j, r + d * k);
+                if (!s.container.contains(p, -(r - tol))) continue;
+                bool in_solid = false;
+                for (const Box& o : s.obstacles) in_solid = in_solid || o.contains(p, r - tol);
+                if (!in_solid) out.push_back(p);
+            }
+}
+
+}  // namespace
+
+World::World(const SimParams& params, const SceneSetup& setup)
+    : m_params((validate(params), params)), m_constants(params) {
+    check_box(setup.container, "container");
+    for (std::size_t b = 0; b < setup.fluid_blocks.size(); ++b)
+        check_box(setup.fluid_blocks[b], "fluid_blocks[" + std::to_string(b) + "]");
+    for (std::size_t b = 0; b < setup.obstacles.size(); ++b)
+        check_box(setup.obstacles[b], "obstacles[" + std::to_string(b) + "]");
+    const Real d = params.spacing();
+    m_domain = domain_of(setup, params.support());
+    m_solids = SolidGeometry{true, setup.container, setup.open_top, setup.obstacles};
+    // Boundary particles sit r behind each solid surface and the first fluid layer
+    // r in front of it: the two layers are one spacing apart, as in a lattice.
+    const Vec3 behind = Vec3::Constant(params.particle_radius);
+    std::vector<Vec3> xb = sample_box_surface(Box{setup.container.lo - behind, setup.container.hi + behind}, d,
+                                              setup.open_top);
+    for (const Box& o : setup.obstacles) {
+        // (an obstacle thinner than 2r gets a single mid-plane layer on that axis)
+        const Vec3 centre = (o.lo + o.hi) / 2;
+        const Box inner{(o.lo + behind).cwiseMin(centre), (o.hi - behind).cwiseMax(centre)};
+        const std::vector<Vec3> ob = sample_box_surface(inner, d, false);
+        xb.insert(xb.end(), ob.begin(), ob.end());
+    }
+    std::vector<Vec3> x;
+    for (const Box& block : setup.fluid_blocks) fill_block(block, setup, d, x);
+    m_fluid.resize(x.size());
+    m_fluid.x = x;
+    for (std::size_t i = 0; i < x.size(); ++i) m_fluid.id[i] = static_cast<Index>(i);
+    init_boundary(std::move(xb));
+}
+
+World::World(const SimParams& params, const Box& domain, const std::vector<Vec3>& x, const std::vector<Vec3>& v,
+             const std::vector<Vec3>& xb)
+    : m_params((validate(params), params)), m_constants(params), m_domain(domain) {
+    check_box(domain, "domain");
+    if (v.size() != x.size())
+        throw std::invalid_argument("velocities must have as many rows as positions (" + std::to_string(x.size()) +
+                                    "), got " + std::to_string(v.size()));
+    for (std::size_t i = 0; i < x.size(); ++i)
+        if (!x[i].allFinite() || !v[i].allFinite() || !domain.contains(x[i]))
+            throw std::invalid_argument("fluid particle " + std::to_string(i) +
+                                        " must be finite and inside the domain");
+    for (std::size_t b = 0; b < xb.size(); ++b)
+        if (!xb[b].allFinite())
+            throw std::invalid_argument("boundary particle " + std::to_string(b) + " must be finite");
+    m_fluid.resize(x.size());
+    m_fluid.x = x;
+    m_fluid.v = v;
+    for (std::size_t i = 0; i < x.size(); ++i) m_fluid.id[i] = static_cast<Index>(i);
+    init_boundary(xb);
+}
+
+void World::init_boundary(std::vector<Vec3> xb) {
+    const Real h = m_params.support();
+    m_fluid_grid = std::make_unique<NeighborGrid>(m_domain, h);
+    // Static boundary particles are sorted by cell once and never again. (Points
+    // outside the domain fall into its border cells, which keeps the search exact.)
+    m_boundary_grid = std::make_unique<NeighborGrid>(m_domain, h);
+    m_boundary_grid->build(xb);
+    std::vector<Vec3> sorted(xb.size());
+    for (std::size_t s = 0; s < xb.size(); ++s) sorted[s] = xb[m_boundary_grid->order()[s]];
+    m_boundary_grid->set_sorted();
+    m_boundary.x = std::move(sorted);
+    m_boundary.volume = akinci_volumes(m_boundary.x, m_constants.kernel);
+    m_boundary.psi.resize(m_boundary.size());
+    for (std::size_t b = 0; b < m_boundary.size(); ++b) m_boundary.psi[b] = m_params.boundary_volume_factor * m_params.rest_density * m_boundary.volume[b];
+    m_boundary.v.assign(m_boundary.size(), Vec3::Zero());
+}
+
+template <class F>
+void World::timed(Stage s, F&& f) {
+    const auto start = std::chrono::steady_clock::now();
+    f();
+    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    m_report.stage_seconds[static_cast<int>(s)] = sec;
+    m_stats.stage_seconds[static_cast<int>(s)] += sec;
+}
+
+void World::step(Real max_dt) {
+    m_report.step = m_stats.steps;
+    m_report.t = m_time;
+    timed(Stage::Grid, [&] { build_grid(); });                           // 1. grid, counting sort in Z-order
+    timed(Stage::NeighborLists, [&] { find_neighbors(); });              // 2. fluid and boundary neighbours
+    timed(Stage::DensityPressure, [&] { compute_density_pressure(); });  // 3. ρ (Eq. 9), p (Tait)
+    timed(Stage::Accelerations, [&] { compute_accelerations(); });       // 4. dv/dt (Eqs. 5, 10, 11)
+    Real dt = 0;
+    timed(Stage::TimeStep, [&] { dt = choose_dt(max_dt); });             // 5. Δt (constant or Eq. 19)
+    timed(Stage::Integrate, [&] { integrate(dt); });                     // 6. v, x (Eqs. 23–24, Δt' = Δt)
+    m_time += dt;
+    m_report.dt = dt;
+    m_stats.steps += 1;
+    m_stats.sim_time += dt;
+    m_stats.max_density_error = std::max(m_stats.max_density_error, m_report.extrema.max_density_error);
+}
+
+void World::advance_to(Real t_end) {
+    if (!std::isfinite(t_end)) throw std::invalid_argument("until must be finite, got " + std::to_string(t_end));
+    // Stop when the rest is below a part in 10^9 of a step: t is a sum of steps.
+    while (t_end - m_time > 1e-9 * m_params.dt_fixed) step(t_end - m_time);
+}
+
+void World::build_grid() {
+    m_fluid_grid->build(m_fluid.x);
+    if (m_params.reorder_every > 0 && m_stats.steps % static_cast<std::uint64_t>(m_params.reorder_every) == 0) {
+        m_fluid.permute(m_fluid_grid->order());
+        m_fluid_grid->set_sorted();
+    }
+}
+
+void World::reorder() {
+    m_fluid_grid->build(m_fluid.x);
+    m_fluid.permute(m_fluid_grid->order());
+    m_fluid_grid->set_sorted();
+}
+
+void World::find_neighbors() {
+    m_fluid_grid->find_neighbors(m_fluid.x, m_fluid.x, nullptr, m_fluid_nbrs);
+    m_boundary_grid->find_neighbors(m_fluid.x, m_boundary.x, nullptr, m_boundary_nbrs);
+}
+
+void World::compute_density_pressure() {
+    itsph::compute_density_pressure(m_fluid, m_boundary, m_fluid_nbrs, m_boundary_nbrs, nullptr, m_constants);
+}
+
+void World::compute_accelerations() {
+    itsph::compute_accelerations(m_fluid, m_boundary, m_fluid_nbrs, m_boundary_nbrs, nullptr, m_constants);
+}
+
+Real World::choose_dt(Real max_dt) {
+    StateExtrema e;
+    const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(m_fluid.size());
+    Real v2 = 0, a2 = 0, rho_max = 0;
+#pragma omp parallel for schedule(static) reduction(max : v2, a2, rho_max)
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+        v2 = std::max(v2, m_fluid.v[i].squaredNorm());
+        a2 = std::max(a2, m_fluid.a[i].squaredNorm());
+        rho_max = std::max(rho_max, m_fluid.rho[i]);
+    }
+    e.v_max = std::sqrt(v2);
+    e.a_max = std::sqrt(a2);
+    e.max_density_error = n ? std::max<Real>(0, rho_max / m_params.rest_density - 1) : 0;
+    m_report.extrema = e;
+    return std::min(system_dt(m_params, e), max_dt);
+}
+
+void World::integrate(Real dt) {
+    const std::size_t n = m_fluid.size();
+    Index first_bad = std::numeric_limits<Index>::max();
+    std::uint64_t corrections = 0;
+    const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(static) reduction(min : first_bad) reduction(+ : corrections)
+    for (std::ptrdiff_t s = 0; s < count; ++s) {
+        const std::size_t i = static_cast<std::size_t>(s);
+        m_fluid.v[i] += dt * m_fluid.a[i];  // Eq. 23
+        m_fluid.x[i] += dt * m_fluid.v[i];  // Eq. 24
+        if (m_solids.enforce(m_fluid.x[i], m_fluid.v[i])) ++corrections;
+        if (!m_fluid.x[i].allFinite() || !m_fluid.v[i].allFinite() || !m_domain.contains(m_fluid.x[i]))
+            first_bad = std::min(first_bad, static_cast<Index>(i));
+    }
+    m_report.boundary_corrections = corrections;
+    m_stats.boundary_corrections += corrections;
+    if (first_bad == std::numeric_limits<Index>::max()) return;
+    const std::size_t i = first_bad;
+    std::ostringstream msg;
+    msg.precision(9);
+    msg << "simulation blew up at step " << m_stats.steps << ", t = " << m_time + dt << " s: fluid particle id "
+        << m_fluid.id[i] << " has x = (" << m_fluid.x[i].transpose() << ") m, v = (" << m_fluid.v[i].transpose()
+        << ") m/s, rho = " << m_fluid.rho[i] << " kg/m^3";
+    if (m_fluid.x[i].allFinite() && !m_domain.contains(m_fluid.x[i]))
+        msg << ", outside the domain [(" << m_domain.lo.transpose() << "), (" << m_domain.hi.transpose() << ")]";
+    msg << "; try a smaller time step (lambda_v, lambda_f, lambda_c, dt_max or dt_fixed)";
+    throw BlowUpError(msg.str());
+}
+
+}  // namespace itsph

@@ -1,0 +1,118 @@
+// itsph — the World: owns the fluid, the solids, the neighbour search and the clock.
+//
+// There is no global state: everything a simulation needs hangs off one World.
+// World::step() runs the stages of one time step in the order of the paper's
+// Algorithm 1 (global schemes: every particle active), each timed under its
+// Stage name.
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+
+#include "boundary.hpp"
+#include "fluid_state.hpp"
+#include "neighbor_grid.hpp"
+#include "params.hpp"
+#include "time_stepping.hpp"
+#include "wcsph.hpp"
+
+namespace itsph {
+
+/// The geometry of a scene: where the fluid is and which static solids bound it.
+struct SceneSetup {
+    Box container;                  ///< the tank; the fluid lives inside it [m]
+    bool open_top = true;           ///< no wall at y = container.hi.y
+    std::vector<Box> fluid_blocks;  ///< boxes filled with fluid particles on a lattice of spacing d [m]
+    std::vector<Box> obstacles;     ///< static solid boxes [m]
+};
+
+/// The stages of one step; their timers are what the bench prints.
+enum class Stage : int { Grid, NeighborLists, DensityPressure, Accelerations, TimeStep, Integrate, Count };
+constexpr int kStageCount = static_cast<int>(Stage::Count);
+const char* stage_name(Stage s);
+
+using StageSeconds = std::array<double, kStageCount>;
+
+/// What one step did.
+struct StepReport {
+    std::uint64_t step = 0;         ///< index of the step, from 0
+    Real t = 0;                     ///< time at the start of the step [s]
+    Real dt = 0;                    ///< Δt taken [s]
+    StateExtrema extrema;           ///< v_max, a_max, max density error at t
+    std::uint64_t boundary_corrections = 0;  ///< particles put back by the non-penetration guard
+    StageSeconds stage_seconds{};   ///< wall time per stage [s]
+};
+
+/// Totals over all steps so far.
+struct RunStats {
+    std::uint64_t steps = 0;        ///< steps taken
+    Real sim_time = 0;              ///< simulated time advanced [s]
+    Real max_density_error = 0;     ///< largest max density error of any step [-]
+    std::uint64_t boundary_corrections = 0;  ///< particles put back by the non-penetration guard
+    StageSeconds stage_seconds{};   ///< wall time per stage [s]
+    Real avg_dt() const { return steps ? sim_time / static_cast<Real>(steps) : 0; }
+    double wall_seconds() const;
+};
+
+class World {
+   public:
+    /// Build a scene: sample solids with boundary particles, fill fluid blocks
+    /// (dropping particles that would overlap a solid), compute Akinci volumes.
+    World(const SimParams& params, const SceneSetup& setup);
+
+    /// A world of given particles (tests, custom set-ups): fluid at x (with
+    /// velocities v), static boundary particles at xb, everything inside `domain`.
+    World(const SimParams& params, const Box& domain, const std::vector<Vec3>& x, const std::vector<Vec3>& v,
+          const std::vector<Vec3>& xb);
+
+    /// One time step; Δt is the scheme's, shortened to at most max_dt.
+    void step(Real max_dt = std::numeric_limits<Real>::infinity());
+    /// Step until time t_end (the last step is shortened to land on it).
+    void advance_to(Real t_end);
+
+    // Stages, in the order step() runs them (public for tests and tools).
+    void build_grid();                  ///< 1. counting sort by cell; reorder arrays when due
+    void find_neighbors();              ///< 2. fluid–fluid and fluid–boundary CSR lists
+    void compute_density_pressure();    ///< 3. Eq. 9 and Tait
+    void compute_accelerations();       ///< 4. Eqs. 5, 10, 11, viscosity, gravity
+    Real choose_dt(Real max_dt);        ///< 5. constant or Eq. 19
+    void integrate(Real dt);            ///< 6. semi-implicit Euler, non-penetration guard, blow-up check
+    /// Put the arrays in grid order now (stable ids keep track of particles).
+    void reorder();
+
+    const SimParams& params() const { return m_params; }
+    const WcsphConstants& constants() const { return m_constants; }
+    const Box& domain() const { return m_domain; }
+    FluidState& fluid() { return m_fluid; }
+    const FluidState& fluid() const { return m_fluid; }
+    const BoundarySet& boundary() const { return m_boundary; }
+    const NeighborList& fluid_neighbors() const { return m_fluid_nbrs; }
+    const NeighborList& boundary_neighbors() const { return m_boundary_nbrs; }
+    Real time() const { return m_time; }
+    std::uint64_t step_count() const { return m_stats.steps; }
+    const StepReport& last_report() const { return m_report; }
+    const RunStats& stats() const { return m_stats; }
+    Real total_mass() const { return m_constants.mass * static_cast<Real>(m_fluid.size()); }
+
+   private:
+    void init_boundary(std::vector<Vec3> xb);
+    template <class F>
+    void timed(Stage s, F&& f);
+
+    SimParams m_params;
+    WcsphConstants m_constants;
+    Box m_domain;
+    FluidState m_fluid;
+    BoundarySet m_boundary;
+    SolidGeometry m_solids;
+    std::unique_ptr<NeighborGrid> m_fluid_grid;
+    std::unique_ptr<NeighborGrid> m_boundary_grid;
+    NeighborList m_fluid_nbrs, m_boundary_nbrs;
+    Real m_time = 0;
+    StepReport m_report;
+    RunStats m_stats;
+};
+
+}  // namespace itsph

@@ -1,0 +1,117 @@
+"""Brute-force NumPy references of the engine's formulas, O(N^2), written from the
+paper and the design notes, independently of the C++ code.
+
+Conventions: support h = 4r; x_ij = x_i - x_j; neighbours are the points with
+|x_ij|^2 < h^2 (the particle itself included among fluid neighbours).
+"""
+import numpy as np
+
+EPSILON = 0.01  # viscosity denominator |x|^2 + eps h^2
+
+
+def kernel_w(r, h):
+    """Cubic spline W(r), support h, normalised in 3D."""
+    q = np.asarray(r, dtype=float) / h
+    sigma = 8.0 / (np.pi * h**3)
+    w = np.where(q <= 0.5, 6.0 * q**3 - 6.0 * q**2 + 1.0, 2.0 * np.clip(1.0 - q, 0.0, None) ** 3)
+    return sigma * np.where(q <= 1.0, w, 0.0)
+
+
+def kernel_grad_w(x, h):
+    """Gradient of W at offsets x (N, 3)."""
+    x = np.asarray(x, dtype=float).reshape(-1, 3)
+    r = np.sqrt(np.sum(x * x, axis=1))
+    q = r / h
+    sigma = 8.0 / (np.pi * h**3)
+    dwdq = np.where(q <= 0.5, 6.0 * sigma * q * (3.0 * q - 2.0), -6.0 * sigma * (1.0 - q) ** 2)
+    ok = (r > 0) & (q < 1.0)
+    factor = np.zeros_like(r)
+    factor[ok] = dwdq[ok] / (r[ok] * h)
+    return x * factor[:, None]
+
+
+def neighbor_sets(query, points, h):
+    """For every query point the set of indices j with |q - x_j|^2 < h^2."""
+    query = np.asarray(query, float).reshape(-1, 3)
+    points = np.asarray(points, float).reshape(-1, 3)
+    out = []
+    for q in query:
+        d = q - points
+        r2 = d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1] + d[:, 2] * d[:, 2]
+        out.append(set(np.nonzero(r2 < h * h)[0].tolist()))
+    return out
+
+
+def pair_offsets(a, b):
+    """x_a - x_b for all pairs, shape (len(a), len(b), 3)."""
+    return np.asarray(a, float)[:, None, :] - np.asarray(b, float)[None, :, :]
+
+
+def akinci_volumes(xb, h):
+    """V_b = 1 / sum_k W(|x_b - x_k|) over all boundary points."""
+    r = np.linalg.norm(pair_offsets(xb, xb), axis=2)
+    return 1.0 / kernel_w(r, h).sum(axis=1)
+
+
+def lattice_mass(rho0, h, d):
+    """m = rho0 / sum W over a full cubic lattice of spacing d."""
+    n = int(np.ceil(h / d)) + 1
+    g = np.arange(-n, n + 1) * d
+    X, Y, Z = np.meshgrid(g, g, g, indexing="ij")
+    return rho0 / kernel_w(np.sqrt(X**2 + Y**2 + Z**2), h).sum()
+
+
+def density(x, xb, volume, mass, rho0, h, gamma_b=0.7):
+    """Eq. 9: rho_i = sum_j m W_ij + gamma_b sum_k rho0 V_k W_ik."""
+    rho = mass * kernel_w(np.linalg.norm(pair_offsets(x, x), axis=2), h).sum(axis=1)
+    if len(xb):
+        psi = rho0 * np.asarray(volume)
+        rho = rho + gamma_b * (kernel_w(np.linalg.norm(pair_offsets(x, xb), axis=2), h) * psi[None, :]).sum(axis=1)
+    return rho
+
+
+def tait_pressure(rho, rho0, c, gamma=7.0, clamp=True):
+    """p = B((rho/rho0)^gamma - 1), B = rho0 c^2 / gamma; p < 0 -> 0 when clamped."""
+    p = rho0 * c * c / gamma * ((np.asarray(rho) / rho0) ** gamma - 1.0)
+    return np.maximum(p, 0.0) if clamp else p
+
+
+def _grads(xij, h):
+    n, m, _ = xij.shape
+    return kernel_grad_w(xij.reshape(-1, 3), h).reshape(n, m, 3)
+
+
+def pressure_acceleration(x, rho, p, xb, volume, mass, rho0, h, adhesion=0.0):
+    """Eq. 5 plus Eq. 10 (k = 2 for p >= 0, k = adhesion for p < 0)."""
+    g = _grads(pair_offsets(x, x), h)
+    coeff = (p / rho**2)[:, None] + (p / rho**2)[None, :]
+    a = -mass * np.einsum("ij,ijk->ik", coeff, g)
+    if len(xb):
+        gb = _grads(pair_offsets(x, xb), h)
+        k = np.where(p >= 0, 2.0, adhesion)
+        psi = rho0 * np.asarray(volume)
+        a -= (k * p / rho**2)[:, None] * np.einsum("j,ijk->ik", psi, gb)
+    return a
+
+
+def viscosity_acceleration(x, v, rho, mass, h, c, alpha):
+    """-sum_j m Pi_ij grad W_ij, Pi_ij = -nu min(v_ij.x_ij, 0)/(|x_ij|^2 + eps h^2), nu = 2 alpha h c/(rho_i + rho_j)."""
+    xij = pair_offsets(x, x)
+    vij = pair_offsets(v, v)
+    vx = np.einsum("ijk,ijk->ij", vij, xij)
+    nu = 2.0 * alpha * h * c / (rho[:, None] + rho[None, :])
+    pi = -nu * np.minimum(vx, 0.0) / (np.einsum("ijk,ijk->ij", xij, xij) + EPSILON * h * h)
+    return -mass * np.einsum("ij,ijk->ik", pi, _grads(xij, h))
+
+
+def friction_acceleration(x, v, rho, xb, vb, volume, rho0, h, c, sigma):
+    """Eq. 11: -sum_k Psi_k Pi_ik grad W_ik with nu = sigma h c / (2 rho_i)."""
+    if not len(xb):
+        return np.zeros_like(np.asarray(x, float))
+    xik = pair_offsets(x, xb)
+    vik = pair_offsets(v, vb)
+    vx = np.einsum("ijk,ijk->ij", vik, xik)
+    nu = (sigma * h * c / (2.0 * rho))[:, None]
+    pi = -nu * np.minimum(vx, 0.0) / (np.einsum("ijk,ijk->ij", xik, xik) + EPSILON * h * h)
+    psi = rho0 * np.asarray(volume)
+    return -np.einsum("ij,ijk->ik", pi * psi[None, :], _grads(xik, h))
