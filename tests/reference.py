@@ -61,12 +61,16 @@ def lattice_mass(rho0, h, d):
     return rho0 / kernel_w(np.sqrt(X**2 + Y**2 + Z**2), h).sum()
 
 
-def density(x, xb, volume, mass, rho0, h, gamma_b=0.7):
-    """Eq. 9: rho_i = sum_j m W_ij + gamma_b sum_k rho0 V_k W_ik."""
+def boundary_psi(volume, rho0, gamma_b=0.7):
+    """Eq. 8 with the boundary volume factor: Psi_b = gamma_b rho0 V_b."""
+    return gamma_b * rho0 * np.asarray(volume, float)
+
+
+def density(x, xb, psi, mass, h):
+    """Eq. 9: rho_i = sum_j m W_ij + sum_k Psi_k W_ik."""
     rho = mass * kernel_w(np.linalg.norm(pair_offsets(x, x), axis=2), h).sum(axis=1)
     if len(xb):
-        psi = rho0 * np.asarray(volume)
-        rho = rho + gamma_b * (kernel_w(np.linalg.norm(pair_offsets(x, xb), axis=2), h) * psi[None, :]).sum(axis=1)
+        rho = rho + (kernel_w(np.linalg.norm(pair_offsets(x, xb), axis=2), h) * psi[None, :]).sum(axis=1)
     return rho
 
 
@@ -81,7 +85,7 @@ def _grads(xij, h):
     return kernel_grad_w(xij.reshape(-1, 3), h).reshape(n, m, 3)
 
 
-def pressure_acceleration(x, rho, p, xb, volume, mass, rho0, h, adhesion=0.0):
+def pressure_acceleration(x, rho, p, xb, psi, mass, h, adhesion=0.0):
     """Eq. 5 plus Eq. 10 (k = 2 for p >= 0, k = adhesion for p < 0)."""
     g = _grads(pair_offsets(x, x), h)
     coeff = (p / rho**2)[:, None] + (p / rho**2)[None, :]
@@ -89,7 +93,6 @@ def pressure_acceleration(x, rho, p, xb, volume, mass, rho0, h, adhesion=0.0):
     if len(xb):
         gb = _grads(pair_offsets(x, xb), h)
         k = np.where(p >= 0, 2.0, adhesion)
-        psi = rho0 * np.asarray(volume)
         a -= (k * p / rho**2)[:, None] * np.einsum("j,ijk->ik", psi, gb)
     return a
 
@@ -104,7 +107,7 @@ def viscosity_acceleration(x, v, rho, mass, h, c, alpha):
     return -mass * np.einsum("ij,ijk->ik", pi, _grads(xij, h))
 
 
-def friction_acceleration(x, v, rho, xb, vb, volume, rho0, h, c, sigma):
+def friction_acceleration(x, v, rho, xb, vb, psi, h, c, sigma):
     """Eq. 11: -sum_k Psi_k Pi_ik grad W_ik with nu = sigma h c / (2 rho_i)."""
     if not len(xb):
         return np.zeros_like(np.asarray(x, float))
@@ -113,5 +116,4 @@ def friction_acceleration(x, v, rho, xb, vb, volume, rho0, h, c, sigma):
     vx = np.einsum("ijk,ijk->ij", vik, xik)
     nu = (sigma * h * c / (2.0 * rho))[:, None]
     pi = -nu * np.minimum(vx, 0.0) / (np.einsum("ijk,ijk->ij", xik, xik) + EPSILON * h * h)
-    psi = rho0 * np.asarray(volume)
     return -np.einsum("ij,ijk->ik", pi * psi[None, :], _grads(xik, h))

@@ -1,6 +1,15 @@
-"""itsph: weakly compressible SPH with Akinci boundaries and individual time stepping."""
+"""itsph: weakly compressible SPH with Akinci boundaries, for rigid-fluid scenes.
+
+Build a scene, run it, read the state as NumPy arrays::
+
+    import itsph
+    sim = itsph.Simulation(itsph.Scene.builtin("dam-break", particles=20000))
+    sim.advance(0.3)
+    sim.positions  # (N, 3) view of engine memory
+"""
 from ._core import BlowUpError, Box
-from .scene import Scene, SimParams, Simulation, builtin_scene, builtin_scene_names
+from .scene import PARAMETERS, Scene, SimParams, Simulation, builtin_scene, builtin_scene_names, make_params
 
 __version__ = "0.1.0"
-__all__ = ["BlowUpError", "Box", "Scene", "SimParams", "Simulation", "builtin_scene", "builtin_scene_names"]
+__all__ = ["BlowUpError", "Box", "PARAMETERS", "Scene", "SimParams", "Simulation", "builtin_scene",
+           "builtin_scene_names", "make_params", "__version__"]

@@ -1,0 +1,124 @@
+"""The `itsph` command: run built-in scenes headless, with progress, into a folder.
+
+    itsph scenes
+    itsph run dam-break --until 1 --fps 30 --out runs/dam-break
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+from . import _core
+from .output import FrameWriter, machine, write_json
+from .scene import Scene, Simulation, builtin_scene_names
+
+
+class Progress:
+    """A one-line progress bar on a terminal; periodic log lines otherwise."""
+
+    def __init__(self, until: float, stream=sys.stderr, log_every: float = 10.0) -> None:
+        self.until, self.stream, self.log_every = until, stream, log_every
+        self.tty = stream.isatty()
+        self.start = time.monotonic()
+        self.last_log = -1e9
+
+    def update(self, sim) -> None:
+        now = time.monotonic()
+        wall = now - self.start
+        frac = min(1.0, sim.time / self.until) if self.until > 0 else 1.0
+        eta = wall / frac - wall if frac > 0 else float("nan")
+        rep = sim.report
+        text = (f"t = {sim.time:.4f}/{self.until:g} s  wall {wall:.0f} s  ETA {eta:.0f} s  "
+                f"dt = {rep['dt']:.2e} s  v_max = {rep['v_max']:.2f} m/s")
+        if self.tty:
+            width = 24
+            bar = "#" * int(frac * width) + "-" * (width - int(frac * width))
+            self.stream.write(f"\r[{bar}] {100 * frac:5.1f}%  {text}")
+            self.stream.flush()
+        elif now - self.last_log >= self.log_every or frac >= 1.0:
+            self.stream.write(f"{100 * frac:5.1f}%  {text}\n")
+            self.stream.flush()
+            self.last_log = now
+
+    def close(self) -> None:
+        if self.tty:
+            self.stream.write("\n")
+
+
+def _run(args) -> int:
+    settings = {}
+    if args.scheme:
+        settings["scheme"] = args.scheme
+    scene = Scene.builtin(args.scene, args.particles, **settings)
+    until = args.until if args.until is not None else scene.end_time
+    if not until > 0:
+        raise ValueError(f"--until must be > 0 [s], got {until}")
+    if not args.fps > 0:
+        raise ValueError(f"--fps must be > 0, got {args.fps}")
+    out = Path(args.out or f"runs/{scene.name}")
+    sim = Simulation(scene)
+    print(f"itsph: {scene.name}: {sim.world.fluid_count} fluid + {sim.world.boundary_count} boundary particles, "
+          f"scheme {sim.params.scheme}, until {until:g} s, writing to {out}", file=sys.stderr)
+    writer = FrameWriter(out, sim)
+    writer.write_frame()
+    progress = Progress(until)
+    status, error = "completed", None
+    try:
+        def frame(s):
+            writer.write_frame()
+            progress.update(s)
+        sim.advance(until, frame, every=1.0 / args.fps)
+    except KeyboardInterrupt:
+        status = "interrupted"
+    except _core.BlowUpError as err:
+        status, error = "blew up", str(err)
+    finally:
+        progress.close()
+    write_json(out / "summary.json", {
+        "scene": scene.name, "status": status, "error": error, "sim_time": sim.time, "until": until,
+        "fluid_particles": sim.world.fluid_count, "boundary_particles": sim.world.boundary_count,
+        "params": {name: getattr(sim.params, name) for name in
+                   ("particle_radius", "rest_density", "speed_of_sound", "viscosity", "boundary_friction",
+                    "scheme", "dt_fixed", "dt_max", "lambda_v", "lambda_f", "lambda_c")},
+        "stats": sim.stats, "frames": len(writer.frames), "machine": machine(),
+        "version": _version()})
+    if error:
+        print(f"itsph: {error}", file=sys.stderr)
+    print(f"itsph: {status} at t = {sim.time:.4f} s; {len(writer.frames)} frames in {out.resolve()} "
+          f"(open {out.resolve() / 'fluid.pvd'} in ParaView)")
+    return 0 if status == "completed" else (130 if status == "interrupted" else 3)
+
+
+def _version() -> str:
+    from . import __version__
+    return __version__
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="itsph", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+    sub.add_parser("scenes", help="list the built-in scenes")
+    run = sub.add_parser("run", help="run a built-in scene and write frames")
+    run.add_argument("scene", help="built-in scene name (itsph scenes)")
+    run.add_argument("--until", type=float, help="simulated end time [s] (default: the scene's)")
+    run.add_argument("--fps", type=float, default=30.0, help="frames per simulated second (default 30)")
+    run.add_argument("--out", help="output folder (default runs/SCENE)")
+    run.add_argument("--scheme", choices=["constant", "global"], help="time stepping")
+    run.add_argument("--particles", type=int, help="about this many fluid particles")
+    args = parser.parse_args(argv)
+    try:
+        if args.command == "scenes":
+            for name in builtin_scene_names():
+                s = _core.builtin_scene(name)
+                print(f"{name:20s} {s.description}")
+            return 0
+        return _run(args)
+    except ValueError as err:
+        print(f"itsph: error: {err}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,238 @@
+"""Scene set-up and running: the Python face of the engine.
+
+A :class:`Scene` is a plain description — container, fluid blocks, static
+obstacles and the simulation settings — and a :class:`Simulation` runs it::
+
+    import itsph
+    scene = itsph.Scene.builtin("dam-break", particles=20000)
+    sim = itsph.Simulation(scene)
+    sim.advance(0.5)
+    print(sim.positions.shape, sim.report)
+
+Units are SI throughout (m, s, kg/m^3, Pa); y points up.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Callable, Sequence
+
+import numpy as np
+
+from . import _core
+
+Vec3 = Sequence[float]
+
+#: The settings a user may give, with their unit and meaning (defaults live in C++).
+PARAMETERS = {
+    "particle_radius": "r [m]; spacing d = 2r, kernel support h = 4r",
+    "rest_density": "rest density rho0 [kg/m^3]",
+    "speed_of_sound": "c [m/s] of the Tait equation; default 10 sqrt(2 g H), H the fluid height",
+    "gamma": "Tait exponent [-]",
+    "viscosity": "artificial viscosity alpha between fluid particles [-]",
+    "boundary_friction": "friction sigma at solid walls, paper Eq. 11 [-]",
+    "boundary_volume_factor": "gamma_b in Psi_b = gamma_b rho0 V_b [-]",
+    "clamp_negative_pressure": "set p < 0 to 0 [bool]",
+    "adhesion": "k of paper Eq. 10 for p < 0, in [0, 2] [-]",
+    "gravity": "g [m/s^2], 3 floats",
+    "scheme": "time stepping: 'constant' or 'global'",
+    "dt_fixed": "step of the constant scheme [s]",
+    "dt_max": "largest adaptive step [s]",
+    "lambda_v": "CFL factor lambda_v, Eq. 15 [-]",
+    "lambda_f": "force factor lambda_f, Eq. 18/20 [-]",
+    "lambda_c": "acoustic factor lambda_c, dt <= lambda_c h / c; 0 switches it off [-]",
+    "reorder_every": "steps between reorderings of the particle arrays for locality (0: never)",
+}
+
+SimParams = _core.SimParams
+
+
+def make_params(base: _core.SimParams | None = None, **settings) -> _core.SimParams:
+    """SimParams with the given settings applied; ValueError naming any bad field."""
+    p = _core.SimParams()
+    if base is not None:
+        for name in PARAMETERS:
+            setattr(p, name, getattr(base, name))
+    for name, value in settings.items():
+        if name not in PARAMETERS:
+            raise ValueError(f"unknown parameter {name!r}; known: {', '.join(PARAMETERS)}")
+        try:
+            setattr(p, name, value)
+        except (TypeError, ValueError) as err:
+            raise ValueError(f"{name}: {err} (got {value!r})") from None
+    p.validate()
+    return p
+
+
+def _vec3(value, field_name: str) -> tuple[float, float, float]:
+    try:
+        v = tuple(float(x) for x in value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{field_name} must be 3 numbers [m], got {value!r}") from None
+    if len(v) != 3 or not all(math.isfinite(x) for x in v):
+        raise ValueError(f"{field_name} must be 3 finite numbers [m], got {value!r}")
+    return v
+
+
+def _box(lo, hi, field_name: str) -> _core.Box:
+    lo3, hi3 = _vec3(lo, f"{field_name}.lo"), _vec3(hi, f"{field_name}.hi")
+    for axis, (a, b) in enumerate(zip(lo3, hi3)):
+        if not b > a:
+            raise ValueError(f"{field_name} must have lo < hi on every axis, got lo={lo3}, hi={hi3} (axis {axis})")
+    return _core.Box(lo3, hi3)
+
+
+@dataclass
+class Scene:
+    """A scene: a container with fluid blocks and static obstacles, and its settings."""
+
+    container: _core.Box
+    fluid_blocks: list = field(default_factory=list)
+    obstacles: list = field(default_factory=list)
+    open_top: bool = True
+    params: _core.SimParams = field(default_factory=_core.SimParams)
+    end_time: float = 1.0
+    name: str = "custom"
+
+    @classmethod
+    def box_tank(cls, lo: Vec3, hi: Vec3, *, particle_radius: float, open_top: bool = True, **settings) -> "Scene":
+        """An empty tank [lo, hi] (m) with the given particle radius (m) and settings."""
+        scene = cls(container=_box(lo, hi, "container"), open_top=bool(open_top))
+        scene.params = make_params(particle_radius=particle_radius, **settings)
+        return scene
+
+    @classmethod
+    def builtin(cls, name: str, particles: int | None = None, **settings) -> "Scene":
+        """A built-in scene (see :func:`builtin_scene_names`) at about `particles` fluid particles."""
+        if particles is not None and (not isinstance(particles, (int, np.integer)) or particles < 1):
+            raise ValueError(f"particles must be a positive integer, got {particles!r}")
+        s = _core.builtin_scene(name, int(particles or 0))
+        scene = cls(container=s.setup.container, fluid_blocks=list(s.setup.fluid_blocks),
+                    obstacles=list(s.setup.obstacles), open_top=s.setup.open_top,
+                    params=make_params(s.params, **settings), end_time=s.end_time, name=s.name)
+        return scene
+
+    def add_fluid_block(self, lo: Vec3, hi: Vec3) -> "Scene":
+        """Fill [lo, hi] (m) with fluid particles on a lattice of spacing d."""
+        self.fluid_blocks.append(_box(lo, hi, f"fluid_blocks[{len(self.fluid_blocks)}]"))
+        return self
+
+    def add_obstacle(self, lo: Vec3, hi: Vec3) -> "Scene":
+        """A static solid box [lo, hi] (m); fluid particles overlapping it are not created."""
+        self.obstacles.append(_box(lo, hi, f"obstacles[{len(self.obstacles)}]"))
+        return self
+
+    def set(self, **settings) -> "Scene":
+        """Change settings (see PARAMETERS); ValueError naming a bad field."""
+        self.params = make_params(self.params, **settings)
+        return self
+
+    def auto_speed_of_sound(self) -> float:
+        """c = 10 sqrt(2 g H) for the highest fluid block, and set it."""
+        c = _core.default_speed_of_sound(self.setup(), self.params.gravity)
+        self.params.speed_of_sound = c
+        return c
+
+    def setup(self) -> _core.SceneSetup:
+        """The engine's geometry description."""
+        s = _core.SceneSetup()
+        s.container = self.container
+        s.open_top = self.open_top
+        s.fluid_blocks = list(self.fluid_blocks)
+        s.obstacles = list(self.obstacles)
+        return s
+
+
+def builtin_scene_names() -> list[str]:
+    """Names of the built-in scenes."""
+    return list(_core.builtin_scene_names())
+
+
+def builtin_scene(name: str, particles: int | None = None, **settings) -> Scene:
+    """Shorthand for :meth:`Scene.builtin`."""
+    return Scene.builtin(name, particles, **settings)
+
+
+class Simulation:
+    """A scene being simulated. State arrays are NumPy views of engine memory.
+
+    Rows are reordered for memory locality every `reorder_every` steps; `ids`
+    gives the stable particle id of each row.
+    """
+
+    def __init__(self, scene: Scene, **settings):
+        self.scene = scene
+        params = make_params(scene.params, **settings) if settings else scene.params
+        self.world = _core.World(params, scene.setup())
+
+    # --- running ---------------------------------------------------------
+    def step(self) -> dict:
+        """One time step; returns its report (dt, v_max, max density error, stage times)."""
+        self.world.step()
+        return self.world.last_report
+
+    def advance(self, until: float, callback: Callable[["Simulation"], None] | None = None,
+                every: float | None = None) -> None:
+        """Step to time `until` [s]; call `callback(self)` every `every` seconds of simulated time."""
+        until = float(until)
+        if not math.isfinite(until):
+            raise ValueError(f"until must be a finite time [s], got {until!r}")
+        if callback is None or every is None:
+            self.world.advance_to(until)
+            if callback is not None:
+                callback(self)
+            return
+        if not every > 0:
+            raise ValueError(f"every must be > 0 [s], got {every!r}")
+        while self.time < until - 1e-12:
+            self.world.advance_to(min(until, self.time + every))
+            callback(self)
+
+    # --- state -----------------------------------------------------------
+    @property
+    def time(self) -> float:
+        return self.world.time
+
+    @property
+    def params(self) -> _core.SimParams:
+        return self.world.params
+
+    @property
+    def positions(self) -> np.ndarray:
+        """(N, 3) [m], writable view."""
+        return self.world.positions
+
+    @property
+    def velocities(self) -> np.ndarray:
+        """(N, 3) [m/s], writable view."""
+        return self.world.velocities
+
+    @property
+    def densities(self) -> np.ndarray:
+        """(N,) [kg/m^3], read-only view."""
+        return self.world.densities
+
+    @property
+    def pressures(self) -> np.ndarray:
+        """(N,) [Pa], read-only view."""
+        return self.world.pressures
+
+    @property
+    def ids(self) -> np.ndarray:
+        """(N,) stable particle ids, read-only view."""
+        return self.world.ids
+
+    @property
+    def boundary_positions(self) -> np.ndarray:
+        """(B, 3) [m], read-only view."""
+        return self.world.boundary_positions
+
+    @property
+    def report(self) -> dict:
+        """The last step: step, t, dt, v_max, a_max, max_density_error, stage_s."""
+        return self.world.last_report
+
+    @property
+    def stats(self) -> dict:
+        """Totals: steps, sim_time, avg_dt, max_density_error, wall_s, stage_s."""
+        return self.world.stats

@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# itsph bootstrap: install what itsph needs on Debian 12 (or anything with apt),
+# build it into a virtual environment (.venv), then run one of:
+#   demo   the main job: a dam break written to runs/dam-break (default)
+#   test   the whole test suite (what CI runs)
+#   none   install only
+# Re-running is cheap: present packages are not reinstalled.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+job="${1:-demo}"
+case "$job" in demo|test|none) ;; *) echo "usage: bash scripts/bootstrap.sh [demo|test|none]" >&2; exit 2 ;; esac
+
+say() { echo "bootstrap: $*" >&2; }
+sudo_cmd=""
+if [ "$(id -u)" != 0 ]; then sudo_cmd="sudo"; fi
+
+# --- system packages -------------------------------------------------------
+python="${PYTHON:-python3}"
+pkgs=(g++ pkg-config libeigen3-dev libbullet-dev)
+if ! command -v "$python" >/dev/null 2>&1; then pkgs+=(python3); python=python3; fi
+missing=()
+for p in "${pkgs[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
+if command -v "$python" >/dev/null 2>&1; then
+  # Debian's own python3 needs its venv and header packages; other Pythons ship them.
+  "$python" -c "import venv, ensurepip" >/dev/null 2>&1 || missing+=(python3-venv)
+  inc=$("$python" -c "import sysconfig; print(sysconfig.get_paths()['include'])" 2>/dev/null || true)
+  [ -f "$inc/Python.h" ] || missing+=(python3-dev)
+fi
+if [ ${#missing[@]} -gt 0 ]; then
+  say "installing Debian packages: ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo_cmd apt-get install -y -q "${missing[@]}" >/dev/null 2>&1 || {
+    $sudo_cmd apt-get update -q >/dev/null
+    $sudo_cmd apt-get install -y -q "${missing[@]}" >/dev/null
+  }
+fi
+"$python" -c "import sys; sys.exit(0 if sys.version_info >= (3, 10) else 1)" || {
+  say "itsph needs Python >= 3.10; $python is $("$python" --version 2>&1)"; exit 1; }
+
+# --- virtual environment and the package -----------------------------------
+if [ ! -x .venv/bin/python ]; then
+  say "creating .venv"
+  "$python" -m venv .venv
+fi
+.venv/bin/python -m pip install -q --upgrade pip >/dev/null
+say "building and installing itsph into .venv (C++ build, a minute or two)"
+.venv/bin/python -m pip install -q ".[test]"
+
+# --- the job ----------------------------------------------------------------
+case "$job" in
+  demo) exec .venv/bin/itsph run dam-break --until 1.0 --fps 30 --out runs/dam-break ;;
+  test) exec .venv/bin/python -m pytest -q tests ;;
+  none) say "installed; activate with: source .venv/bin/activate" ;;
+esac
