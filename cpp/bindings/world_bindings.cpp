@@ -37,8 +37,7 @@ py::tuple csr(const NeighborList& n) {
 }  // namespace
 
 void register_world(py::module_& m) {
-    static py::exception<BlowUpError> blow_up(m, "BlowUpError", PyExc_RuntimeError);
-    (void)blow_up;
+    py::register_exception<BlowUpError>(m, "BlowUpError", PyExc_RuntimeError);
 
     py::class_<World>(m, "World", "A running simulation: fluid, solids, neighbour search and clock")
         .def(py::init<const SimParams&, const SceneSetup&>(), py::arg("params"), py::arg("setup"))

@@ -1,0 +1,135 @@
+"""The Python API, the command line and the bench executable."""
+import gc
+import json
+import re
+import shutil
+import subprocess
+import sys
+import sysconfig
+import xml.etree.ElementTree as ET
+
+import meshio
+import numpy as np
+import pytest
+
+import itsph
+from itsph import _core
+
+
+@pytest.mark.parametrize("field,value", [
+    ("particle_radius", -0.01), ("particle_radius", float("nan")), ("rest_density", 0.0),
+    ("speed_of_sound", -1.0), ("viscosity", -0.1), ("boundary_friction", float("inf")), ("adhesion", 3.0),
+    ("dt_fixed", 0.0), ("dt_max", -1.0), ("lambda_v", 0.0), ("lambda_f", -1.0), ("lambda_c", -0.5),
+    ("gamma", 0.5), ("reorder_every", -1), ("boundary_volume_factor", 0.0)])
+def test_bad_parameter_names_field_and_value(field, value):
+    with pytest.raises(ValueError) as err:
+        itsph.make_params(**{field: value})
+    msg = str(err.value)
+    assert msg.startswith(field)
+    got = float(msg.rsplit("got ", 1)[1])
+    assert got == value or (np.isnan(got) and np.isnan(value))
+
+
+def test_bad_scheme_gravity_and_unknown_names():
+    with pytest.raises(ValueError, match="scheme.*'fast'"):
+        itsph.make_params(scheme="fast")
+    with pytest.raises(ValueError, match="gravity"):
+        itsph.make_params(gravity=(0, 1))
+    with pytest.raises(ValueError, match="unknown parameter 'viscosty'"):
+        itsph.make_params(viscosty=0.1)
+    with pytest.raises(ValueError, match="scene must be one of"):
+        itsph.Scene.builtin("no-such-scene")
+    with pytest.raises(ValueError, match="particles"):
+        itsph.Scene.builtin("dam-break", particles=-5)
+    scene = itsph.Scene.box_tank((0, 0, 0), (1, 1, 1), particle_radius=0.05)
+    with pytest.raises(ValueError, match=r"fluid_blocks\[0\] must have lo < hi"):
+        scene.add_fluid_block((0, 0, 0), (0.5, -0.1, 0.5))
+    with pytest.raises(ValueError, match=r"obstacles\[0\].lo must be 3"):
+        scene.add_obstacle((0, 0), (0.5, 0.1, 0.5))
+    with pytest.raises(ValueError, match="until"):
+        itsph.Simulation(itsph.Scene.builtin("dam-break", particles=500)).advance(float("nan"))
+
+
+def test_custom_scene_removes_fluid_inside_obstacles():
+    r = 0.02
+    scene = itsph.Scene.box_tank((0, 0, 0), (0.4, 0.4, 0.4), particle_radius=r)
+    scene.add_fluid_block((0, 0, 0), (0.4, 0.2, 0.4)).add_obstacle((0.1, 0, 0.1), (0.3, 0.1, 0.3))
+    scene.auto_speed_of_sound()
+    sim = itsph.Simulation(scene)
+    x = np.array(sim.positions)
+    assert len(x) == 10 * 5 * 10 - 6 * 3 * 6  # lattice minus the points within r of the obstacle
+    inside = np.all((x > np.array([0.1, 0, 0.1]) - r + 1e-9) & (x < np.array([0.3, 0.1, 0.3]) + r - 1e-9), axis=1)
+    assert not inside.any()
+
+
+def test_views_alias_engine_memory_and_keep_it_alive():
+    sim = itsph.Simulation(itsph.Scene.builtin("dam-break", particles=800))
+    x = sim.positions
+    rho = sim.densities
+    assert x.shape == (sim.world.fluid_count, 3) and x.flags.writeable and not rho.flags.writeable
+    before = x.copy()
+    sim.step()
+    assert not np.array_equal(before, x)  # the view sees the engine's update
+    x[0] += 0.0  # writable
+    with pytest.raises(ValueError):
+        rho[0] = 1.0
+    del sim
+    gc.collect()
+    assert np.isfinite(x).all()  # the world is alive as long as the view is
+
+
+def test_blow_up_names_step_time_and_particle():
+    sim = itsph.Simulation(itsph.Scene.builtin("dam-break", particles=800), scheme="constant", dt_fixed=0.02)
+    with pytest.raises(itsph.BlowUpError) as err:
+        sim.advance(2.0)
+    msg = str(err.value)
+    assert re.search(r"step \d+, t = [0-9.e-]+ s: fluid particle id \d+", msg), msg
+    assert "nan" not in msg.split("rho")[0] or "outside" in msg
+
+
+def test_reorder_keeps_ids_and_state():
+    sim = itsph.Simulation(itsph.Scene.builtin("dam-break", particles=1500), reorder_every=0)
+    sim.advance(0.02)
+    order = np.argsort(sim.ids)
+    x = np.array(sim.positions)[order]
+    sim.world.reorder()
+    assert sorted(sim.ids) == list(range(sim.world.fluid_count))
+    assert np.array_equal(np.array(sim.positions)[np.argsort(sim.ids)], x)
+
+
+def test_cli_runs_and_writes_frames_paraview_reads(tmp_path):
+    out = tmp_path / "run"
+    proc = subprocess.run([sys.executable, "-m", "itsph.cli", "run", "dam-break", "--particles", "600",
+                           "--until", "0.05", "--fps", "100", "--out", str(out)],
+                          capture_output=True, text=True, check=True)
+    assert str(out.resolve()) in proc.stdout
+    times = [float(d.get("timestep")) for d in ET.parse(out / "fluid.pvd").getroot().iter("DataSet")]
+    assert times == pytest.approx([0.0, 0.01, 0.02, 0.03, 0.04, 0.05], abs=1e-12)
+    for d in ET.parse(out / "fluid.pvd").getroot().iter("DataSet"):
+        mesh = meshio.read(out / d.get("file"))
+        assert mesh.points.shape[1] == 3
+        assert {"velocity", "density", "pressure", "id"} <= set(mesh.point_data)
+        assert np.isfinite(mesh.point_data["density"]).all()
+    assert len(meshio.read(out / "boundary.vtu").points) > 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "completed" and summary["sim_time"] == pytest.approx(0.05)
+
+
+def test_cli_bad_input_exits_2():
+    proc = subprocess.run([sys.executable, "-m", "itsph.cli", "run", "nope"], capture_output=True, text=True)
+    assert proc.returncode == 2 and "scene must be one of" in proc.stderr
+
+
+def test_bench_executable_prints_json():
+    exe = shutil.which("itsph-bench", path=sysconfig.get_path("scripts")) or shutil.which("itsph-bench")
+    assert exe, "itsph-bench is installed with the package"
+    assert "--particles" in subprocess.run([exe, "--help"], capture_output=True, text=True, check=True).stdout
+    proc = subprocess.run([exe, "--scene", "dam-break", "--particles", "1000", "--until", "0.01", "--quiet"],
+                          capture_output=True, text=True, check=True)
+    rec = json.loads(proc.stdout.strip().splitlines()[-1])
+    for key in ("scene", "scheme", "fluid_particles", "boundary_particles", "threads", "steps", "sim_time", "wall_s",
+                "avg_dt", "avg_active_fraction", "ns_per_particle_step", "stage_s"):
+        assert key in rec
+    assert rec["sim_time"] == pytest.approx(0.01) and rec["steps"] > 0
+    bad = subprocess.run([exe, "--particles", "x"], capture_output=True, text=True)
+    assert bad.returncode == 2 and "--particles" in bad.stderr

@@ -1,0 +1,48 @@
+"""A tank of water at rest: hydrostatic pressure, no leakage, exact mass (analytic oracle)."""
+import numpy as np
+
+import itsph
+
+G = 9.81
+
+
+def test_tank_at_rest_has_hydrostatic_pressure():
+    scene = itsph.Scene.builtin("hydrostatic-tank", particles=3000)
+    sim = itsph.Simulation(scene)
+    p = sim.params
+    h = p.support
+    lo, hi = np.array(scene.container.lo), np.array(scene.container.hi)
+    area = (hi[0] - lo[0]) * (hi[2] - lo[2])
+    mass0 = sim.world.total_mass
+    # the free surface at rest: the column height the fluid's mass fills at rest density
+    surface = lo[1] + mass0 / (p.rest_density * area)
+
+    inside_always = True
+    sim.advance(2.0)  # settle
+    # WCSPH pressure rings acoustically: average over a second of samples
+    depth_edges = np.linspace(2 * h, surface - lo[1] - 2 * h, 4)
+    sums = np.zeros(len(depth_edges) - 1)
+    refs = np.zeros_like(sums)
+    counts = np.zeros_like(sums)
+    v_max = []
+    while sim.time < 3.0 - 1e-9:
+        sim.advance(min(3.0, sim.time + 0.01))
+        x, pr = np.array(sim.positions), np.array(sim.pressures)
+        inside_always &= bool(np.all((x >= lo) & (x <= hi)))
+        depth = surface - x[:, 1]
+        away = np.all((x[:, [0, 2]] > lo[[0, 2]] + 2 * h) & (x[:, [0, 2]] < hi[[0, 2]] - 2 * h), axis=1)
+        for k, (a, b) in enumerate(zip(depth_edges[:-1], depth_edges[1:])):
+            sel = away & (depth >= a) & (depth < b)
+            sums[k] += pr[sel].sum()
+            refs[k] += (p.rest_density * G * depth[sel]).sum()
+            counts[k] += sel.sum()
+        v_max.append(np.linalg.norm(sim.velocities, axis=1).max())
+    rel = sums / refs - 1
+    print(f"hydrostatic tank, {sim.world.fluid_count} particles: depth bins {np.round(depth_edges, 3)} m, "
+          f"pressure / (rho0 g d) - 1 = {np.round(rel, 4)}, samples {counts.astype(int)}, "
+          f"max speed in the last second {max(v_max):.3f} m/s, corrections {sim.stats['boundary_corrections']}")
+    assert np.all(counts > 0)
+    assert np.all(np.abs(rel) < 0.05)
+    assert inside_always
+    assert sim.world.total_mass == mass0
+    assert sim.world.fluid_count == len(np.unique(sim.ids))
