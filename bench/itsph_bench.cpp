@@ -20,14 +20,15 @@ using namespace itsph;
 namespace {
 
 void usage(std::ostream& out) {
-    out << "usage: itsph-bench [--scene NAME] [--particles N] [--scheme constant|global] [--until T]\n"
+    out << "usage: itsph-bench [--scene NAME] [--particles N] [--scheme constant|global|individual] [--until T]\n"
            "                   [--dt SECONDS] [--quiet]\n\n"
            "Runs a built-in scene and prints one line of JSON with timings on stdout.\n\n"
            "  --scene NAME      built-in scene (default dam-break):";
     for (const std::string& n : builtin_scene_names()) out << " " << n;
     out << "\n"
            "  --particles N     about N fluid particles (default: the scene's resolution)\n"
-           "  --scheme S        time stepping: constant or global (default global)\n"
+           "  --scheme S        time stepping: constant, global or individual (default global);\n"
+           "                    each with its own step-size defaults (README)\n"
            "  --until T         simulated end time in seconds (default: the scene's)\n"
            "  --dt SECONDS      step of the constant scheme (default 1e-4)\n"
            "  --quiet           no progress lines on stderr\n"
@@ -92,7 +93,7 @@ int main(int argc, char** argv) {
     }
     try {
         BuiltinScene scene = builtin_scene(scene_name, static_cast<std::size_t>(particles));
-        scene.params.scheme = parse_scheme(scheme);
+        apply_scheme_defaults(scene.params, parse_scheme(scheme));
         if (dt > 0) scene.params.dt_fixed = dt;
         const Real t_end = until > 0 ? until : scene.end_time;
         World world(scene.params, scene.setup);
@@ -106,9 +107,9 @@ int main(int argc, char** argv) {
             world.step(t_end - world.time());
             const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             if (!quiet && wall >= next_report) {
-                std::fprintf(stderr, "  t = %.4f s  step %llu  dt = %.3e s  v_max = %.3f m/s  wall %.1f s\n",
+                std::fprintf(stderr, "  t = %.4f s  step %llu  dt = %.3e s  v_max = %.3f m/s  active %.1f%%  wall %.1f s\n",
                              world.time(), static_cast<unsigned long long>(world.step_count()), world.last_report().dt,
-                             world.last_report().extrema.v_max, wall);
+                             world.last_report().extrema.v_max, 100 * world.last_report().active_fraction, wall);
                 next_report = wall + 5;
             }
         }
@@ -121,7 +122,8 @@ int main(int argc, char** argv) {
           << "\", \"fluid_particles\": " << world.fluid().size() << ", \"boundary_particles\": " << world.boundary().size()
           << ", \"particle_radius\": " << scene.params.particle_radius << ", \"threads\": " << thread_count()
           << ", \"steps\": " << s.steps << ", \"sim_time\": " << s.sim_time << ", \"wall_s\": " << wall
-          << ", \"avg_dt\": " << s.avg_dt() << ", \"avg_active_fraction\": 1.0"
+          << ", \"avg_dt\": " << s.avg_dt() << ", \"avg_active_fraction\": " << s.avg_active_fraction()
+          << ", \"evaluations\": " << s.evaluations
           << ", \"ns_per_particle_step\": " << (particle_steps > 0 ? wall * 1e9 / particle_steps : 0)
           << ", \"max_density_error\": " << s.max_density_error << ", \"stage_s\": {";
         for (int k = 0; k < kStageCount; ++k)

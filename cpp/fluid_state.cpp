@@ -25,16 +25,30 @@ void permute_array(std::vector<T>& data, const std::vector<Index>& order, std::v
 
 }  // namespace
 
+void FluidState::enable_individual() {
+    const std::size_t n = size();
+    x_last = x;
+    v_last = v;
+    a_last.assign(n, Vec3::Zero());
+    rho_last.assign(n, 0);
+    drho_last.assign(n, 0);
+    t_last.assign(n, 0);
+    condition_dt.assign(n, 0);
+    individual_dt.assign(n, 0);
+    active.assign(n, 1);
+}
+
 void FluidState::permute(const std::vector<Index>& order) {
     std::vector<Vec3> vec_scratch;
     std::vector<Real> real_scratch;
     std::vector<Index> index_scratch;
-    permute_array(x, order, vec_scratch);
-    permute_array(v, order, vec_scratch);
-    permute_array(a, order, vec_scratch);
-    permute_array(rho, order, real_scratch);
-    permute_array(p, order, real_scratch);
+    std::vector<std::uint8_t> flag_scratch;
+    for (std::vector<Vec3>* arr : {&x, &v, &a, &x_last, &v_last, &a_last})
+        if (!arr->empty()) permute_array(*arr, order, vec_scratch);
+    for (std::vector<Real>* arr : {&rho, &p, &rho_last, &drho_last, &t_last, &condition_dt, &individual_dt})
+        if (!arr->empty()) permute_array(*arr, order, real_scratch);
     permute_array(id, order, index_scratch);
+    if (!active.empty()) permute_array(active, order, flag_scratch);
 }
 
 }  // namespace itsph

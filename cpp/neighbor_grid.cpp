@@ -133,4 +133,29 @@ void NeighborGrid::find_neighbors(const std::vector<Vec3>& query, const std::vec
     });
 }
 
+void merge_neighbor_rows(const NeighborList& old, const NeighborList& fresh, const std::vector<Index>& row_of,
+                         NeighborList& out) {
+    const std::size_t n = row_of.size();
+    out.offsets.resize(n + 1);
+    out.offsets[0] = 0;
+    auto count = [&](std::size_t i) {
+        const Index r = row_of[i];
+        return r != kNoRow ? fresh.end(r) - fresh.begin(r) : old.end(i) - old.begin(i);
+    };
+    std::size_t total = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        total += count(i);
+        if (total >= (std::size_t(1) << 32)) throw std::length_error("neighbour list exceeds 2^32 entries");
+        out.offsets[i + 1] = static_cast<Index>(total);
+    }
+    out.indices.resize(total);
+    parallel_for(n, [&](std::size_t i) {
+        const Index r = row_of[i];
+        const NeighborList& src = r != kNoRow ? fresh : old;
+        const std::size_t row = r != kNoRow ? r : i;
+        std::copy(src.indices.begin() + src.begin(row), src.indices.begin() + src.end(row),
+                  out.indices.begin() + out.offsets[i]);
+    });
+}
+
 }  // namespace itsph

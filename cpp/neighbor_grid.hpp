@@ -30,6 +30,12 @@ struct NeighborList {
     Index end(std::size_t r) const { return offsets[r + 1]; }
 };
 
+/// The lists of all particles after some of them were searched again: row i of `out`
+/// is row row_of[i] of `fresh` when row_of[i] != kNoRow, else row i of `old`.
+constexpr Index kNoRow = ~Index(0);
+void merge_neighbor_rows(const NeighborList& old, const NeighborList& fresh, const std::vector<Index>& row_of,
+                         NeighborList& out);
+
 class NeighborGrid {
    public:
     /// A grid over `domain` with cell edge `cell_size` [m]. Points outside the

@@ -7,13 +7,15 @@ namespace itsph {
 Scheme parse_scheme(const std::string& name) {
     if (name == "constant") return Scheme::Constant;
     if (name == "global") return Scheme::Global;
-    throw std::invalid_argument("scheme must be 'constant' or 'global', got '" + name + "'");
+    if (name == "individual") return Scheme::Individual;
+    throw std::invalid_argument("scheme must be 'constant', 'global' or 'individual', got '" + name + "'");
 }
 
 std::string scheme_name(Scheme s) {
     switch (s) {
         case Scheme::Constant: return "constant";
         case Scheme::Global: return "global";
+        case Scheme::Individual: return "individual";
     }
     return "?";
 }
@@ -29,6 +31,19 @@ void require(bool ok, const char* field, Real value, const char* rule) {
 }
 
 }  // namespace
+
+void apply_scheme_defaults(SimParams& p, Scheme s) {
+    p.scheme = s;
+    if (s == Scheme::Individual) {
+        p.lambda_v = 0.05;
+        p.lambda_f = 0.025;
+        p.lambda_c = 0;
+    } else {
+        p.lambda_v = 0.4;
+        p.lambda_f = 0.25;
+        p.lambda_c = 0.2;
+    }
+}
 
 void validate(const SimParams& p) {
     require(std::isfinite(p.particle_radius) && p.particle_radius > 0, "particle_radius", p.particle_radius, "finite and > 0 [m]");

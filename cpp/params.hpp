@@ -13,9 +13,10 @@ namespace itsph {
 enum class Scheme {
     Constant,  ///< Δt = dt_fixed every step
     Global,    ///< globally adaptive: Δt = min(λ_v h/v_max, λ_f √(h/a_max), λ_c h/c, dt_max) (Eqs. 15–19)
+    Individual,  ///< individual time stepping, the paper's Algorithm 1 (Eqs. 20–24)
 };
 
-Scheme parse_scheme(const std::string& name);  ///< "constant" | "global"
+Scheme parse_scheme(const std::string& name);  ///< "constant" | "global" | "individual"
 std::string scheme_name(Scheme s);
 
 struct SimParams {
@@ -43,11 +44,18 @@ struct SimParams {
     Real lambda_f = 0.25;              ///< force factor λ_f, Eq. 18/20 [-]
     Real lambda_c = 0.2;               ///< acoustic factor λ_c: Δt ≤ λ_c h/c (= 0.4 d/c); 0 switches it off [-]
     int reorder_every = 32;            ///< steps between reorderings of the particle arrays (0: never)
+    bool force_all_active = false;     ///< individual scheme: every particle active every step (a test of the scheme)
 
     Real spacing() const { return 2 * particle_radius; }        ///< d [m]
     Real support() const { return 4 * particle_radius; }        ///< h [m]
     Real tait_stiffness() const { return rest_density * speed_of_sound * speed_of_sound / gamma; }  ///< B [Pa]
 };
+
+/// The step-size defaults of a scheme. Global and constant: λ_v = 0.4, λ_f = 0.25 (Becker
+/// & Teschner) with the acoustic cap λ_c = 0.2. Individual: the paper's λ_v = 0.05,
+/// λ_f = 0.025 ("the method needs small parameters for the asynchrony mechanism"),
+/// acoustic cap off, so that particles at rest may sleep up to dt_max.
+void apply_scheme_defaults(SimParams& p, Scheme s);
 
 /// Throws std::invalid_argument naming the first field out of range and its value.
 void validate(const SimParams& p);

@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <limits>
 
+#include "fluid_state.hpp"
+#include "neighbor_grid.hpp"
+#include "parallel.hpp"
+
 namespace itsph {
 
 Real condition_dt(const SimParams& p, Real v, Real a) {
@@ -13,11 +17,54 @@ Real condition_dt(const SimParams& p, Real v, Real a) {
     return dt;
 }
 
-Real system_dt(const SimParams& p, const StateExtrema& e) {
-    if (p.scheme == Scheme::Constant) return p.dt_fixed;
-    Real dt = std::min(condition_dt(p, e.v_max, e.a_max), p.dt_max);  // Eq. 19
+Real capped_condition_dt(const SimParams& p, Real v, Real a) {
+    Real dt = std::min(condition_dt(p, v, a), p.dt_max);
     if (p.lambda_c > 0) dt = std::min(dt, p.lambda_c * p.support() / p.speed_of_sound);
     return dt;
+}
+
+std::size_t select_active(FluidState& f, Real t, bool force_all, std::vector<Index>& rows) {
+    const std::size_t n = f.size();
+    parallel_for(n, [&](std::size_t i) { f.active[i] = force_all || f.t_last[i] + f.individual_dt[i] <= t; });
+    rows.clear();
+    for (std::size_t i = 0; i < n; ++i)
+        if (f.active[i]) rows.push_back(static_cast<Index>(i));
+    return rows.size();
+}
+
+void record_active(FluidState& f, const std::vector<Index>& rows, const std::vector<Real>& drho, Real t,
+                   const SimParams& p) {
+    parallel_for(rows.size(), [&](std::size_t r) {
+        const Index i = rows[r];
+        f.condition_dt[i] = capped_condition_dt(p, f.v[i].norm(), f.a[i].norm());  // line 12
+        f.x_last[i] = f.x[i];                                                        // line 13
+        f.v_last[i] = f.v[i];
+        f.a_last[i] = f.a[i];
+        f.rho_last[i] = f.rho[i];
+        f.drho_last[i] = drho[r];
+        f.t_last[i] = t;
+    });
+}
+
+void compute_individual_dt(FluidState& f, const NeighborList& nbrs) {
+    parallel_for(f.size(), [&](std::size_t i) {
+        Real dt = std::numeric_limits<Real>::infinity();
+        for (Index n = nbrs.begin(i); n < nbrs.end(i); ++n) dt = std::min(dt, f.condition_dt[nbrs.indices[n]]);
+        f.individual_dt[i] = dt;
+    });
+}
+
+Real min_individual_dt(const FluidState& f) {
+    Real dt = std::numeric_limits<Real>::infinity();
+    const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(f.size());
+#pragma omp parallel for schedule(static) reduction(min : dt)
+    for (std::ptrdiff_t i = 0; i < n; ++i) dt = std::min(dt, f.individual_dt[i]);
+    return dt;
+}
+
+Real system_dt(const SimParams& p, const StateExtrema& e) {
+    if (p.scheme == Scheme::Constant) return p.dt_fixed;
+    return capped_condition_dt(p, e.v_max, e.a_max);  // Eq. 19
 }
 
 }  // namespace itsph

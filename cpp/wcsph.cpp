@@ -97,4 +97,27 @@ void compute_accelerations(FluidState& fluid, const BoundarySet& boundary, const
     });
 }
 
+void compute_density_rate(const FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
+                          const NeighborList& boundary_nbrs, const std::vector<Index>* rows,
+                          const WcsphConstants& k, std::vector<Real>& out) {
+    const CubicSplineKernel& W = k.kernel;
+    out.resize(fluid_nbrs.rows());
+    parallel_for(fluid_nbrs.rows(), [&](std::size_t r) {
+        const Index i = rows ? (*rows)[r] : static_cast<Index>(r);
+        const Vec3 xi = fluid.x[i];
+        const Vec3 vi = fluid.v[i];
+        Real fluid_sum = 0;
+        for (Index n = fluid_nbrs.begin(r); n < fluid_nbrs.end(r); ++n) {
+            const Index j = fluid_nbrs.indices[n];
+            fluid_sum += (vi - fluid.v[j]).dot(W.grad_w(xi - fluid.x[j]));
+        }
+        Real boundary_sum = 0;
+        for (Index n = boundary_nbrs.begin(r); n < boundary_nbrs.end(r); ++n) {
+            const Index b = boundary_nbrs.indices[n];
+            boundary_sum += boundary.psi[b] * (vi - boundary.v[b]).dot(W.grad_w(xi - boundary.x[b]));
+        }
+        out[r] = k.mass * fluid_sum + boundary_sum;
+    });
+}
+
 }  // namespace itsph

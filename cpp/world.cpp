@@ -69,8 +69,15 @@ void fill_block(const Box& block, const SceneSetup& s, Real d, std::vector<Vec3>
 
 }  // namespace
 
+namespace {
+SimParams checked(const SimParams& p) {
+    validate(p);
+    return p;
+}
+}  // namespace
+
 World::World(const SimParams& params, const SceneSetup& setup)
-    : m_params((validate(params), params)), m_constants(params) {
+    : m_params(checked(params)), m_constants(params) {
     check_box(setup.container, "container");
     for (std::size_t b = 0; b < setup.fluid_blocks.size(); ++b)
         check_box(setup.fluid_blocks[b], "fluid_blocks[" + std::to_string(b) + "]");
@@ -101,7 +108,7 @@ World::World(const SimParams& params, const SceneSetup& setup)
 
 World::World(const SimParams& params, const Box& domain, const std::vector<Vec3>& x, const std::vector<Vec3>& v,
              const std::vector<Vec3>& xb)
-    : m_params((validate(params), params)), m_constants(params), m_domain(domain) {
+    : m_params(checked(params)), m_constants(params), m_domain(domain) {
     check_box(domain, "domain");
     if (v.size() != x.size())
         throw std::invalid_argument("velocities must have as many rows as positions (" + std::to_string(x.size()) +
@@ -135,6 +142,7 @@ void World::init_boundary(std::vector<Vec3> xb) {
     m_boundary.psi.resize(m_boundary.size());
     for (std::size_t b = 0; b < m_boundary.size(); ++b) m_boundary.psi[b] = m_params.boundary_volume_factor * m_params.rest_density * m_boundary.volume[b];
     m_boundary.v.assign(m_boundary.size(), Vec3::Zero());
+    if (m_params.scheme == Scheme::Individual) m_fluid.enable_individual();
 }
 
 template <class F>
@@ -149,6 +157,17 @@ void World::timed(Stage s, F&& f) {
 void World::step(Real max_dt) {
     m_report.step = m_stats.steps;
     m_report.t = m_time;
+    const Real dt = m_params.scheme == Scheme::Individual ? step_individual(max_dt) : step_global(max_dt);
+    m_time += dt;
+    m_report.dt = dt;
+    m_stats.steps += 1;
+    m_stats.sim_time += dt;
+    m_stats.max_density_error = std::max(m_stats.max_density_error, m_report.extrema.max_density_error);
+    m_stats.evaluations += m_report.active;
+    m_stats.active_fraction_sum += m_report.active_fraction;
+}
+
+Real World::step_global(Real max_dt) {
     timed(Stage::Grid, [&] { build_grid(); });                           // 1. grid, counting sort in Z-order
     timed(Stage::NeighborLists, [&] { find_neighbors(); });              // 2. fluid and boundary neighbours
     timed(Stage::DensityPressure, [&] { compute_density_pressure(); });  // 3. ρ (Eq. 9), p (Tait)
@@ -156,11 +175,52 @@ void World::step(Real max_dt) {
     Real dt = 0;
     timed(Stage::TimeStep, [&] { dt = choose_dt(max_dt); });             // 5. Δt (constant or Eq. 19)
     timed(Stage::Integrate, [&] { integrate(dt); });                     // 6. v, x (Eqs. 23–24, Δt' = Δt)
-    m_time += dt;
-    m_report.dt = dt;
-    m_stats.steps += 1;
-    m_stats.sim_time += dt;
-    m_stats.max_density_error = std::max(m_stats.max_density_error, m_report.extrema.max_density_error);
+    m_report.active = m_fluid.size();
+    m_report.active_fraction = m_fluid.empty() ? 0 : 1;
+    return dt;
+}
+
+Real World::step_individual(Real max_dt) {
+    FluidState& f = m_fluid;
+    const std::vector<Index>* rows = &m_active_rows;
+    timed(Stage::Grid, [&] {
+        if (reorder_due()) m_all_lists_valid = false;  // reordering renumbers the particles
+        build_grid();
+        select_active(f, m_time, m_params.force_all_active, m_active_rows);  // line 2 (Eq. 22)
+    });
+    timed(Stage::NeighborLists, [&] {                                          // lines 3–4
+        m_fluid_grid->find_neighbors(f.x, f.x, rows, m_fluid_nbrs);
+        m_boundary_grid->find_neighbors(f.x, m_boundary.x, rows, m_boundary_nbrs);
+    });
+    timed(Stage::DensityPressure, [&] {                                        // lines 5–9
+        itsph::compute_density_pressure(f, m_boundary, m_fluid_nbrs, m_boundary_nbrs, rows, m_constants);
+        interpolate_inactive_density(f, m_time, [&](Real rho) { return m_constants.pressure(rho); });
+    });
+    timed(Stage::Accelerations, [&] {                                          // lines 10–11
+        itsph::compute_accelerations(f, m_boundary, m_fluid_nbrs, m_boundary_nbrs, rows, m_constants);
+        compute_density_rate(f, m_boundary, m_fluid_nbrs, m_boundary_nbrs, rows, m_constants, m_drho);
+    });
+    Real dt = 0;
+    timed(Stage::TimeStep, [&] {
+        record_active(f, m_active_rows, m_drho, m_time, m_params);             // lines 12–13
+        // Every particle's neighbours: fresh rows for the active, kept rows for the others.
+        if (m_all_lists_valid) {
+            m_row_of.assign(f.size(), kNoRow);
+            for (std::size_t r = 0; r < m_active_rows.size(); ++r) m_row_of[m_active_rows[r]] = static_cast<Index>(r);
+            merge_neighbor_rows(m_all_fluid_nbrs, m_fluid_nbrs, m_row_of, m_merge_scratch);
+            std::swap(m_all_fluid_nbrs, m_merge_scratch);
+        } else {
+            m_fluid_grid->find_neighbors(f.x, f.x, nullptr, m_all_fluid_nbrs);
+            m_all_lists_valid = true;
+        }
+        compute_individual_dt(f, m_all_fluid_nbrs);                            // line 17
+        dt = std::min(min_individual_dt(f), max_dt);                           // line 18 (Eq. 21)
+        update_extrema();
+    });
+    timed(Stage::Integrate, [&] { integrate_individual(dt); });               // lines 23–26
+    m_report.active = m_active_rows.size();
+    m_report.active_fraction = f.empty() ? 0 : static_cast<Real>(m_active_rows.size()) / static_cast<Real>(f.size());
+    return dt;
 }
 
 void World::advance_to(Real t_end) {
@@ -171,10 +231,14 @@ void World::advance_to(Real t_end) {
 
 void World::build_grid() {
     m_fluid_grid->build(m_fluid.x);
-    if (m_params.reorder_every > 0 && m_stats.steps % static_cast<std::uint64_t>(m_params.reorder_every) == 0) {
+    if (reorder_due()) {
         m_fluid.permute(m_fluid_grid->order());
         m_fluid_grid->set_sorted();
     }
+}
+
+bool World::reorder_due() const {
+    return m_params.reorder_every > 0 && m_stats.steps % static_cast<std::uint64_t>(m_params.reorder_every) == 0;
 }
 
 void World::reorder() {
@@ -196,7 +260,7 @@ void World::compute_accelerations() {
     itsph::compute_accelerations(m_fluid, m_boundary, m_fluid_nbrs, m_boundary_nbrs, nullptr, m_constants);
 }
 
-Real World::choose_dt(Real max_dt) {
+void World::update_extrema() {
     StateExtrema e;
     const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(m_fluid.size());
     Real v2 = 0, a2 = 0, rho_max = 0;
@@ -210,7 +274,11 @@ Real World::choose_dt(Real max_dt) {
     e.a_max = std::sqrt(a2);
     e.max_density_error = n ? std::max<Real>(0, rho_max / m_params.rest_density - 1) : 0;
     m_report.extrema = e;
-    return std::min(system_dt(m_params, e), max_dt);
+}
+
+Real World::choose_dt(Real max_dt) {
+    update_extrema();
+    return std::min(system_dt(m_params, m_report.extrema), max_dt);
 }
 
 void World::integrate(Real dt) {
@@ -229,8 +297,38 @@ void World::integrate(Real dt) {
     }
     m_report.boundary_corrections = corrections;
     m_stats.boundary_corrections += corrections;
-    if (first_bad == std::numeric_limits<Index>::max()) return;
-    const std::size_t i = first_bad;
+    if (first_bad != std::numeric_limits<Index>::max()) report_blow_up(first_bad, dt);
+}
+
+void World::integrate_individual(Real dt) {
+    FluidState& f = m_fluid;
+    Index first_bad = std::numeric_limits<Index>::max();
+    std::uint64_t corrections = 0;
+    const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(f.size());
+    const Real t_next = m_time + dt;
+#pragma omp parallel for schedule(static) reduction(min : first_bad) reduction(+ : corrections)
+    for (std::ptrdiff_t s = 0; s < count; ++s) {
+        const std::size_t i = static_cast<std::size_t>(s);
+        const Real dt_i = (m_time - f.t_last[i]) + dt;  // line 24: Δt' = t + Δt − t_last (exactly Δt when active)
+        f.v[i] = f.v_last[i] + dt_i * f.a_last[i];      // line 25, Eq. 23
+        f.x[i] = f.x_last[i] + dt_i * f.v[i];           // line 26, Eq. 24
+        if (m_solids.enforce(f.x[i], f.v[i])) {
+            // Put back on a wall: restart the particle from there, and wake it next step.
+            f.x_last[i] = f.x[i];
+            f.v_last[i] = f.v[i];
+            f.t_last[i] = t_next;
+            f.individual_dt[i] = 0;
+            ++corrections;
+        }
+        if (!f.x[i].allFinite() || !f.v[i].allFinite() || !m_domain.contains(f.x[i]))
+            first_bad = std::min(first_bad, static_cast<Index>(i));
+    }
+    m_report.boundary_corrections = corrections;
+    m_stats.boundary_corrections += corrections;
+    if (first_bad != std::numeric_limits<Index>::max()) report_blow_up(first_bad, dt);
+}
+
+void World::report_blow_up(std::size_t i, Real dt) const {
     std::ostringstream msg;
     msg.precision(9);
     msg << "simulation blew up at step " << m_stats.steps << ", t = " << m_time + dt << " s: fluid particle id "

@@ -42,6 +42,8 @@ struct StepReport {
     Real dt = 0;                    ///< Δt taken [s]
     StateExtrema extrema;           ///< v_max, a_max, max density error at t
     std::uint64_t boundary_corrections = 0;  ///< particles put back by the non-penetration guard
+    std::size_t active = 0;         ///< particles whose density and forces were evaluated
+    Real active_fraction = 0;       ///< active / fluid particles [-]
     StageSeconds stage_seconds{};   ///< wall time per stage [s]
 };
 
@@ -51,6 +53,9 @@ struct RunStats {
     Real sim_time = 0;              ///< simulated time advanced [s]
     Real max_density_error = 0;     ///< largest max density error of any step [-]
     std::uint64_t boundary_corrections = 0;  ///< particles put back by the non-penetration guard
+    std::uint64_t evaluations = 0;  ///< density and force evaluations, summed over steps
+    Real active_fraction_sum = 0;   ///< Σ over steps of the active fraction
+    Real avg_active_fraction() const { return steps ? active_fraction_sum / static_cast<Real>(steps) : 0; }
     StageSeconds stage_seconds{};   ///< wall time per stage [s]
     Real avg_dt() const { return steps ? sim_time / static_cast<Real>(steps) : 0; }
     double wall_seconds() const;
@@ -69,6 +74,10 @@ class World {
 
     /// One time step; Δt is the scheme's, shortened to at most max_dt.
     void step(Real max_dt = std::numeric_limits<Real>::infinity());
+    /// Global schemes: every particle is updated (Algorithm 1 with all particles active).
+    Real step_global(Real max_dt);
+    /// The individual scheme, Algorithm 1: only the active particles are updated.
+    Real step_individual(Real max_dt);
     /// Step until time t_end (the last step is shortened to land on it).
     void advance_to(Real t_end);
 
@@ -98,6 +107,10 @@ class World {
 
    private:
     void init_boundary(std::vector<Vec3> xb);
+    void update_extrema();
+    void integrate_individual(Real dt);
+    [[noreturn]] void report_blow_up(std::size_t i, Real dt) const;
+    bool reorder_due() const;
     template <class F>
     void timed(Stage s, F&& f);
 
@@ -109,7 +122,14 @@ class World {
     SolidGeometry m_solids;
     std::unique_ptr<NeighborGrid> m_fluid_grid;
     std::unique_ptr<NeighborGrid> m_boundary_grid;
-    NeighborList m_fluid_nbrs, m_boundary_nbrs;
+    NeighborList m_fluid_nbrs, m_boundary_nbrs;  ///< rows: all particles (global) or the active ones (individual)
+    // Individual stepping only:
+    std::vector<Index> m_active_rows;  ///< indices of the active particles
+    std::vector<Index> m_row_of;       ///< particle -> its row in the active lists, or kNoRow
+    NeighborList m_all_fluid_nbrs;     ///< every particle's fluid neighbours, from its last update
+    NeighborList m_merge_scratch;
+    std::vector<Real> m_drho;          ///< dρ/dt of the active rows
+    bool m_all_lists_valid = false;    ///< m_all_fluid_nbrs matches the current particle order
     Real m_time = 0;
     StepReport m_report;
     RunStats m_stats;

@@ -27,13 +27,16 @@ void register_params(py::module_& m) {
             [](SimParams& p, py::handle g) { p.gravity = to_vec3(g, "gravity"); }, "g [m/s^2]")
         .def_property(
             "scheme", [](const SimParams& p) { return scheme_name(p.scheme); },
-            [](SimParams& p, const std::string& s) { p.scheme = parse_scheme(s); }, "'constant' or 'global'")
+            [](SimParams& p, const std::string& s) { p.scheme = parse_scheme(s); }, "'constant', 'global' or 'individual'")
         .def_readwrite("dt_fixed", &SimParams::dt_fixed, "constant scheme step [s]")
         .def_readwrite("dt_max", &SimParams::dt_max, "largest adaptive step [s]")
         .def_readwrite("lambda_v", &SimParams::lambda_v)
         .def_readwrite("lambda_f", &SimParams::lambda_f)
         .def_readwrite("lambda_c", &SimParams::lambda_c, "acoustic factor; 0 switches the term off")
         .def_readwrite("reorder_every", &SimParams::reorder_every)
+        .def_readwrite("force_all_active", &SimParams::force_all_active, "individual scheme: every particle active (tests)")
+        .def("apply_scheme_defaults", [](SimParams& p, const std::string& s) { apply_scheme_defaults(p, parse_scheme(s)); },
+             py::arg("scheme"), "set the scheme and its step-size defaults (lambda_v, lambda_f, lambda_c)")
         .def_property_readonly("spacing", &SimParams::spacing)
         .def_property_readonly("support", &SimParams::support)
         .def("validate", [](const SimParams& p) { validate(p); });

@@ -25,6 +25,8 @@ py::dict report_dict(const StepReport& r) {
     d["a_max"] = r.extrema.a_max;
     d["max_density_error"] = r.extrema.max_density_error;
     d["boundary_corrections"] = r.boundary_corrections;
+    d["active"] = r.active;
+    d["active_fraction"] = r.active_fraction;
     d["stage_s"] = stage_dict(r.stage_seconds);
     return d;
 }
@@ -68,6 +70,14 @@ void register_world(py::module_& m) {
         .def_property_readonly("accelerations", [](py::object self) { return vec3_view(self.cast<World&>().fluid().a, self, false); })
         .def_property_readonly("densities", [](py::object self) { return scalar_view(self.cast<World&>().fluid().rho, self, false); })
         .def_property_readonly("pressures", [](py::object self) { return scalar_view(self.cast<World&>().fluid().p, self, false); })
+        .def_property_readonly("active", [](py::object self) { return scalar_view(self.cast<World&>().fluid().active, self, false); },
+                               "(N,) 1 where the particle was updated in the last step (individual scheme; empty otherwise)")
+        .def_property_readonly("individual_dt", [](py::object self) { return scalar_view(self.cast<World&>().fluid().individual_dt, self, false); },
+                               "(N,) Δt_i [s] (individual scheme; empty otherwise)")
+        .def_property_readonly("condition_dt", [](py::object self) { return scalar_view(self.cast<World&>().fluid().condition_dt, self, false); },
+                               "(N,) Δt'_i [s] (individual scheme; empty otherwise)")
+        .def_property_readonly("t_last", [](py::object self) { return scalar_view(self.cast<World&>().fluid().t_last, self, false); },
+                               "(N,) time of each particle's last update [s] (individual scheme; empty otherwise)")
         .def_property_readonly("ids", [](py::object self) { return scalar_view(self.cast<World&>().fluid().id, self, false); })
         .def_property_readonly("boundary_positions", [](py::object self) {
             return vec3_view(const_cast<std::vector<Vec3>&>(self.cast<World&>().boundary().x), self, false);
@@ -88,6 +98,8 @@ void register_world(py::module_& m) {
             d["avg_dt"] = s.avg_dt();
             d["max_density_error"] = s.max_density_error;
             d["boundary_corrections"] = s.boundary_corrections;
+            d["evaluations"] = s.evaluations;
+            d["avg_active_fraction"] = s.avg_active_fraction();
             d["wall_s"] = s.wall_seconds();
             d["stage_s"] = stage_dict(s.stage_seconds);
             return d;

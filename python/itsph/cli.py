@@ -105,7 +105,7 @@ def main(argv=None) -> int:
     run.add_argument("--until", type=float, help="simulated end time [s] (default: the scene's)")
     run.add_argument("--fps", type=float, default=30.0, help="frames per simulated second (default 30)")
     run.add_argument("--out", help="output folder (default runs/SCENE)")
-    run.add_argument("--scheme", choices=["constant", "global"], help="time stepping")
+    run.add_argument("--scheme", choices=["constant", "global", "individual"], help="time stepping")
     run.add_argument("--particles", type=int, help="about this many fluid particles")
     args = parser.parse_args(argv)
     try:

@@ -35,13 +35,14 @@ PARAMETERS = {
     "clamp_negative_pressure": "set p < 0 to 0 [bool]",
     "adhesion": "k of paper Eq. 10 for p < 0, in [0, 2] [-]",
     "gravity": "g [m/s^2], 3 floats",
-    "scheme": "time stepping: 'constant' or 'global'",
+    "scheme": "time stepping: 'constant', 'global' or 'individual' (setting it resets lambda_v/f/c to the scheme's defaults)",
     "dt_fixed": "step of the constant scheme [s]",
     "dt_max": "largest adaptive step [s]",
     "lambda_v": "CFL factor lambda_v, Eq. 15 [-]",
     "lambda_f": "force factor lambda_f, Eq. 18/20 [-]",
     "lambda_c": "acoustic factor lambda_c, dt <= lambda_c h / c; 0 switches it off [-]",
     "reorder_every": "steps between reorderings of the particle arrays for locality (0: never)",
+    "force_all_active": "individual scheme: update every particle every step (a check of the scheme) [bool]",
 }
 
 SimParams = _core.SimParams
@@ -53,6 +54,13 @@ def make_params(base: _core.SimParams | None = None, **settings) -> _core.SimPar
     if base is not None:
         for name in PARAMETERS:
             setattr(p, name, getattr(base, name))
+    if "scheme" in settings:  # the scheme first: it brings its own step-size defaults
+        settings = dict(settings)
+        scheme = settings.pop("scheme")
+        try:
+            p.apply_scheme_defaults(scheme)
+        except (TypeError, ValueError) as err:
+            raise ValueError(f"scheme: {err} (got {scheme!r})") from None
     for name, value in settings.items():
         if name not in PARAMETERS:
             raise ValueError(f"unknown parameter {name!r}; known: {', '.join(PARAMETERS)}")
