@@ -1,7 +1,12 @@
 #include "neighbor_grid.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
+
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include "parallel.hpp"
 
@@ -106,30 +111,107 @@ void NeighborGrid::find_neighbors(const std::vector<Vec3>& query, const std::vec
     const Real h2 = m_cell_size * m_cell_size;
     // One pass: each chunk collects its rows' neighbours into its own buffer, then
     // the buffers are concatenated in chunk order (deterministic CSR).
+    //
+    // Consecutive rows mostly lie in the same cell (the arrays are kept in grid
+    // order), so the candidates of the 27 cells around the current cell are
+    // gathered once into a contiguous structure-of-arrays buffer and reused while
+    // the cell stays the same. The candidates keep the order of for_each_candidate
+    // (cell by cell, then by sorted position), so are the neighbours.
     const int chunks = static_cast<int>(std::max<std::size_t>(1, std::min<std::size_t>(thread_count(), n_rows / 256 + 1)));
-    std::vector<std::vector<Index>> local(chunks);
+    if (m_local.size() < static_cast<std::size_t>(chunks)) m_local.resize(chunks);
     out.offsets.resize(n_rows + 1);
     out.offsets[0] = 0;
     parallel_chunks(n_rows, chunks, [&](std::size_t b, std::size_t e, int k) {
-        std::vector<Index>& buf = local[k];
-        buf.clear();
-        buf.reserve((e - b) * 40);
+        Scratch& s = m_local[k];
+        std::vector<Index>& buf = s.buf;
+        if (buf.size() < (e - b) * 48) buf.resize((e - b) * 48);
+        std::size_t size = 0;
+        std::size_t cached = std::numeric_limits<std::size_t>::max();
+        std::size_t n_cand = 0;
         for (std::size_t r = b; r < e; ++r) {
             const Vec3& p = query[rows ? (*rows)[r] : r];
-            for_each_candidate(p, [&](Index j) {
-                const Vec3 d = p - x[j];
-                if (d.squaredNorm() < h2) buf.push_back(j);
-            });
-            out.offsets[r + 1] = static_cast<Index>(buf.size());  // local count, fixed below
+            const std::array<int, 3> c = cell_coords(p);
+            const std::size_t lin = linear(c[0], c[1], c[2]);
+            if (lin != cached) {
+                cached = lin;
+                n_cand = 0;
+                for (int dz = -1; dz <= 1; ++dz) {
+                    const int z = c[2] + dz;
+                    if (z < 0 || z >= m_dims[2]) continue;
+                    for (int dy = -1; dy <= 1; ++dy) {
+                        const int y = c[1] + dy;
+                        if (y < 0 || y >= m_dims[1]) continue;
+                        for (int dx = -1; dx <= 1; ++dx) {
+                            const int xx = c[0] + dx;
+                            if (xx < 0 || xx >= m_dims[0]) continue;
+                            const std::uint32_t cell = m_zrank[linear(xx, y, z)];
+                            const Index kb = m_cell_start[cell], ke = m_cell_start[cell + 1];
+                            const std::size_t need = n_cand + (ke - kb) + 1;
+                            if (s.cx.size() < need) {
+                                const std::size_t cap = std::max<std::size_t>(2 * need, 256);
+                                s.cx.resize(cap);
+                                s.cy.resize(cap);
+                                s.cz.resize(cap);
+                                s.cj.resize(cap);
+                            }
+                            for (Index kk = kb; kk < ke; ++kk) {
+                                const Index j = m_order[kk];
+                                const Vec3& xj = x[j];
+                                s.cx[n_cand] = xj[0];
+                                s.cy[n_cand] = xj[1];
+                                s.cz[n_cand] = xj[2];
+                                s.cj[n_cand] = j;
+                                ++n_cand;
+                            }
+                        }
+                    }
+                }
+            }
+            if (buf.size() < size + n_cand + 2) buf.resize(std::max(2 * buf.size(), size + n_cand + 2));
+            Index* w = buf.data() + size;
+            std::size_t cnt = 0;
+            const Real* cx = s.cx.data();
+            const Real* cy = s.cy.data();
+            const Real* cz = s.cz.data();
+            const Index* cj = s.cj.data();
+            std::size_t t = 0;
+#ifdef __SSE2__
+            {
+                const __m128d px = _mm_set1_pd(p[0]), py = _mm_set1_pd(p[1]), pz = _mm_set1_pd(p[2]);
+                const __m128d vh2 = _mm_set1_pd(h2);
+                for (; t + 2 <= n_cand; t += 2) {
+                    const __m128d dx = _mm_sub_pd(px, _mm_loadu_pd(cx + t));
+                    const __m128d dy = _mm_sub_pd(py, _mm_loadu_pd(cy + t));
+                    const __m128d dz = _mm_sub_pd(pz, _mm_loadu_pd(cz + t));
+                    // (dx² + dy²) + dz², the order of Vec3::squaredNorm
+                    const __m128d r2 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), _mm_mul_pd(dz, dz));
+                    const int m = _mm_movemask_pd(_mm_cmplt_pd(r2, vh2));
+                    w[cnt] = cj[t];
+                    cnt += static_cast<std::size_t>(m & 1);
+                    w[cnt] = cj[t + 1];
+                    cnt += static_cast<std::size_t>(m >> 1);
+                }
+            }
+#endif
+            for (; t < n_cand; ++t) {
+                const Real dx = p[0] - cx[t], dy = p[1] - cy[t], dz = p[2] - cz[t];
+                const Real r2 = (dx * dx + dy * dy) + dz * dz;
+                w[cnt] = cj[t];
+                cnt += static_cast<std::size_t>(r2 < h2);
+            }
+            size += cnt;
+            out.offsets[r + 1] = static_cast<Index>(size);  // local count, fixed below
         }
+        s.size = size;
     });
     std::vector<std::size_t> base(chunks + 1, 0);
-    for (int k = 0; k < chunks; ++k) base[k + 1] = base[k] + local[k].size();
+    for (int k = 0; k < chunks; ++k) base[k + 1] = base[k] + m_local[k].size;
     if (base[chunks] >= (std::size_t(1) << 32)) throw std::length_error("neighbour list exceeds 2^32 entries");
     out.indices.resize(base[chunks]);
     parallel_chunks(n_rows, chunks, [&](std::size_t b, std::size_t e, int k) {
         for (std::size_t r = b; r < e; ++r) out.offsets[r + 1] += static_cast<Index>(base[k]);
-        std::copy(local[k].begin(), local[k].end(), out.indices.begin() + static_cast<std::ptrdiff_t>(base[k]));
+        std::copy(m_local[k].buf.begin(), m_local[k].buf.begin() + static_cast<std::ptrdiff_t>(m_local[k].size),
+                  out.indices.begin() + static_cast<std::ptrdiff_t>(base[k]));
     });
 }
 

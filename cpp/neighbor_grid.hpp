@@ -89,6 +89,14 @@ class NeighborGrid {
     std::vector<Index> m_order;               ///< sorted slot -> particle index (N,)
     std::vector<std::uint32_t> m_cell_of;     ///< particle -> Z rank of its cell (N,), scratch
     std::vector<Index> m_histogram;           ///< per-chunk cell counts (chunks × cells,), scratch
+    /// Per-chunk scratch of find_neighbors: candidate buffer (SoA) and neighbour buffer.
+    struct Scratch {
+        std::vector<Real> cx, cy, cz;
+        std::vector<Index> cj;
+        std::vector<Index> buf;
+        std::size_t size = 0;
+    };
+    mutable std::vector<Scratch> m_local;
 };
 
 }  // namespace itsph
