@@ -22,6 +22,9 @@ class CubicSplineKernel {
 
     Real h() const { return m_h; }
     Real h2() const { return m_h2; }
+    Real inv_h() const { return m_inv_h; }          ///< 1/h
+    Real sigma() const { return m_sigma; }          ///< σ = 8/(π h³)
+    Real grad_sigma() const { return m_grad_sigma; }  ///< 6σ
 
     /// W(r) for a distance r ≥ 0 [1/m³]
     Real w(Real r) const {

@@ -2,6 +2,10 @@
 
 #include "parallel.hpp"
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 namespace itsph {
 
 namespace {
@@ -37,19 +41,119 @@ Real WcsphConstants::pressure(Real rho) const {
     return clamp && p < 0 ? Real(0) : p;
 }
 
+namespace {
+
+#ifdef __SSE2__
+/// Lanes of a register, in order.
+inline double lane0(__m128d v) { return _mm_cvtsd_f64(v); }
+inline double lane1(__m128d v) { return _mm_cvtsd_f64(_mm_unpackhi_pd(v, v)); }
+/// (a[j0][c], a[j1][c]) for c = 0, 1, 2.
+inline void gather3(const Vec3* a, Index j0, Index j1, __m128d& x, __m128d& y, __m128d& z) {
+    const double* p0 = a[j0].data();
+    const double* p1 = a[j1].data();
+    x = _mm_loadh_pd(_mm_load_sd(p0 + 0), p1 + 0);
+    y = _mm_loadh_pd(_mm_load_sd(p0 + 1), p1 + 1);
+    z = _mm_loadh_pd(_mm_load_sd(p0 + 2), p1 + 2);
+}
+inline __m128d gather1(const Real* a, Index j0, Index j1) { return _mm_loadh_pd(_mm_load_sd(a + j0), a + j1); }
+inline __m128d select(__m128d mask, __m128d a, __m128d b) {  // mask ? a : b
+    return _mm_or_pd(_mm_and_pd(mask, a), _mm_andnot_pd(mask, b));
+}
+#endif
+
+/// The kernel constants, spelled out so that the vector code below evaluates
+/// CubicSplineKernel::w and ::grad_w operation for operation (same results, bit for bit).
+struct KernelTerms {
+    explicit KernelTerms(const CubicSplineKernel& W)
+        : h(W.h()), inv_h(W.inv_h()), h2(W.h2()), sigma(W.sigma()), sigma2(sigma * 2), grad_sigma(W.grad_sigma()),
+          neg_grad_sigma(-grad_sigma) {}
+    Real h, inv_h, h2, sigma, sigma2, grad_sigma, neg_grad_sigma;
+
+#ifdef __SSE2__
+    /// W(sqrt(r2)) on both lanes.
+    __m128d w(__m128d r2) const {
+        const __m128d q = _mm_mul_pd(_mm_sqrt_pd(r2), _mm_set1_pd(inv_h));
+        const __m128d one = _mm_set1_pd(1);
+        // σ (6q·q·(q − 1) + 1)
+        const __m128d wa = _mm_mul_pd(_mm_set1_pd(sigma),
+                                      _mm_add_pd(_mm_mul_pd(_mm_mul_pd(_mm_mul_pd(_mm_set1_pd(6), q), q), _mm_sub_pd(q, one)), one));
+        // σ·2·s·s·s, s = 1 − q
+        const __m128d sq = _mm_sub_pd(one, q);
+        const __m128d wb = _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(_mm_set1_pd(sigma2), sq), sq), sq);
+        const __m128d inner = _mm_cmple_pd(q, _mm_set1_pd(0.5));
+        const __m128d inside = _mm_cmple_pd(q, one);
+        return _mm_and_pd(inside, select(inner, wa, wb));
+    }
+    /// dW/dq / (r h) on both lanes, +0 where r2 ≥ h² or r2 = 0 (grad_w is 0 there).
+    __m128d grad_factor(__m128d r2) const {
+        const __m128d r = _mm_sqrt_pd(r2);
+        const __m128d q = _mm_mul_pd(r, _mm_set1_pd(inv_h));
+        const __m128d da = _mm_mul_pd(_mm_mul_pd(_mm_set1_pd(grad_sigma), q), _mm_sub_pd(_mm_mul_pd(_mm_set1_pd(3), q), _mm_set1_pd(2)));
+        const __m128d sq = _mm_sub_pd(_mm_set1_pd(1), q);
+        const __m128d db = _mm_mul_pd(_mm_mul_pd(_mm_set1_pd(neg_grad_sigma), sq), sq);
+        const __m128d dwdq = select(_mm_cmple_pd(q, _mm_set1_pd(0.5)), da, db);
+        const __m128d factor = _mm_div_pd(dwdq, _mm_mul_pd(r, _mm_set1_pd(h)));
+        const __m128d ok = _mm_and_pd(_mm_cmplt_pd(r2, _mm_set1_pd(h2)), _mm_cmpneq_pd(r2, _mm_setzero_pd()));
+        return _mm_and_pd(ok, factor);
+    }
+#endif
+};
+
+#ifdef __SSE2__
+/// (a0 + a1) + a2 on both lanes: the order of Vec3::squaredNorm and Vec3::dot.
+inline __m128d dot3(__m128d ax, __m128d ay, __m128d az, __m128d bx, __m128d by, __m128d bz) {
+    return _mm_add_pd(_mm_add_pd(_mm_mul_pd(ax, bx), _mm_mul_pd(ay, by)), _mm_mul_pd(az, bz));
+}
+#endif
+
+}  // namespace
+
 void compute_density_pressure(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
                               const NeighborList& boundary_nbrs, const std::vector<Index>* rows,
                               const WcsphConstants& k) {
     const CubicSplineKernel& W = k.kernel;
+    const KernelTerms K(W);
+    (void)K;
     parallel_for(fluid_nbrs.rows(), [&](std::size_t r) {
         const Index i = rows ? (*rows)[r] : static_cast<Index>(r);
         const Vec3 xi = fluid.x[i];
         Real fluid_sum = 0;
-        for (Index n = fluid_nbrs.begin(r); n < fluid_nbrs.end(r); ++n)
-            fluid_sum += W.w((xi - fluid.x[fluid_nbrs.indices[n]]).norm());
+        Index n = fluid_nbrs.begin(r);
+        const Index fe = fluid_nbrs.end(r);
+        const Index* fidx = fluid_nbrs.indices.data();
+#ifdef __SSE2__
+        const __m128d px = _mm_set1_pd(xi[0]), py = _mm_set1_pd(xi[1]), pz = _mm_set1_pd(xi[2]);
+        for (; n + 2 <= fe; n += 2) {
+            __m128d xx, xy, xz;
+            gather3(fluid.x.data(), fidx[n], fidx[n + 1], xx, xy, xz);
+            xx = _mm_sub_pd(px, xx);
+            xy = _mm_sub_pd(py, xy);
+            xz = _mm_sub_pd(pz, xz);
+            const __m128d w = K.w(dot3(xx, xy, xz, xx, xy, xz));
+            fluid_sum += lane0(w);
+            fluid_sum += lane1(w);
+        }
+#endif
+        for (; n < fe; ++n) fluid_sum += W.w((xi - fluid.x[fidx[n]]).norm());
         Real boundary_sum = 0;
-        for (Index n = boundary_nbrs.begin(r); n < boundary_nbrs.end(r); ++n) {
-            const Index b = boundary_nbrs.indices[n];
+        n = boundary_nbrs.begin(r);
+        const Index be = boundary_nbrs.end(r);
+        const Index* bidx = boundary_nbrs.indices.data();
+#ifdef __SSE2__
+        for (; n + 2 <= be; n += 2) {
+            const Index b0 = bidx[n], b1 = bidx[n + 1];
+            __m128d xx, xy, xz;
+            gather3(boundary.x.data(), b0, b1, xx, xy, xz);
+            xx = _mm_sub_pd(px, xx);
+            xy = _mm_sub_pd(py, xy);
+            xz = _mm_sub_pd(pz, xz);
+            const __m128d t = _mm_mul_pd(gather1(boundary.psi.data(), b0, b1), K.w(dot3(xx, xy, xz, xx, xy, xz)));
+            boundary_sum += lane0(t);
+            boundary_sum += lane1(t);
+        }
+#endif
+        for (; n < be; ++n) {
+            const Index b = bidx[n];
             boundary_sum += boundary.psi[b] * W.w((xi - boundary.x[b]).norm());
         }
         const Real rho = k.mass * fluid_sum + boundary_sum;
@@ -58,10 +162,16 @@ void compute_density_pressure(FluidState& fluid, const BoundarySet& boundary, co
     });
 }
 
-void compute_accelerations(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
-                           const NeighborList& boundary_nbrs, const std::vector<Index>* rows,
-                           const WcsphConstants& k) {
+namespace {
+
+/// The acceleration loop; pr2(j) gives p_j / ρ_j².
+template <class PRho2>
+void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
+                        const NeighborList& boundary_nbrs, const std::vector<Index>* rows, const WcsphConstants& k,
+                        PRho2&& pr2) {
     const CubicSplineKernel& W = k.kernel;
+    const KernelTerms K(W);
+    (void)K;
     const Real h = W.h();
     const Real eps_h2 = kEpsilon * h * h;
     const Real visc = 2 * k.alpha * h * k.sound_speed;   // ν (ρ_i + ρ_j)
@@ -73,19 +183,97 @@ void compute_accelerations(FluidState& fluid, const BoundarySet& boundary, const
         const Real rhoi = fluid.rho[i];
         const Real pi_rho2 = fluid.p[i] / (rhoi * rhoi);
         Vec3 a_fluid = Vec3::Zero();  // Σ_j (...) ∇W_ij, times −m below
-        for (Index n = fluid_nbrs.begin(r); n < fluid_nbrs.end(r); ++n) {
-            const Index j = fluid_nbrs.indices[n];
+        Index n = fluid_nbrs.begin(r);
+        const Index fe = fluid_nbrs.end(r);
+        const Index* fidx = fluid_nbrs.indices.data();
+#ifdef __SSE2__
+        const __m128d px = _mm_set1_pd(xi[0]), py = _mm_set1_pd(xi[1]), pz = _mm_set1_pd(xi[2]);
+        const __m128d ux = _mm_set1_pd(vi[0]), uy = _mm_set1_pd(vi[1]), uz = _mm_set1_pd(vi[2]);
+        const __m128d sign = _mm_set1_pd(-0.0);
+        const __m128d eps = _mm_set1_pd(eps_h2);
+        __m128d acc_xy = _mm_setzero_pd();  // (Σx, Σy), the same additions as a_fluid[0], a_fluid[1]
+        Real acc_z = 0;
+        {
+            const __m128d vpi = _mm_set1_pd(pi_rho2), vrhoi = _mm_set1_pd(rhoi), vvisc = _mm_set1_pd(visc);
+            for (; n + 2 <= fe; n += 2) {
+                const Index j0 = fidx[n], j1 = fidx[n + 1];
+                __m128d xx, xy, xz, vx, vy, vz;
+                gather3(fluid.x.data(), j0, j1, xx, xy, xz);
+                gather3(fluid.v.data(), j0, j1, vx, vy, vz);
+                xx = _mm_sub_pd(px, xx);
+                xy = _mm_sub_pd(py, xy);
+                xz = _mm_sub_pd(pz, xz);
+                vx = _mm_sub_pd(ux, vx);
+                vy = _mm_sub_pd(uy, vy);
+                vz = _mm_sub_pd(uz, vz);
+                const __m128d r2 = dot3(xx, xy, xz, xx, xy, xz);
+                const __m128d f = K.grad_factor(r2);
+                const __m128d gx = _mm_mul_pd(xx, f), gy = _mm_mul_pd(xy, f), gz = _mm_mul_pd(xz, f);
+                const __m128d rhoj = gather1(fluid.rho.data(), j0, j1);
+                __m128d coeff = _mm_add_pd(vpi, _mm_set_pd(pr2(j1), pr2(j0)));
+                const __m128d vdx = dot3(vx, vy, vz, xx, xy, xz);
+                // coeff += −(visc / (ρ_i + ρ_j)) · vx / (|x|² + εh²) where vx < 0
+                const __m128d nu = _mm_xor_pd(sign, _mm_div_pd(vvisc, _mm_add_pd(vrhoi, rhoj)));
+                const __m128d pi = _mm_div_pd(_mm_mul_pd(nu, vdx), _mm_add_pd(r2, eps));
+                coeff = select(_mm_cmplt_pd(vdx, _mm_setzero_pd()), _mm_add_pd(coeff, pi), coeff);
+                const __m128d tx = _mm_mul_pd(coeff, gx), ty = _mm_mul_pd(coeff, gy), tz = _mm_mul_pd(coeff, gz);
+                acc_xy = _mm_add_pd(acc_xy, _mm_unpacklo_pd(tx, ty));
+                acc_xy = _mm_add_pd(acc_xy, _mm_unpackhi_pd(tx, ty));
+                acc_z += lane0(tz);
+                acc_z += lane1(tz);
+            }
+        }
+        a_fluid = Vec3(lane0(acc_xy), lane1(acc_xy), acc_z);
+#endif
+        for (; n < fe; ++n) {
+            const Index j = fidx[n];
             const Vec3 xij = xi - fluid.x[j];
             const Vec3 grad = W.grad_w(xij);
-            Real coeff = pi_rho2 + fluid.p[j] / (fluid.rho[j] * fluid.rho[j]);
+            Real coeff = pi_rho2 + pr2(j);
             const Real vx = (vi - fluid.v[j]).dot(xij);
             if (vx < 0) coeff += -(visc / (rhoi + fluid.rho[j])) * vx / (xij.squaredNorm() + eps_h2);
             a_fluid += coeff * grad;
         }
         const Real kb = fluid.p[i] >= 0 ? Real(2) : k.adhesion;
         Vec3 a_boundary = Vec3::Zero();  // Σ_k Ψ_k (...) ∇W_ik, times −1 below
-        for (Index n = boundary_nbrs.begin(r); n < boundary_nbrs.end(r); ++n) {
-            const Index b = boundary_nbrs.indices[n];
+        n = boundary_nbrs.begin(r);
+        const Index be = boundary_nbrs.end(r);
+        const Index* bidx = boundary_nbrs.indices.data();
+#ifdef __SSE2__
+        {
+            const __m128d vc0 = _mm_set1_pd(kb * pi_rho2);
+            const __m128d nu = _mm_xor_pd(sign, _mm_set1_pd(fric / rhoi));
+            __m128d bacc_xy = _mm_setzero_pd();
+            Real bacc_z = 0;
+            for (; n + 2 <= be; n += 2) {
+                const Index b0 = bidx[n], b1 = bidx[n + 1];
+                __m128d xx, xy, xz, vx, vy, vz;
+                gather3(boundary.x.data(), b0, b1, xx, xy, xz);
+                gather3(boundary.v.data(), b0, b1, vx, vy, vz);
+                xx = _mm_sub_pd(px, xx);
+                xy = _mm_sub_pd(py, xy);
+                xz = _mm_sub_pd(pz, xz);
+                vx = _mm_sub_pd(ux, vx);
+                vy = _mm_sub_pd(uy, vy);
+                vz = _mm_sub_pd(uz, vz);
+                const __m128d r2 = dot3(xx, xy, xz, xx, xy, xz);
+                const __m128d f = K.grad_factor(r2);
+                const __m128d gx = _mm_mul_pd(xx, f), gy = _mm_mul_pd(xy, f), gz = _mm_mul_pd(xz, f);
+                const __m128d vdx = dot3(vx, vy, vz, xx, xy, xz);
+                const __m128d pi = _mm_div_pd(_mm_mul_pd(nu, vdx), _mm_add_pd(r2, eps));
+                const __m128d coeff = select(_mm_cmplt_pd(vdx, _mm_setzero_pd()), _mm_add_pd(vc0, pi), vc0);
+                const __m128d c = _mm_mul_pd(gather1(boundary.psi.data(), b0, b1), coeff);
+                const __m128d tx = _mm_mul_pd(c, gx), ty = _mm_mul_pd(c, gy), tz = _mm_mul_pd(c, gz);
+                bacc_xy = _mm_add_pd(bacc_xy, _mm_unpacklo_pd(tx, ty));
+                bacc_xy = _mm_add_pd(bacc_xy, _mm_unpackhi_pd(tx, ty));
+                bacc_z += lane0(tz);
+                bacc_z += lane1(tz);
+            }
+            a_boundary = Vec3(lane0(bacc_xy), lane1(bacc_xy), bacc_z);
+        }
+#endif
+        for (; n < be; ++n) {
+            const Index b = bidx[n];
             const Vec3 xib = xi - boundary.x[b];
             const Vec3 grad = W.grad_w(xib);
             Real coeff = kb * pi_rho2;
@@ -95,6 +283,23 @@ void compute_accelerations(FluidState& fluid, const BoundarySet& boundary, const
         }
         fluid.a[i] = k.gravity - k.mass * a_fluid - a_boundary;
     });
+}
+
+}  // namespace
+
+void compute_accelerations(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
+                           const NeighborList& boundary_nbrs, const std::vector<Index>* rows,
+                           const WcsphConstants& k) {
+    if (rows) {
+        // A subset: p_j / ρ_j² on the fly (a table over all particles would cost O(N)).
+        accelerations_impl(fluid, boundary, fluid_nbrs, boundary_nbrs, rows, k,
+                           [&](Index j) { return fluid.p[j] / (fluid.rho[j] * fluid.rho[j]); });
+        return;
+    }
+    // Every particle: p_j / ρ_j² once per particle instead of once per pair (the same value).
+    std::vector<Real> p_rho2(fluid.size());
+    parallel_for(fluid.size(), [&](std::size_t j) { p_rho2[j] = fluid.p[j] / (fluid.rho[j] * fluid.rho[j]); });
+    accelerations_impl(fluid, boundary, fluid_nbrs, boundary_nbrs, rows, k, [&](Index j) { return p_rho2[j]; });
 }
 
 }  // namespace itsph
