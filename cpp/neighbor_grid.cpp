@@ -34,6 +34,7 @@ std::uint64_t morton(int x, int y, int z) {
 
 NeighborGrid::NeighborGrid(const Box& domain, Real cell_size)
     : m_origin(domain.lo), m_cell_size(cell_size), m_inv_cell(1 / cell_size) {
+
     if (!(cell_size > 0)) throw std::invalid_argument("cell_size must be > 0, got " + std::to_string(cell_size));
     std::size_t cells = 1;
     for (int a = 0; a < 3; ++a) {
@@ -56,16 +57,6 @@ NeighborGrid::NeighborGrid(const Box& domain, Real cell_size)
     m_zrank.resize(cells);
     for (std::size_t r = 0; r < cells; ++r) m_zrank[codes[r].second] = static_cast<std::uint32_t>(r);
     m_cell_start.assign(cells + 1, 0);
-}
-
-std::array<int, 3> NeighborGrid::cell_coords(const Vec3& p) const {
-    std::array<int, 3> c;
-    for (int a = 0; a < 3; ++a) {
-        const Real f = std::floor((p[a] - m_origin[a]) * m_inv_cell);
-        // Clamp (NaN goes to 0): out-of-domain points are caught by the World.
-        c[a] = f >= 0 ? (f < m_dims[a] ? static_cast<int>(f) : m_dims[a] - 1) : 0;
-    }
-    return c;
 }
 
 void NeighborGrid::build(const std::vector<Vec3>& x) {

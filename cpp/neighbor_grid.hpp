@@ -75,7 +75,15 @@ class NeighborGrid {
     std::size_t cell_count() const { return m_zrank.size(); }
 
    private:
-    std::array<int, 3> cell_coords(const Vec3& p) const;
+    std::array<int, 3> cell_coords(const Vec3& p) const {
+        std::array<int, 3> c;
+        for (int a = 0; a < 3; ++a) {
+            const Real f = std::floor((p[a] - m_origin[a]) * m_inv_cell);
+            // Clamp (NaN goes to 0): out-of-domain points are caught by the World.
+            c[a] = f >= 0 ? (f < m_dims[a] ? static_cast<int>(f) : m_dims[a] - 1) : 0;
+        }
+        return c;
+    }
     std::size_t linear(int x, int y, int z) const {
         return static_cast<std::size_t>(x) + static_cast<std::size_t>(m_dims[0]) *
                                                  (static_cast<std::size_t>(y) + static_cast<std::size_t>(m_dims[1]) * z);
