@@ -158,7 +158,7 @@ void NeighborGrid::find_neighbors(const std::vector<Vec3>& query, const std::vec
                     }
                 }
             }
-            if (buf.size() < size + n_cand + 2) buf.resize(std::max(2 * buf.size(), size + n_cand + 2));
+            if (buf.size() < size + n_cand + 4) buf.resize(std::max(2 * buf.size(), size + n_cand + 4));
             Index* w = buf.data() + size;
             std::size_t cnt = 0;
             const Real* cx = s.cx.data();
@@ -170,17 +170,28 @@ void NeighborGrid::find_neighbors(const std::vector<Vec3>& query, const std::vec
             {
                 const __m128d px = _mm_set1_pd(p[0]), py = _mm_set1_pd(p[1]), pz = _mm_set1_pd(p[2]);
                 const __m128d vh2 = _mm_set1_pd(h2);
-                for (; t + 2 <= n_cand; t += 2) {
-                    const __m128d dx = _mm_sub_pd(px, _mm_loadu_pd(cx + t));
-                    const __m128d dy = _mm_sub_pd(py, _mm_loadu_pd(cy + t));
-                    const __m128d dz = _mm_sub_pd(pz, _mm_loadu_pd(cz + t));
+                // Four candidates per round; a round without a neighbour (the common case
+                // far from the query) writes nothing.
+                for (; t + 4 <= n_cand; t += 4) {
+                    const __m128d dx0 = _mm_sub_pd(px, _mm_loadu_pd(cx + t));
+                    const __m128d dy0 = _mm_sub_pd(py, _mm_loadu_pd(cy + t));
+                    const __m128d dz0 = _mm_sub_pd(pz, _mm_loadu_pd(cz + t));
+                    const __m128d dx1 = _mm_sub_pd(px, _mm_loadu_pd(cx + t + 2));
+                    const __m128d dy1 = _mm_sub_pd(py, _mm_loadu_pd(cy + t + 2));
+                    const __m128d dz1 = _mm_sub_pd(pz, _mm_loadu_pd(cz + t + 2));
                     // (dx² + dy²) + dz², the order of Vec3::squaredNorm
-                    const __m128d r2 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), _mm_mul_pd(dz, dz));
-                    const int m = _mm_movemask_pd(_mm_cmplt_pd(r2, vh2));
+                    const __m128d r20 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx0, dx0), _mm_mul_pd(dy0, dy0)), _mm_mul_pd(dz0, dz0));
+                    const __m128d r21 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx1, dx1), _mm_mul_pd(dy1, dy1)), _mm_mul_pd(dz1, dz1));
+                    const int m = _mm_movemask_pd(_mm_cmplt_pd(r20, vh2)) | _mm_movemask_pd(_mm_cmplt_pd(r21, vh2)) << 2;
+                    if (m == 0) continue;
                     w[cnt] = cj[t];
                     cnt += static_cast<std::size_t>(m & 1);
                     w[cnt] = cj[t + 1];
-                    cnt += static_cast<std::size_t>(m >> 1);
+                    cnt += static_cast<std::size_t>((m >> 1) & 1);
+                    w[cnt] = cj[t + 2];
+                    cnt += static_cast<std::size_t>((m >> 2) & 1);
+                    w[cnt] = cj[t + 3];
+                    cnt += static_cast<std::size_t>(m >> 3);
                 }
             }
 #endif
