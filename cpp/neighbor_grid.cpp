@@ -108,11 +108,13 @@ void NeighborGrid::find_neighbors(const std::vector<Vec3>& query, const std::vec
     // gathered once into a contiguous structure-of-arrays buffer and reused while
     // the cell stays the same. The candidates keep the order of for_each_candidate
     // (cell by cell, then by sorted position), so are the neighbours.
-    const int chunks = static_cast<int>(std::max<std::size_t>(1, std::min<std::size_t>(thread_count(), n_rows / 256 + 1)));
+    // More chunks than threads, handed out dynamically, balance the load (rows near
+    // walls cost more); the result does not depend on the chunks.
+    const int chunks = static_cast<int>(std::max<std::size_t>(1, std::min<std::size_t>(8 * thread_count(), n_rows / 1024 + 1)));
     if (m_local.size() < static_cast<std::size_t>(chunks)) m_local.resize(chunks);
     out.offsets.resize(n_rows + 1);
     out.offsets[0] = 0;
-    parallel_chunks(n_rows, chunks, [&](std::size_t b, std::size_t e, int k) {
+    parallel_chunks_dynamic(n_rows, chunks, [&](std::size_t b, std::size_t e, int k) {
         Scratch& s = m_local[k];
         std::vector<Index>& buf = s.buf;
         if (buf.size() < (e - b) * 48) buf.resize((e - b) * 48);
@@ -210,7 +212,7 @@ void NeighborGrid::find_neighbors(const std::vector<Vec3>& query, const std::vec
     for (int k = 0; k < chunks; ++k) base[k + 1] = base[k] + m_local[k].size;
     if (base[chunks] >= (std::size_t(1) << 32)) throw std::length_error("neighbour list exceeds 2^32 entries");
     out.indices.resize(base[chunks]);
-    parallel_chunks(n_rows, chunks, [&](std::size_t b, std::size_t e, int k) {
+    parallel_chunks_dynamic(n_rows, chunks, [&](std::size_t b, std::size_t e, int k) {
         for (std::size_t r = b; r < e; ++r) out.offsets[r + 1] += static_cast<Index>(base[k]);
         std::copy(m_local[k].buf.begin(), m_local[k].buf.begin() + static_cast<std::ptrdiff_t>(m_local[k].size),
                   out.indices.begin() + static_cast<std::ptrdiff_t>(base[k]));

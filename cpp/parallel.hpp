@@ -5,6 +5,7 @@
 // so results do not depend on the number of threads.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 
 #ifdef _OPENMP
@@ -46,6 +47,32 @@ void parallel_chunks(std::size_t n, int chunks, F&& f) {
         const std::size_t b = n * static_cast<std::size_t>(c) / static_cast<std::size_t>(chunks);
         const std::size_t e = n * static_cast<std::size_t>(c + 1) / static_cast<std::size_t>(chunks);
         f(b, e, c);
+    }
+}
+
+/// f(begin, end, chunk) on `chunks` contiguous chunks of [0, n), handed out to
+/// the threads dynamically (load balance). Chunk c covers [n*c/chunks,
+/// n*(c+1)/chunks), whichever thread runs it: f must write only chunk c's outputs.
+template <class F>
+void parallel_chunks_dynamic(std::size_t n, int chunks, F&& f) {
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int c = 0; c < chunks; ++c) {
+        const std::size_t b = n * static_cast<std::size_t>(c) / static_cast<std::size_t>(chunks);
+        const std::size_t e = n * static_cast<std::size_t>(c + 1) / static_cast<std::size_t>(chunks);
+        f(b, e, c);
+    }
+}
+
+/// f(i) for i in [0, n), in parallel with dynamic blocks of `block` iterations;
+/// iterations must be independent (the result is then the same for any schedule).
+template <class F>
+void parallel_for_dynamic(std::size_t n, std::size_t block, F&& f) {
+    const std::ptrdiff_t blocks = static_cast<std::ptrdiff_t>((n + block - 1) / block);
+#pragma omp parallel for schedule(dynamic, 1)
+    for (std::ptrdiff_t c = 0; c < blocks; ++c) {
+        const std::size_t b = static_cast<std::size_t>(c) * block;
+        const std::size_t e = std::min(n, b + block);
+        for (std::size_t i = b; i < e; ++i) f(i);
     }
 }
 

@@ -114,7 +114,7 @@ void compute_density_pressure(FluidState& fluid, const BoundarySet& boundary, co
     const CubicSplineKernel& W = k.kernel;
     const KernelTerms K(W);
     (void)K;
-    parallel_for(fluid_nbrs.rows(), [&](std::size_t r) {
+    parallel_for_dynamic(fluid_nbrs.rows(), 512, [&](std::size_t r) {
         const Index i = rows ? (*rows)[r] : static_cast<Index>(r);
         const Vec3 xi = fluid.x[i];
         Real fluid_sum = 0;
@@ -176,7 +176,7 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
     const Real eps_h2 = kEpsilon * h * h;
     const Real visc = 2 * k.alpha * h * k.sound_speed;   // ν (ρ_i + ρ_j)
     const Real fric = k.sigma * h * k.sound_speed / 2;   // ν ρ_i at a boundary
-    parallel_for(fluid_nbrs.rows(), [&](std::size_t r) {
+    parallel_for_dynamic(fluid_nbrs.rows(), 512, [&](std::size_t r) {
         const Index i = rows ? (*rows)[r] : static_cast<Index>(r);
         const Vec3 xi = fluid.x[i];
         const Vec3 vi = fluid.v[i];
