@@ -51,8 +51,9 @@ inline double lane1(__m128d v) { return _mm_cvtsd_f64(_mm_unpackhi_pd(v, v)); }
 inline void gather3(const Vec3* a, Index j0, Index j1, __m128d& x, __m128d& y, __m128d& z) {
     const double* p0 = a[j0].data();
     const double* p1 = a[j1].data();
-    x = _mm_loadh_pd(_mm_load_sd(p0 + 0), p1 + 0);
-    y = _mm_loadh_pd(_mm_load_sd(p0 + 1), p1 + 1);
+    const __m128d a01 = _mm_loadu_pd(p0), b01 = _mm_loadu_pd(p1);
+    x = _mm_unpacklo_pd(a01, b01);
+    y = _mm_unpackhi_pd(a01, b01);
     z = _mm_loadh_pd(_mm_load_sd(p0 + 2), p1 + 2);
 }
 inline __m128d gather1(const Real* a, Index j0, Index j1) { return _mm_loadh_pd(_mm_load_sd(a + j0), a + j1); }
