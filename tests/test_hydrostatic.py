@@ -1,13 +1,15 @@
 """A tank of water at rest: hydrostatic pressure, no leakage, exact mass (analytic oracle)."""
 import numpy as np
+import pytest
 
 import itsph
 
 G = 9.81
 
 
-def test_tank_at_rest_has_hydrostatic_pressure():
-    scene = itsph.Scene.builtin("hydrostatic-tank", particles=3000)
+@pytest.mark.parametrize("scheme", ["global", "individual"])
+def test_tank_at_rest_has_hydrostatic_pressure(scheme):
+    scene = itsph.Scene.builtin("hydrostatic-tank", particles=3000, scheme=scheme)
     sim = itsph.Simulation(scene)
     p = sim.params
     h = p.support
@@ -38,7 +40,8 @@ def test_tank_at_rest_has_hydrostatic_pressure():
             counts[k] += sel.sum()
         v_max.append(np.linalg.norm(sim.velocities, axis=1).max())
     rel = sums / refs - 1
-    print(f"hydrostatic tank, {sim.world.fluid_count} particles: depth bins {np.round(depth_edges, 3)} m, "
+    print(f"hydrostatic tank, {scheme}, {sim.world.fluid_count} particles, average active fraction "
+          f"{sim.stats['avg_active_fraction']:.3f}: depth bins {np.round(depth_edges, 3)} m, "
           f"pressure / (rho0 g d) - 1 = {np.round(rel, 4)}, samples {counts.astype(int)}, "
           f"max speed in the last second {max(v_max):.3f} m/s, corrections {sim.stats['boundary_corrections']}")
     assert np.all(counts > 0)
@@ -46,3 +49,5 @@ def test_tank_at_rest_has_hydrostatic_pressure():
     assert inside_always
     assert sim.world.total_mass == mass0
     assert sim.world.fluid_count == len(np.unique(sim.ids))
+    if scheme == "individual":
+        assert sim.stats["avg_active_fraction"] < 0.5  # most particles sleep at any step

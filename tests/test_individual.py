@@ -1,0 +1,113 @@
+"""Individual time stepping (paper Algorithm 1): reduction to the global scheme, the
+step and activity rules against a NumPy reference, and flows where sleeping particles
+must wake in time."""
+import numpy as np
+import pytest
+
+import itsph
+import reference as ref
+from itsph import Box, _core, make_params
+from test_dam_break import front_error, surge_front
+
+
+def run_steps(scheme, steps, force_all_active=False):
+    scene = itsph.Scene.builtin("dam-break", particles=3000)
+    lam = {k: getattr(scene.params, k) for k in ("lambda_v", "lambda_f", "lambda_c")}  # the global rule
+    sim = itsph.Simulation(scene, scheme=scheme, force_all_active=force_all_active, **lam)
+    for _ in range(steps):
+        sim.step()
+    order = np.argsort(sim.ids)
+    return sim, {k: np.array(getattr(sim, k))[order] for k in ("positions", "velocities", "densities")}
+
+
+def test_all_active_reduces_to_global_scheme():
+    g, a = run_steps("global", 200)
+    i, b = run_steps("individual", 200, force_all_active=True)
+    assert i.time == g.time and i.stats["avg_active_fraction"] == 1.0
+    for key in a:
+        scale = np.abs(a[key]).max()
+        assert np.abs(a[key] - b[key]).max() <= 1e-12 * scale, key
+    assert np.abs(a["velocities"]).max() > 0.1  # the column is collapsing
+
+
+def test_step_and_activity_rules_match_reference():
+    rng = np.random.default_rng(7)
+    r = 0.01
+    h = 4 * r
+    g = np.arange(0.03, 0.13, 2 * r)
+    X, Y, Z = np.meshgrid(g, g, g, indexing="ij")
+    x = np.c_[X.ravel(), Y.ravel(), Z.ravel()] + rng.uniform(-0.2, 0.2, (X.size, 3)) * 2 * r
+    v = rng.normal(0, 0.3, x.shape) * rng.uniform(0, 1, (len(x), 1)) ** 4  # a wide range of speeds
+    xb = np.c_[rng.uniform(0, 0.16, 100), np.full(100, 0.015), rng.uniform(0, 0.16, 100)]
+    params = make_params(particle_radius=r, scheme="individual", reorder_every=0, dt_max=2e-3)
+    w = _core.World(params, Box((-0.02, -0.02, -0.02), (0.18, 0.18, 0.18)), x, v, xb)
+    w.step()  # step 0: every particle active at t = 0
+    a0 = np.array(w.accelerations)
+    cond = np.minimum.reduce([params.lambda_v * h / np.linalg.norm(v, axis=1),
+                              params.lambda_f * np.sqrt(h / np.linalg.norm(a0, axis=1)),
+                              np.full(len(x), params.dt_max)])
+    nbrs = ref.neighbor_sets(x, x, h)
+    ind = np.array([cond[list(s)].min() for s in nbrs])
+    assert np.allclose(w.condition_dt, cond, rtol=1e-14, atol=0)
+    assert np.allclose(w.individual_dt, ind, rtol=1e-14, atol=0)
+    assert w.time == pytest.approx(ind.min(), rel=1e-14)
+    assert len(np.unique(ind)) > 10  # the rule is exercised, not a constant
+    w.step()  # step 1 at t = dt: active iff t_last + dt_i <= t (Eq. 22)
+    expected = ind <= ind.min() * (1 + 1e-14)
+    assert np.array_equal(np.array(w.active).astype(bool), expected)
+    assert 0 < expected.sum() < len(x)
+    assert np.array_equal(np.array(w.t_last)[expected], np.full(expected.sum(), w.last_report["t"]))
+
+
+def test_inactive_particles_are_skipped_for_real():
+    sim = itsph.Simulation(itsph.Scene.builtin("dam-break", particles=3000), scheme="individual")
+    active_sum = 0
+    for _ in range(300):
+        rep = sim.step()
+        assert rep["active"] == int(np.sum(sim.world.active))
+        active_sum += rep["active"]
+    assert sim.stats["evaluations"] == active_sum
+    assert active_sum < 0.9 * 300 * sim.world.fluid_count  # most steps update only a part
+
+
+def test_dam_break_front_close_to_global():
+    Tg, Zg, _ = surge_front(particles=5000, scheme="global")
+    Ti, Zi, sim = surge_front(particles=5000, scheme="individual")
+    zi = np.interp(Tg, Ti, Zi)
+    rel = np.abs(zi - Zg) / Zg
+    print(f"dam break, individual vs global front: max relative difference {rel.max():.4f}, "
+          f"average active fraction {sim.stats['avg_active_fraction']:.3f}, "
+          f"M&M RMS error {front_error(Ti, Zi, 0.0):.3f}")
+    assert rel.max() <= 0.05
+    assert sim.stats["avg_active_fraction"] < 0.9
+
+
+def pool_with_block():
+    scene = itsph.Scene.box_tank((0, 0, 0), (0.4, 0.6, 0.2), particle_radius=0.005, scheme="individual")
+    scene.add_fluid_block((0, 0, 0), (0.4, 0.1, 0.2)).add_fluid_block((0.15, 0.25, 0.05), (0.25, 0.35, 0.15))
+    scene.auto_speed_of_sound()
+    return scene, None
+
+
+def jet_into_pool():
+    scene = itsph.Scene.box_tank((0, 0, 0), (0.5, 1.0, 0.1), particle_radius=0.005, scheme="individual",
+                                 speed_of_sound=50.0)
+    scene.add_fluid_block((0, 0, 0), (0.5, 0.1, 0.1)).add_fluid_block((0.02, 0.15, 0.03), (0.08, 0.19, 0.07))
+    return scene, (4.0, -1.0, 0.0)
+
+
+@pytest.mark.parametrize("make,until", [(pool_with_block, 0.5), (jet_into_pool, 0.3)])
+def test_sleeping_particles_wake_in_time(make, until):
+    scene, jet_velocity = make()
+    sim = itsph.Simulation(scene)
+    if jet_velocity is not None:  # before the first step every particle is active, so this is the state
+        jet = np.array(sim.positions)[:, 1] > 0.14
+        sim.velocities[jet] = jet_velocity
+    sim.advance(until)  # a blow-up raises
+    x = np.array(sim.positions)
+    lo, hi = np.array(scene.container.lo), np.array(scene.container.hi)
+    print(f"{make.__name__}: {sim.world.fluid_count} particles, average active fraction "
+          f"{sim.stats['avg_active_fraction']:.3f}, wall corrections {sim.stats['boundary_corrections']}")
+    assert np.all((x >= lo) & (x <= hi))
+    assert sim.stats["boundary_corrections"] == 0  # nobody reached a wall: the boundary particles stopped them
+    assert sim.stats["avg_active_fraction"] < 0.9
