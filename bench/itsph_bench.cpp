@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -32,6 +33,8 @@ void usage(std::ostream& out) {
            "  --until T         simulated end time in seconds (default: the scene's)\n"
            "  --dt SECONDS      step of the constant scheme (default 1e-4)\n"
            "  --quiet           no progress lines on stderr\n"
+           "  --table1          the paper's Table I: dam-break-obstacle with constant, global and\n"
+           "                    individual steps to --until (JSON line per run, then the table)\n"
            "  --help            this text\n\n"
            "Threads: set OMP_NUM_THREADS.\n";
 }
@@ -59,10 +62,94 @@ double parse_number(const std::string& flag, const std::string& text) {
 
 }  // namespace
 
+struct RunResult {
+    std::string json;    ///< the one-line record
+    double wall = 0;     ///< wall time of the stepping [s]
+    double avg_dt = 0;   ///< average Δt [s]
+    double min_dt = 0;   ///< smallest Δt taken [s]
+    double active = 0;   ///< average active fraction [-]
+    std::uint64_t steps = 0;
+};
+
+/// Run `scene` with its params to t_end; progress on stderr unless quiet.
+RunResult run(const BuiltinScene& scene, Real t_end, bool quiet) {
+    const std::string scheme = scheme_name(scene.params.scheme);
+    World world(scene.params, scene.setup);
+    if (!quiet)
+        std::cerr << "itsph-bench: " << scene.name << ", " << world.fluid().size() << " fluid + "
+                  << world.boundary().size() << " boundary particles, scheme " << scheme << ", " << thread_count()
+                  << " threads, until " << t_end << " s\n";
+    const auto start = std::chrono::steady_clock::now();
+    double next_report = 0;
+    RunResult out;
+    out.min_dt = std::numeric_limits<double>::infinity();
+    while (t_end - world.time() > 1e-9 * scene.params.dt_fixed) {
+        const Real remaining = t_end - world.time();
+        world.step(remaining);
+        if (world.last_report().dt < remaining) out.min_dt = std::min<double>(out.min_dt, world.last_report().dt);
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        if (!quiet && wall >= next_report) {
+            std::fprintf(stderr, "  t = %.4f s  step %llu  dt = %.3e s  v_max = %.3f m/s  active %.1f%%  wall %.1f s\n",
+                         world.time(), static_cast<unsigned long long>(world.step_count()), world.last_report().dt,
+                         world.last_report().extrema.v_max, 100 * world.last_report().active_fraction, wall);
+            next_report = wall + 10;
+        }
+    }
+    out.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const RunStats& s = world.stats();
+    out.avg_dt = s.avg_dt();
+    out.active = s.avg_active_fraction();
+    out.steps = s.steps;
+    const double particle_steps = static_cast<double>(world.fluid().size()) * static_cast<double>(s.steps);
+    std::ostringstream j;
+    j.precision(9);
+    j << "{\"scene\": \"" << json_escape(scene.name) << "\", \"scheme\": \"" << scheme
+      << "\", \"fluid_particles\": " << world.fluid().size() << ", \"boundary_particles\": " << world.boundary().size()
+      << ", \"particle_radius\": " << scene.params.particle_radius << ", \"threads\": " << thread_count()
+      << ", \"steps\": " << s.steps << ", \"sim_time\": " << s.sim_time << ", \"wall_s\": " << out.wall
+      << ", \"avg_dt\": " << s.avg_dt() << ", \"min_dt\": " << out.min_dt
+      << ", \"avg_active_fraction\": " << s.avg_active_fraction() << ", \"evaluations\": " << s.evaluations
+      << ", \"ns_per_particle_step\": " << (particle_steps > 0 ? out.wall * 1e9 / particle_steps : 0)
+      << ", \"max_density_error\": " << s.max_density_error << ", \"lambda_v\": " << scene.params.lambda_v
+      << ", \"lambda_f\": " << scene.params.lambda_f << ", \"lambda_c\": " << scene.params.lambda_c
+      << ", \"dt_fixed\": " << scene.params.dt_fixed << ", \"stage_s\": {";
+    for (int k = 0; k < kStageCount; ++k)
+        j << (k ? ", " : "") << "\"" << stage_name(static_cast<Stage>(k)) << "\": " << s.stage_seconds[k];
+    j << "}}";
+    out.json = j.str();
+    return out;
+}
+
+/// The paper's Table I: breaking dam with obstacle under constant, global and individual steps.
+int table1(std::size_t particles, Real until, bool quiet) {
+    BuiltinScene base = builtin_scene("dam-break-obstacle", particles);
+    const Real t_end = until > 0 ? until : base.end_time;
+    BuiltinScene global = base, constant = base, individual = base;
+    apply_scheme_defaults(global.params, Scheme::Global);
+    apply_scheme_defaults(individual.params, Scheme::Individual);
+    const RunResult g = run(global, t_end, quiet);
+    std::cout << g.json << std::endl;
+    apply_scheme_defaults(constant.params, Scheme::Constant);
+    constant.params.dt_fixed = g.min_dt;  // the smallest step the adaptive run took: stable throughout
+    const RunResult c = run(constant, t_end, quiet);
+    std::cout << c.json << std::endl;
+    const RunResult i = run(individual, t_end, quiet);
+    std::cout << i.json << std::endl;
+    std::printf("\nTABLE I. Breaking dam with obstacle (SPHERIC Test 2), to t = %.3g s, %d threads\n", t_end, thread_count());
+    std::printf("%-20s %16s %26s %12s\n", "method", "total comp. time", "avg. dt (avg. active pct)", "speed up");
+    std::printf("%-20s %14.1f s %16.3f ms (100%%) %12s   (dt = min global dt = %.3g ms)\n", "constant steps", c.wall,
+                1e3 * c.avg_dt, "-", 1e3 * g.min_dt);
+    std::printf("%-20s %14.1f s %16.3f ms (100%%) %12.2f\n", "globally adaptive", g.wall, 1e3 * g.avg_dt, c.wall / g.wall);
+    std::printf("%-20s %14.1f s %16.3f ms (%3.0f%%) %6.2f (%.2f)\n", "individual stepping", i.wall, 1e3 * i.avg_dt,
+                100 * i.active, g.wall / i.wall, c.wall / i.wall);
+    std::printf("speed up: against the previous row; individual: against globally adaptive (against constant)\n");
+    return 0;
+}
+
 int main(int argc, char** argv) {
     std::string scene_name = "dam-break", scheme = "global";
     double particles = 0, until = -1, dt = -1;
-    bool quiet = false;
+    bool quiet = false, table = false;
     for (int k = 1; k < argc; ++k) {
         const std::string a = argv[k];
         auto value = [&]() -> std::string {
@@ -86,50 +173,19 @@ int main(int argc, char** argv) {
             dt = parse_number(a, value());
         } else if (a == "--quiet") {
             quiet = true;
+        } else if (a == "--table1") {
+            table = true;
         } else {
             usage(std::cerr);
             fail("unknown argument '" + a + "'");
         }
     }
     try {
+        if (table) return table1(static_cast<std::size_t>(particles), until, quiet);
         BuiltinScene scene = builtin_scene(scene_name, static_cast<std::size_t>(particles));
         apply_scheme_defaults(scene.params, parse_scheme(scheme));
         if (dt > 0) scene.params.dt_fixed = dt;
-        const Real t_end = until > 0 ? until : scene.end_time;
-        World world(scene.params, scene.setup);
-        if (!quiet)
-            std::cerr << "itsph-bench: " << scene.name << ", " << world.fluid().size() << " fluid + "
-                      << world.boundary().size() << " boundary particles, scheme " << scheme << ", "
-                      << thread_count() << " threads, until " << t_end << " s\n";
-        const auto start = std::chrono::steady_clock::now();
-        double next_report = 0;
-        while (t_end - world.time() > 1e-9 * scene.params.dt_fixed) {
-            world.step(t_end - world.time());
-            const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-            if (!quiet && wall >= next_report) {
-                std::fprintf(stderr, "  t = %.4f s  step %llu  dt = %.3e s  v_max = %.3f m/s  active %.1f%%  wall %.1f s\n",
-                             world.time(), static_cast<unsigned long long>(world.step_count()), world.last_report().dt,
-                             world.last_report().extrema.v_max, 100 * world.last_report().active_fraction, wall);
-                next_report = wall + 5;
-            }
-        }
-        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        const RunStats& s = world.stats();
-        const double particle_steps = static_cast<double>(world.fluid().size()) * static_cast<double>(s.steps);
-        std::ostringstream j;
-        j.precision(9);
-        j << "{\"scene\": \"" << json_escape(scene.name) << "\", \"scheme\": \"" << scheme
-          << "\", \"fluid_particles\": " << world.fluid().size() << ", \"boundary_particles\": " << world.boundary().size()
-          << ", \"particle_radius\": " << scene.params.particle_radius << ", \"threads\": " << thread_count()
-          << ", \"steps\": " << s.steps << ", \"sim_time\": " << s.sim_time << ", \"wall_s\": " << wall
-          << ", \"avg_dt\": " << s.avg_dt() << ", \"avg_active_fraction\": " << s.avg_active_fraction()
-          << ", \"evaluations\": " << s.evaluations
-          << ", \"ns_per_particle_step\": " << (particle_steps > 0 ? wall * 1e9 / particle_steps : 0)
-          << ", \"max_density_error\": " << s.max_density_error << ", \"stage_s\": {";
-        for (int k = 0; k < kStageCount; ++k)
-            j << (k ? ", " : "") << "\"" << stage_name(static_cast<Stage>(k)) << "\": " << s.stage_seconds[k];
-        j << "}}";
-        std::cout << j.str() << std::endl;
+        std::cout << run(scene, until > 0 ? until : scene.end_time, quiet).json << std::endl;
     } catch (const BlowUpError& e) {
         std::cerr << "itsph-bench: " << e.what() << "\n";
         return 3;
