@@ -165,11 +165,12 @@ void compute_density_pressure(FluidState& fluid, const BoundarySet& boundary, co
 
 namespace {
 
-/// The acceleration loop; pr2(j) gives p_j / ρ_j².
+/// The acceleration loop; pr2(j) gives p_j / ρ_j². With drho, also dρ/dt per row (Eq. 1):
+/// the same pairs, (v_i − v_j)·∇W_ij = f (v_ij·x_ij) with ∇W_ij = f x_ij.
 template <class PRho2>
 void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
                         const NeighborList& boundary_nbrs, const std::vector<Index>* rows, const WcsphConstants& k,
-                        PRho2&& pr2) {
+                        PRho2&& pr2, Real* drho) {
     const CubicSplineKernel& W = k.kernel;
     const KernelTerms K(W);
     (void)K;
@@ -184,6 +185,7 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
         const Real rhoi = fluid.rho[i];
         const Real pi_rho2 = fluid.p[i] / (rhoi * rhoi);
         Vec3 a_fluid = Vec3::Zero();  // Σ_j (...) ∇W_ij, times −m below
+        Real rate_fluid = 0, rate_boundary = 0;  // Σ_j v_ij·∇W_ij, Σ_k Ψ_k v_ik·∇W_ik
         Index n = fluid_nbrs.begin(r);
         const Index fe = fluid_nbrs.end(r);
         const Index* fidx = fluid_nbrs.indices.data();
@@ -222,6 +224,11 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
                 acc_xy = _mm_add_pd(acc_xy, _mm_unpackhi_pd(tx, ty));
                 acc_z += lane0(tz);
                 acc_z += lane1(tz);
+                if (drho) {
+                    const __m128d q = _mm_mul_pd(f, vdx);
+                    rate_fluid += lane0(q);
+                    rate_fluid += lane1(q);
+                }
             }
         }
         a_fluid = Vec3(lane0(acc_xy), lane1(acc_xy), acc_z);
@@ -234,6 +241,7 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
             const Real vx = (vi - fluid.v[j]).dot(xij);
             if (vx < 0) coeff += -(visc / (rhoi + fluid.rho[j])) * vx / (xij.squaredNorm() + eps_h2);
             a_fluid += coeff * grad;
+            if (drho) rate_fluid += (vi - fluid.v[j]).dot(grad);
         }
         const Real kb = fluid.p[i] >= 0 ? Real(2) : k.adhesion;
         Vec3 a_boundary = Vec3::Zero();  // Σ_k Ψ_k (...) ∇W_ik, times −1 below
@@ -269,6 +277,11 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
                 bacc_xy = _mm_add_pd(bacc_xy, _mm_unpackhi_pd(tx, ty));
                 bacc_z += lane0(tz);
                 bacc_z += lane1(tz);
+                if (drho) {
+                    const __m128d q = _mm_mul_pd(gather1(boundary.psi.data(), b0, b1), _mm_mul_pd(f, vdx));
+                    rate_boundary += lane0(q);
+                    rate_boundary += lane1(q);
+                }
             }
             a_boundary = Vec3(lane0(bacc_xy), lane1(bacc_xy), bacc_z);
         }
@@ -281,8 +294,10 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
             const Real vx = (vi - boundary.v[b]).dot(xib);
             if (vx < 0) coeff += -(fric / rhoi) * vx / (xib.squaredNorm() + eps_h2);
             a_boundary += (boundary.psi[b] * coeff) * grad;
+            if (drho) rate_boundary += boundary.psi[b] * (vi - boundary.v[b]).dot(grad);
         }
         fluid.a[i] = k.gravity - k.mass * a_fluid - a_boundary;
+        if (drho) drho[r] = k.mass * rate_fluid + rate_boundary;
     });
 }
 
@@ -290,40 +305,14 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
 
 void compute_accelerations(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
                            const NeighborList& boundary_nbrs, const std::vector<Index>* rows,
-                           const WcsphConstants& k) {
-    if (rows) {
-        // A subset: p_j / ρ_j² on the fly (a table over all particles would cost O(N)).
-        accelerations_impl(fluid, boundary, fluid_nbrs, boundary_nbrs, rows, k,
-                           [&](Index j) { return fluid.p[j] / (fluid.rho[j] * fluid.rho[j]); });
-        return;
-    }
-    // Every particle: p_j / ρ_j² once per particle instead of once per pair (the same value).
+                           const WcsphConstants& k, std::vector<Real>* drho) {
+    // p_j / ρ_j² once per particle instead of once per pair (the same value); O(N)
+    // divisions, against some 40 per evaluated row.
     std::vector<Real> p_rho2(fluid.size());
     parallel_for(fluid.size(), [&](std::size_t j) { p_rho2[j] = fluid.p[j] / (fluid.rho[j] * fluid.rho[j]); });
-    accelerations_impl(fluid, boundary, fluid_nbrs, boundary_nbrs, rows, k, [&](Index j) { return p_rho2[j]; });
-}
-
-void compute_density_rate(const FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
-                          const NeighborList& boundary_nbrs, const std::vector<Index>* rows,
-                          const WcsphConstants& k, std::vector<Real>& out) {
-    const CubicSplineKernel& W = k.kernel;
-    out.resize(fluid_nbrs.rows());
-    parallel_for(fluid_nbrs.rows(), [&](std::size_t r) {
-        const Index i = rows ? (*rows)[r] : static_cast<Index>(r);
-        const Vec3 xi = fluid.x[i];
-        const Vec3 vi = fluid.v[i];
-        Real fluid_sum = 0;
-        for (Index n = fluid_nbrs.begin(r); n < fluid_nbrs.end(r); ++n) {
-            const Index j = fluid_nbrs.indices[n];
-            fluid_sum += (vi - fluid.v[j]).dot(W.grad_w(xi - fluid.x[j]));
-        }
-        Real boundary_sum = 0;
-        for (Index n = boundary_nbrs.begin(r); n < boundary_nbrs.end(r); ++n) {
-            const Index b = boundary_nbrs.indices[n];
-            boundary_sum += boundary.psi[b] * (vi - boundary.v[b]).dot(W.grad_w(xi - boundary.x[b]));
-        }
-        out[r] = k.mass * fluid_sum + boundary_sum;
-    });
+    if (drho) drho->resize(fluid_nbrs.rows());
+    accelerations_impl(fluid, boundary, fluid_nbrs, boundary_nbrs, rows, k, [&](Index j) { return p_rho2[j]; },
+                       drho ? drho->data() : nullptr);
 }
 
 }  // namespace itsph

@@ -52,15 +52,11 @@ void compute_density_pressure(FluidState& fluid, const BoundarySet& boundary, co
                               const WcsphConstants& k);
 
 /// a of the particles in `rows` (all when null), Eqs. 5, 10, 11, viscosity, gravity.
+/// With `drho`, also the continuity equation (Eq. 1) in the same pass, row r to (*drho)[r]:
+///   dρ_i/dt = Σ_j m (v_i − v_j)·∇W_ij + Σ_k Ψ_k (v_i − v_k)·∇W_ik
+/// (individual stepping extrapolates the densities of sleeping particles with it).
 void compute_accelerations(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
                            const NeighborList& boundary_nbrs, const std::vector<Index>* rows,
-                           const WcsphConstants& k);
-
-/// dρ_i/dt of the particles in `rows` (all when null), the SPH continuity equation (Eq. 1):
-///   dρ_i/dt = Σ_j m (v_i − v_j)·∇W_ij + Σ_k Ψ_k (v_i − v_k)·∇W_ik
-/// Row r goes to out[r]. Individual stepping extrapolates inactive densities with it.
-void compute_density_rate(const FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
-                          const NeighborList& boundary_nbrs, const std::vector<Index>* rows,
-                          const WcsphConstants& k, std::vector<Real>& out);
+                           const WcsphConstants& k, std::vector<Real>* drho = nullptr);
 
 }  // namespace itsph

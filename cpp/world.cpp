@@ -197,8 +197,7 @@ Real World::step_individual(Real max_dt) {
         interpolate_inactive_density(f, m_time, [&](Real rho) { return m_constants.pressure(rho); });
     });
     timed(Stage::Accelerations, [&] {                                          // lines 10–11
-        itsph::compute_accelerations(f, m_boundary, m_fluid_nbrs, m_boundary_nbrs, rows, m_constants);
-        compute_density_rate(f, m_boundary, m_fluid_nbrs, m_boundary_nbrs, rows, m_constants, m_drho);
+        itsph::compute_accelerations(f, m_boundary, m_fluid_nbrs, m_boundary_nbrs, rows, m_constants, &m_drho);
     });
     Real dt = 0;
     timed(Stage::TimeStep, [&] {

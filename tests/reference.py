@@ -117,3 +117,11 @@ def friction_acceleration(x, v, rho, xb, vb, psi, h, c, sigma):
     nu = (sigma * h * c / (2.0 * rho))[:, None]
     pi = -nu * np.minimum(vx, 0.0) / (np.einsum("ijk,ijk->ij", xik, xik) + EPSILON * h * h)
     return -np.einsum("ij,ijk->ik", pi * psi[None, :], _grads(xik, h))
+
+
+def density_rate(x, v, xb, vb, psi, mass, h):
+    """Eq. 1 in SPH form: sum_j m (v_i - v_j).grad W_ij + sum_k Psi_k (v_i - v_k).grad W_ik."""
+    rate = mass * np.einsum("ijk,ijk->i", pair_offsets(v, v), _grads(pair_offsets(x, x), h))
+    if len(xb):
+        rate = rate + np.einsum("ijk,ijk,j->i", pair_offsets(v, vb), _grads(pair_offsets(x, xb), h), psi)
+    return rate

@@ -76,6 +76,8 @@ void register_world(py::module_& m) {
                                "(N,) Δt_i [s] (individual scheme; empty otherwise)")
         .def_property_readonly("condition_dt", [](py::object self) { return scalar_view(self.cast<World&>().fluid().condition_dt, self, false); },
                                "(N,) Δt'_i [s] (individual scheme; empty otherwise)")
+        .def_property_readonly("density_rate", [](py::object self) { return scalar_view(self.cast<World&>().fluid().drho_last, self, false); },
+                               "(N,) dρ/dt at each particle's last update [kg/m^3/s] (individual scheme; empty otherwise)")
         .def_property_readonly("t_last", [](py::object self) { return scalar_view(self.cast<World&>().fluid().t_last, self, false); },
                                "(N,) time of each particle's last update [s] (individual scheme; empty otherwise)")
         .def_property_readonly("ids", [](py::object self) { return scalar_view(self.cast<World&>().fluid().id, self, false); })
