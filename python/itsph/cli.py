@@ -31,7 +31,7 @@ class Progress:
         eta = wall / frac - wall if frac > 0 else float("nan")
         rep = sim.report
         text = (f"t = {sim.time:.4f}/{self.until:g} s  wall {wall:.0f} s  ETA {eta:.0f} s  "
-                f"dt = {rep['dt']:.2e} s  v_max = {rep['v_max']:.2f} m/s")
+                f"dt = {rep['dt']:.2e} s  active {100 * rep['active_fraction']:.0f}%  v_max = {rep['v_max']:.2f} m/s")
         if self.tty:
             width = 24
             bar = "#" * int(frac * width) + "-" * (width - int(frac * width))
@@ -105,7 +105,8 @@ def main(argv=None) -> int:
     run.add_argument("--until", type=float, help="simulated end time [s] (default: the scene's)")
     run.add_argument("--fps", type=float, default=30.0, help="frames per simulated second (default 30)")
     run.add_argument("--out", help="output folder (default runs/SCENE)")
-    run.add_argument("--scheme", choices=["constant", "global", "individual"], help="time stepping")
+    run.add_argument("--scheme", choices=["constant", "global", "individual"],
+                     help="time stepping (each with its own step-size defaults)")
     run.add_argument("--particles", type=int, help="about this many fluid particles")
     args = parser.parse_args(argv)
     try:
