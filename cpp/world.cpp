@@ -99,7 +99,18 @@ World::World(const SimParams& params, const SceneSetup& setup)
         xb.insert(xb.end(), ob.begin(), ob.end());
     }
     std::vector<Vec3> x;
-    for (const Box& block : setup.fluid_blocks) fill_block(block, setup, d, x);
+    for (std::size_t b = 0; b < setup.fluid_blocks.size(); ++b) {
+        const std::size_t before = x.size();
+        fill_block(setup.fluid_blocks[b], setup, d, x);
+        if (x.size() == before) {
+            std::ostringstream msg;
+            msg.precision(9);
+            msg << "fluid_blocks[" << b << "] = [(" << setup.fluid_blocks[b].lo.transpose() << "), ("
+                << setup.fluid_blocks[b].hi.transpose() << ")] holds no fluid particle: it must be at least one spacing d = "
+                << d << " m thick on every axis, inside the container and outside the obstacles";
+            throw std::invalid_argument(msg.str());
+        }
+    }
     m_fluid.resize(x.size());
     m_fluid.x = x;
     for (std::size_t i = 0; i < x.size(); ++i) m_fluid.id[i] = static_cast<Index>(i);
@@ -213,7 +224,7 @@ Real World::step_individual(Real max_dt) {
             m_all_lists_valid = true;
         }
         compute_individual_dt(f, m_all_fluid_nbrs);                            // line 17
-        dt = std::min(min_individual_dt(f), max_dt);                           // line 18 (Eq. 21)
+        dt = std::min({min_individual_dt(f), m_params.dt_max, max_dt});       // line 18 (Eq. 21)
         update_extrema();
     });
     timed(Stage::Integrate, [&] { integrate_individual(dt); });               // lines 23–26

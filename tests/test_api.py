@@ -133,3 +133,22 @@ def test_bench_executable_prints_json():
     assert rec["sim_time"] == pytest.approx(0.01) and rec["steps"] > 0
     bad = subprocess.run([exe, "--particles", "x"], capture_output=True, text=True)
     assert bad.returncode == 2 and "--particles" in bad.stderr
+
+
+@pytest.mark.parametrize("lo,hi,radius", [((1, 1, 1), (1.2, 1.2, 1.2), 0.01),  # outside the container
+                                          ((0, 0, 0), (0.2, 0.1, 0.2), 0.5),    # thinner than one spacing
+                                          ((0.05, 0, 0.05), (0.15, 0.05, 0.15), 0.01)])  # inside the obstacle
+def test_fluid_block_without_particles_is_an_error(lo, hi, radius):
+    scene = itsph.Scene.box_tank((0, 0, 0), (0.2, 0.2, 0.2), particle_radius=radius)
+    scene.add_fluid_block(lo, hi).add_obstacle((0.04, 0, 0.04), (0.16, 0.06, 0.16))
+    with pytest.raises(ValueError, match=r"fluid_blocks\[0\] = .* holds no fluid particle"):
+        itsph.Simulation(scene)
+
+
+@pytest.mark.parametrize("scheme", ["constant", "global", "individual"])
+def test_scene_without_fluid_runs_with_bounded_steps(scheme):
+    sim = itsph.Simulation(itsph.Scene.box_tank((0, 0, 0), (0.2, 0.2, 0.2), particle_radius=0.01, scheme=scheme))
+    sim.step()
+    assert 0 < sim.time <= sim.params.dt_max
+    sim.advance(0.02)
+    assert sim.time == pytest.approx(0.02)

@@ -1,0 +1,348 @@
+# Generated with pybind11-stubgen from the built itsph._core; regenerate after changing the bindings.
+"""
+itsph engine (C++): WCSPH with Akinci boundaries and individual time stepping
+"""
+from __future__ import annotations
+import collections.abc
+import numpy
+import numpy.typing
+import typing
+__all__: list[str] = ['BlowUpError', 'Box', 'BuiltinScene', 'SceneSetup', 'SimParams', 'World', 'akinci_volumes', 'builtin_scene', 'builtin_scene_names', 'default_speed_of_sound', 'find_neighbors', 'kernel_grad_w', 'kernel_w', 'lattice_kernel_sum', 'sample_box_surface']
+class SimParams:
+    """
+    Simulation settings; SI units. See itsph.SimParams for the documented defaults.
+    """
+    clamp_negative_pressure: bool
+    def __init__(self) -> None:
+        ...
+    def apply_scheme_defaults(self, scheme: str) -> None:
+        """
+        set the scheme and its step-size defaults (lambda_v, lambda_f, lambda_c)
+        """
+    def validate(self) -> None:
+        ...
+    @property
+    def adhesion(self) -> float:
+        """
+        k of Eq. 10 for p < 0, in [0, 2]
+        """
+    @adhesion.setter
+    def adhesion(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def boundary_friction(self) -> float:
+        """
+        boundary friction sigma, Eq. 11 [-]
+        """
+    @boundary_friction.setter
+    def boundary_friction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def boundary_volume_factor(self) -> float:
+        """
+        gamma_b in Psi_b = gamma_b rho0 V_b [-]
+        """
+    @boundary_volume_factor.setter
+    def boundary_volume_factor(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def dt_fixed(self) -> float:
+        """
+        constant scheme step [s]
+        """
+    @dt_fixed.setter
+    def dt_fixed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def dt_max(self) -> float:
+        """
+        largest adaptive step [s]
+        """
+    @dt_max.setter
+    def dt_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def force_all_active(self) -> bool:
+        """
+        individual scheme: every particle active (tests)
+        """
+    @force_all_active.setter
+    def force_all_active(self, arg0: bool) -> None:
+        ...
+    @property
+    def gamma(self) -> float:
+        """
+        Tait exponent [-]
+        """
+    @gamma.setter
+    def gamma(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def gravity(self) -> tuple:
+        """
+        g [m/s^2]
+        """
+    @gravity.setter
+    def gravity(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def lambda_c(self) -> float:
+        """
+        acoustic factor; 0 switches the term off
+        """
+    @lambda_c.setter
+    def lambda_c(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def lambda_f(self) -> float:
+        ...
+    @lambda_f.setter
+    def lambda_f(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def lambda_v(self) -> float:
+        ...
+    @lambda_v.setter
+    def lambda_v(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def particle_radius(self) -> float:
+        """
+        r [m]; spacing d = 2r, support h = 4r
+        """
+    @particle_radius.setter
+    def particle_radius(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def reorder_every(self) -> int:
+        ...
+    @reorder_every.setter
+    def reorder_every(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def rest_density(self) -> float:
+        """
+        rho0 [kg/m^3]
+        """
+    @rest_density.setter
+    def rest_density(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def scheme(self) -> str:
+        """
+        'constant', 'global' or 'individual'
+        """
+    @scheme.setter
+    def scheme(self, arg1: str) -> None:
+        ...
+    @property
+    def spacing(self) -> float:
+        ...
+    @property
+    def speed_of_sound(self) -> float:
+        """
+        c [m/s]
+        """
+    @speed_of_sound.setter
+    def speed_of_sound(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def support(self) -> float:
+        ...
+    @property
+    def viscosity(self) -> float:
+        """
+        artificial viscosity alpha [-]
+        """
+    @viscosity.setter
+    def viscosity(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class Box:
+    """
+    Axis-aligned box [lo, hi] in metres
+    """
+    def __init__(self, lo: typing.Any, hi: typing.Any) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def hi(self) -> tuple:
+        ...
+    @property
+    def lo(self) -> tuple:
+        ...
+class SceneSetup:
+    """
+    Scene geometry: container, fluid blocks, obstacles
+    """
+    container: Box
+    open_top: bool
+    def __init__(self) -> None:
+        ...
+    @property
+    def fluid_blocks(self) -> list[Box]:
+        ...
+    @fluid_blocks.setter
+    def fluid_blocks(self, arg0: collections.abc.Sequence[Box]) -> None:
+        ...
+    @property
+    def obstacles(self) -> list[Box]:
+        ...
+    @obstacles.setter
+    def obstacles(self, arg0: collections.abc.Sequence[Box]) -> None:
+        ...
+class BuiltinScene:
+    @property
+    def description(self) -> str:
+        ...
+    @property
+    def end_time(self) -> float:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def params(self) -> SimParams:
+        ...
+    @property
+    def setup(self) -> SceneSetup:
+        ...
+class BlowUpError(RuntimeError):
+    pass
+class World:
+    """
+    A running simulation: fluid, solids, neighbour search and clock
+    """
+    @typing.overload
+    def __init__(self, params: SimParams, setup: SceneSetup) -> None:
+        ...
+    @typing.overload
+    def __init__(self, params: SimParams, domain: Box, positions: typing.Any, velocities: typing.Any, boundary_positions: typing.Any) -> None:
+        ...
+    def advance_to(self, until: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    def boundary_neighbors(self) -> tuple:
+        """
+        CSR (offsets, indices) of the boundary neighbours of every fluid particle
+        """
+    def build_grid(self) -> None:
+        ...
+    def compute_accelerations(self) -> None:
+        ...
+    def compute_density_pressure(self) -> None:
+        ...
+    def find_neighbors(self) -> None:
+        ...
+    def fluid_neighbors(self) -> tuple:
+        """
+        CSR (offsets, indices) of the fluid neighbours of every fluid particle (itself included)
+        """
+    def reorder(self) -> None:
+        ...
+    def step(self, max_dt: typing.SupportsFloat | typing.SupportsIndex = ...) -> None:
+        ...
+    @property
+    def accelerations(self) -> numpy.ndarray:
+        ...
+    @property
+    def active(self) -> numpy.ndarray:
+        """
+        (N,) 1 where the particle was updated in the last step (individual scheme; empty otherwise)
+        """
+    @property
+    def boundary_count(self) -> int:
+        ...
+    @property
+    def boundary_positions(self) -> numpy.ndarray:
+        ...
+    @property
+    def boundary_volumes(self) -> numpy.ndarray:
+        ...
+    @property
+    def condition_dt(self) -> numpy.ndarray:
+        """
+        (N,) Δt'_i [s] (individual scheme; empty otherwise)
+        """
+    @property
+    def densities(self) -> numpy.ndarray:
+        ...
+    @property
+    def density_rate(self) -> numpy.ndarray:
+        """
+        (N,) dρ/dt at each particle's last update [kg/m^3/s] (individual scheme; empty otherwise)
+        """
+    @property
+    def domain(self) -> Box:
+        ...
+    @property
+    def fluid_count(self) -> int:
+        ...
+    @property
+    def ids(self) -> numpy.ndarray:
+        ...
+    @property
+    def individual_dt(self) -> numpy.ndarray:
+        """
+        (N,) Δt_i [s] (individual scheme; empty otherwise)
+        """
+    @property
+    def last_report(self) -> dict:
+        ...
+    @property
+    def mass(self) -> float:
+        """
+        fluid particle mass [kg]
+        """
+    @property
+    def params(self) -> SimParams:
+        ...
+    @property
+    def positions(self) -> numpy.ndarray:
+        ...
+    @property
+    def pressures(self) -> numpy.ndarray:
+        ...
+    @property
+    def stats(self) -> dict:
+        ...
+    @property
+    def step_count(self) -> int:
+        ...
+    @property
+    def t_last(self) -> numpy.ndarray:
+        """
+        (N,) time of each particle's last update [s] (individual scheme; empty otherwise)
+        """
+    @property
+    def time(self) -> float:
+        ...
+    @property
+    def total_mass(self) -> float:
+        ...
+    @property
+    def velocities(self) -> numpy.ndarray:
+        ...
+def akinci_volumes(x: typing.Any, h: typing.SupportsFloat | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
+    ...
+def builtin_scene(name: str, particles: typing.SupportsInt | typing.SupportsIndex = 0) -> BuiltinScene:
+    ...
+def builtin_scene_names() -> list[str]:
+    ...
+def default_speed_of_sound(setup: SceneSetup, gravity: typing.Any) -> float:
+    ...
+def find_neighbors(query: typing.Any, points: typing.Any, h: typing.SupportsFloat | typing.SupportsIndex, domain: Box, rows: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex] | None = None) -> tuple[numpy.typing.NDArray[numpy.uint32], numpy.typing.NDArray[numpy.uint32]]:
+    """
+    CSR neighbour lists of query points (or the subset `rows`) among points, |x_ij| < h
+    """
+def kernel_grad_w(x: typing.Any, h: typing.SupportsFloat | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    cubic spline gradient at offsets x (N, 3)
+    """
+def kernel_w(r: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], h: typing.SupportsFloat | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    cubic spline W(r) for distances r (flattened)
+    """
+def lattice_kernel_sum(h: typing.SupportsFloat | typing.SupportsIndex, spacing: typing.SupportsFloat | typing.SupportsIndex) -> float:
+    ...
+def sample_box_surface(box: Box, spacing: typing.SupportsFloat | typing.SupportsIndex, open_top: bool = False) -> numpy.typing.NDArray[numpy.float64]:
+    ...
