@@ -9,7 +9,8 @@ Build a scene, run it, read the state as NumPy arrays::
 """
 from ._core import BlowUpError, Box
 from .scene import PARAMETERS, Scene, SimParams, Simulation, builtin_scene, builtin_scene_names, make_params
+from .scenefile import read_scene, write_scene
 
 __version__ = "0.1.0"
 __all__ = ["BlowUpError", "Box", "PARAMETERS", "Scene", "SimParams", "Simulation", "builtin_scene",
-           "builtin_scene_names", "make_params", "__version__"]
+           "builtin_scene_names", "make_params", "read_scene", "write_scene", "__version__"]

@@ -6,6 +6,7 @@
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 import time
 from pathlib import Path
@@ -13,6 +14,7 @@ from pathlib import Path
 from . import _core
 from .output import FrameWriter, machine, write_json
 from .scene import Scene, Simulation, builtin_scene_names
+from .scenefile import read_scene
 
 
 class Progress:
@@ -51,7 +53,18 @@ def _run(args) -> int:
     settings = {}
     if args.scheme:
         settings["scheme"] = args.scheme
-    scene = Scene.builtin(args.scene, args.particles, **settings)
+    if args.scene.endswith((".toml", ".json")) or Path(args.scene).is_file():
+        if args.particles is not None:
+            raise ValueError("--particles applies to built-in scenes; a scene file sets particle_radius")
+        scene, fps = read_scene(args.scene)
+        if settings:
+            scene.set(**settings)
+        if args.fps is None:
+            args.fps = fps
+    else:
+        scene = Scene.builtin(args.scene, args.particles, **settings)
+    if args.fps is None:
+        args.fps = 30.0
     until = args.until if args.until is not None else scene.end_time
     if not until > 0:
         raise ValueError(f"--until must be > 0 [s], got {until}")
@@ -91,6 +104,23 @@ def _run(args) -> int:
     return 0 if status == "completed" else (130 if status == "interrupted" else 3)
 
 
+def _info(run_dir: str) -> int:
+    path = Path(run_dir) / "summary.json"
+    try:
+        s = json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError) as err:
+        raise ValueError(f"{path}: not a run folder with a readable summary.json ({err})") from None
+    st = s.get("stats", {})
+    print(f"{s.get('scene')}: {s.get('status')} at t = {s.get('sim_time', 0):.4f} of {s.get('until')} s, "
+          f"{s.get('frames')} frames; {s.get('fluid_particles')} fluid + {s.get('boundary_particles')} boundary "
+          f"particles; scheme {s.get('params', {}).get('scheme')}; {st.get('steps')} steps, avg dt "
+          f"{st.get('avg_dt', 0):.3g} s, avg active {100 * st.get('avg_active_fraction', 0):.0f}%, "
+          f"wall {st.get('wall_s', 0):.1f} s")
+    if s.get("error"):
+        print(f"error: {s['error']}")
+    return 0
+
+
 def _version() -> str:
     from . import __version__
     return __version__
@@ -101,15 +131,19 @@ def main(argv=None) -> int:
     sub = parser.add_subparsers(dest="command", required=True)
     sub.add_parser("scenes", help="list the built-in scenes")
     run = sub.add_parser("run", help="run a built-in scene and write frames")
-    run.add_argument("scene", help="built-in scene name (itsph scenes)")
+    run.add_argument("scene", help="built-in scene name (itsph scenes) or a .toml/.json scene file")
     run.add_argument("--until", type=float, help="simulated end time [s] (default: the scene's)")
-    run.add_argument("--fps", type=float, default=30.0, help="frames per simulated second (default 30)")
+    run.add_argument("--fps", type=float, help="frames per simulated second (default: the scene file's, or 30)")
     run.add_argument("--out", help="output folder (default runs/SCENE)")
     run.add_argument("--scheme", choices=["constant", "global", "individual"],
                      help="time stepping (each with its own step-size defaults)")
     run.add_argument("--particles", type=int, help="about this many fluid particles")
+    info = sub.add_parser("info", help="what a run folder holds (its summary.json)")
+    info.add_argument("run_dir")
     args = parser.parse_args(argv)
     try:
+        if args.command == "info":
+            return _info(args.run_dir)
         if args.command == "scenes":
             for name in builtin_scene_names():
                 s = _core.builtin_scene(name)

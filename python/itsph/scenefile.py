@@ -1,0 +1,241 @@
+"""Scenes as data: a plain description, read from TOML or JSON and written back.
+
+A scene file holds only data (``tomllib``/``json``; nothing is executed)::
+
+    name = "my-tank"
+    particle_radius = 0.005      # m
+    end_time = 1.0               # s
+    fps = 30.0                   # frames per simulated second
+
+    [container]                  # m
+    lo = [0.0, 0.0, 0.0]
+    hi = [0.6, 0.4, 0.1]
+    open_top = true
+
+    [[fluid_blocks]]
+    lo = [0.0, 0.0, 0.0]
+    hi = [0.15, 0.3, 0.1]
+
+    [[obstacles]]
+    lo = [0.4, 0.0, 0.0]
+    hi = [0.45, 0.05, 0.1]
+
+    [params]                     # any of itsph.PARAMETERS
+    scheme = "individual"
+
+Every field is checked before anything runs; a bad one raises ValueError naming the
+field, the value and the rule.
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python 3.10
+    import tomli as tomllib
+from pathlib import Path
+
+from . import _core
+from .scene import PARAMETERS, Scene, make_params
+
+#: Top-level keys of a scene file.
+KEYS = ("name", "particle_radius", "end_time", "fps", "container", "fluid_blocks", "obstacles", "params")
+#: Bytes per fluid particle the engine needs, all arrays and neighbour lists included (measured order of magnitude).
+BYTES_PER_PARTICLE = 1200
+
+
+def _fail(field: str, value, rule: str):
+    raise ValueError(f"{field} = {value!r}: {rule}")
+
+
+def _number(data: dict, key: str, field: str, *, positive: bool = True, default=None) -> float:
+    value = data.get(key, default)
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        _fail(field, value, "must be a number")
+    if not math.isfinite(value) or (positive and not value > 0):
+        _fail(field, value, "must be finite and > 0" if positive else "must be finite")
+    return float(value)
+
+
+def _vec3(value, field: str) -> tuple[float, float, float]:
+    if not isinstance(value, (list, tuple)) or len(value) != 3:
+        _fail(field, value, "must be a list of 3 numbers [m]")
+    for v in value:
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            _fail(field, value, "must be 3 finite numbers [m]")
+    return tuple(float(v) for v in value)
+
+
+def _box(data, field: str, allowed=("lo", "hi")) -> tuple[tuple, tuple]:
+    if not isinstance(data, dict):
+        _fail(field, data, "must be a table with lo and hi")
+    for key in data:
+        if key not in allowed:
+            _fail(f"{field}.{key}", data[key], f"unknown key; known: {', '.join(allowed)}")
+    if "lo" not in data or "hi" not in data:
+        _fail(field, data, "must have both lo and hi")
+    lo, hi = _vec3(data["lo"], f"{field}.lo"), _vec3(data["hi"], f"{field}.hi")
+    if not all(b > a for a, b in zip(lo, hi)):
+        _fail(field, {"lo": list(lo), "hi": list(hi)}, "must have lo < hi on every axis (a positive size)")
+    return lo, hi
+
+
+def _inside(inner, outer) -> bool:
+    return all(o0 - 1e-12 <= i0 and i1 <= o1 + 1e-12 for i0, i1, o0, o1 in zip(inner[0], inner[1], outer[0], outer[1]))
+
+
+def _overlap(a, b) -> bool:
+    return all(a0 < b1 and b0 < a1 for a0, a1, b0, b1 in zip(a[0], a[1], b[0], b[1]))
+
+
+def scene_from_dict(data: dict, *, memory_bytes: int | None = None) -> tuple[Scene, float]:
+    """A Scene and its frame rate from a scene description; ValueError naming any bad field."""
+    if not isinstance(data, dict):
+        _fail("scene", data, "must be a table")
+    for key in data:
+        if key not in KEYS:
+            _fail(key, data[key], f"unknown key; known: {', '.join(KEYS)}")
+    name = data.get("name", "custom")
+    if not isinstance(name, str) or not name:
+        _fail("name", name, "must be a non-empty string")
+    radius = _number(data, "particle_radius", "particle_radius") if "particle_radius" in data else \
+        _fail("particle_radius", None, "is required [m]")
+    end_time = _number(data, "end_time", "end_time", default=1.0)
+    fps = _number(data, "fps", "fps", default=30.0)
+    if "container" not in data:
+        _fail("container", None, "is required")
+    container = data["container"]
+    box = _box(container, "container", allowed=("lo", "hi", "open_top"))
+    open_top = container.get("open_top", True)
+    if not isinstance(open_top, bool):
+        _fail("container.open_top", open_top, "must be true or false")
+    blocks, obstacles = [], []
+    for key, out in (("fluid_blocks", blocks), ("obstacles", obstacles)):
+        items = data.get(key, [])
+        if not isinstance(items, list):
+            _fail(key, items, "must be a list of tables with lo and hi")
+        for k, item in enumerate(items):
+            b = _box(item, f"{key}[{k}]")
+            if not _inside(b, box):
+                _fail(f"{key}[{k}]", {"lo": list(b[0]), "hi": list(b[1])}, "must lie inside the container")
+            out.append(b)
+    for i in range(len(obstacles)):
+        for j in range(i):
+            if _overlap(obstacles[i], obstacles[j]):
+                _fail(f"obstacles[{i}]", {"lo": list(obstacles[i][0]), "hi": list(obstacles[i][1])},
+                      f"must not overlap obstacles[{j}]")
+    for i in range(len(blocks)):
+        for j in range(i):
+            if _overlap(blocks[i], blocks[j]):
+                _fail(f"fluid_blocks[{i}]", {"lo": list(blocks[i][0]), "hi": list(blocks[i][1])},
+                      f"must not overlap fluid_blocks[{j}] (the particles would coincide)")
+    params = data.get("params", {})
+    if not isinstance(params, dict):
+        _fail("params", params, "must be a table")
+    for key in params:
+        if key not in PARAMETERS or key == "particle_radius":
+            _fail(f"params.{key}", params[key], "unknown parameter; known: "
+                  + ", ".join(k for k in PARAMETERS if k != "particle_radius"))
+    d = 2 * radius
+    estimate = sum(math.prod((h - l) / d for l, h in zip(lo, hi)) for lo, hi in blocks)
+    available = memory_bytes if memory_bytes is not None else _available_memory()
+    if available and estimate * BYTES_PER_PARTICLE > available:
+        _fail("particle_radius", radius, f"gives about {estimate:.3g} fluid particles, which need "
+              f"{estimate * BYTES_PER_PARTICLE / 2**30:.1f} GiB; {available / 2**30:.1f} GiB are available")
+    scene = Scene.box_tank(*box, particle_radius=radius, open_top=open_top)
+    scene.name, scene.end_time = name, end_time
+    for lo, hi in blocks:
+        scene.add_fluid_block(lo, hi)
+    for lo, hi in obstacles:
+        scene.add_obstacle(lo, hi)
+    if blocks and "speed_of_sound" not in params:
+        scene.auto_speed_of_sound()
+    try:
+        scene.params = make_params(scene.params, **params)
+    except ValueError as err:
+        raise ValueError(f"params.{err}") from None
+    return scene, fps
+
+
+def scene_to_dict(scene: Scene, fps: float = 30.0) -> dict:
+    """The description scene_from_dict reads back to the same scene."""
+    box = lambda b: {"lo": list(b.lo), "hi": list(b.hi)}  # noqa: E731
+    defaults = _core.SimParams()
+    defaults.apply_scheme_defaults(scene.params.scheme)
+    params = {k: getattr(scene.params, k) for k in PARAMETERS
+              if k != "particle_radius" and getattr(scene.params, k) != getattr(defaults, k)}
+    if "scheme" in params:  # the scheme first: it resets the step factors
+        params = {"scheme": params.pop("scheme"), **params}
+    if isinstance(params.get("gravity"), tuple):
+        params["gravity"] = list(params["gravity"])
+    return {"name": scene.name, "particle_radius": scene.params.particle_radius, "end_time": scene.end_time,
+            "fps": fps, "container": {**box(scene.container), "open_top": scene.open_top},
+            "fluid_blocks": [box(b) for b in scene.fluid_blocks], "obstacles": [box(b) for b in scene.obstacles],
+            "params": params}
+
+
+def _toml_value(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, float)):
+        return repr(float(v)) if isinstance(v, float) else str(v)
+    if isinstance(v, str):
+        return json.dumps(v)
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    raise TypeError(f"cannot write {v!r} to TOML")
+
+
+def to_toml(data: dict) -> str:
+    """TOML text of a scene description (scalars, then [container], [[...]] lists, [params])."""
+    lines = [f"{k} = {_toml_value(v)}" for k, v in data.items() if not isinstance(v, (dict, list))]
+    lines += ["", "[container]"] + [f"{k} = {_toml_value(v)}" for k, v in data["container"].items()]
+    for key in ("fluid_blocks", "obstacles"):
+        for item in data.get(key, []):
+            lines += ["", f"[[{key}]]"] + [f"{k} = {_toml_value(v)}" for k, v in item.items()]
+    if data.get("params"):
+        lines += ["", "[params]"] + [f"{k} = {_toml_value(v)}" for k, v in data["params"].items()]
+    return "\n".join(lines) + "\n"
+
+
+def read_scene(path: str | os.PathLike, **kw) -> tuple[Scene, float]:
+    """Read a .toml or .json scene file."""
+    path = Path(path)
+    if path.suffix not in (".toml", ".json"):
+        raise ValueError(f"scene file {str(path)!r}: must end in .toml or .json")
+    try:
+        text = path.read_bytes()
+    except OSError as err:
+        raise ValueError(f"scene file {str(path)!r}: {err.strerror}") from None
+    try:
+        data = json.loads(text) if path.suffix == ".json" else tomllib.loads(text.decode("utf-8"))
+    except (tomllib.TOMLDecodeError, json.JSONDecodeError, UnicodeDecodeError) as err:
+        raise ValueError(f"scene file {str(path)!r} is not valid {path.suffix[1:].upper()}: {err}") from None
+    return scene_from_dict(data, **kw)
+
+
+def write_scene(path: str | os.PathLike, scene: Scene, fps: float = 30.0) -> None:
+    """Write a scene file (.toml or .json) that read_scene reads back to the same scene."""
+    from .output import _atomic_write
+
+    path = Path(path)
+    data = scene_to_dict(scene, fps)
+    if path.suffix == ".json":
+        text = json.dumps(data, indent=2) + "\n"
+    elif path.suffix == ".toml":
+        text = to_toml(data)
+    else:
+        raise ValueError(f"scene file {str(path)!r}: must end in .toml or .json")
+    _atomic_write(path, lambda tmp: Path(tmp).write_text(text))
+
+
+def _available_memory() -> int | None:
+    try:
+        for line in Path("/proc/meminfo").read_text().splitlines():
+            if line.startswith("MemAvailable:"):
+                return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    return None

@@ -1,0 +1,145 @@
+"""Scene files: TOML/JSON round trip, and a clear error for every bad field."""
+import copy
+import json
+import subprocess
+import sys
+
+import pytest
+
+import itsph
+from itsph.scenefile import read_scene, scene_from_dict, scene_to_dict, to_toml, write_scene
+
+GOOD = {
+    "name": "tank", "particle_radius": 0.01, "end_time": 0.5, "fps": 20.0,
+    "container": {"lo": [0.0, 0.0, 0.0], "hi": [0.4, 0.3, 0.2], "open_top": True},
+    "fluid_blocks": [{"lo": [0.0, 0.0, 0.0], "hi": [0.1, 0.2, 0.2]}],
+    "obstacles": [{"lo": [0.25, 0.0, 0.05], "hi": [0.3, 0.05, 0.15]}],
+    "params": {"scheme": "individual", "viscosity": 0.08},
+}
+
+
+def with_change(path, value):
+    d = copy.deepcopy(GOOD)
+    *keys, last = path
+    target = d
+    for k in keys:
+        target = target[k]
+    if value is KeyError:
+        del target[last]
+    else:
+        target[last] = value
+    return d
+
+
+def same_scene(a, b):
+    return scene_to_dict(a) == scene_to_dict(b)
+
+
+@pytest.mark.parametrize("suffix", [".toml", ".json"])
+def test_round_trip(tmp_path, suffix):
+    scene, fps = scene_from_dict(GOOD)
+    assert fps == 20.0 and scene.params.scheme == "individual" and scene.params.viscosity == 0.08
+    assert scene.params.lambda_v == 0.05  # the individual scheme's defaults came with it
+    path = tmp_path / f"scene{suffix}"
+    write_scene(path, scene, fps)
+    again, fps2 = read_scene(path)
+    assert fps2 == fps and same_scene(scene, again)
+    write_scene(tmp_path / f"again{suffix}", again, fps2)
+    assert (tmp_path / f"again{suffix}").read_text() == path.read_text()  # written back identically
+
+
+def test_builtin_scene_round_trips(tmp_path):
+    scene = itsph.Scene.builtin("dam-break-obstacle", particles=2000)
+    write_scene(tmp_path / "s.toml", scene)
+    again, _ = read_scene(tmp_path / "s.toml")
+    assert same_scene(scene, again)
+    a, b = itsph.Simulation(scene), itsph.Simulation(again)
+    assert a.world.fluid_count == b.world.fluid_count and a.params.speed_of_sound == b.params.speed_of_sound
+
+
+BAD = [
+    (("name",), "", "name"),
+    (("name",), 3, "name"),
+    (("particle_radius",), KeyError, "particle_radius"),
+    (("particle_radius",), -0.01, "particle_radius"),
+    (("particle_radius",), 0, "particle_radius"),
+    (("particle_radius",), "0.01", "particle_radius"),
+    (("particle_radius",), True, "particle_radius"),
+    (("particle_radius",), float("nan"), "particle_radius"),
+    (("particle_radius",), 1e-5, "particle_radius.*GiB"),  # too many particles for the memory
+    (("end_time",), -1.0, "end_time"),
+    (("end_time",), float("inf"), "end_time"),
+    (("fps",), 0, "fps"),
+    (("container",), KeyError, "container"),
+    (("container",), [0, 1], "container"),
+    (("container", "lo"), [0, 0], "container.lo"),
+    (("container", "hi"), [0.4, "a", 0.2], "container.hi"),
+    (("container", "hi"), [0.4, -0.3, 0.2], "container.*lo < hi"),
+    (("container", "open_top"), "yes", "container.open_top"),
+    (("container", "colour"), "red", "container.colour"),
+    (("fluid_blocks",), {"lo": [0, 0, 0]}, "fluid_blocks"),
+    (("fluid_blocks", 0, "hi"), KeyError, r"fluid_blocks\[0\]"),
+    (("fluid_blocks", 0, "hi"), [0.1, 0.0, 0.2], r"fluid_blocks\[0\].*lo < hi"),
+    (("fluid_blocks", 0, "hi"), [0.5, 0.2, 0.2], r"fluid_blocks\[0\].*inside the container"),
+    (("fluid_blocks", 0, "lo"), [float("nan"), 0, 0], r"fluid_blocks\[0\].lo"),
+    (("obstacles", 0), "box", r"obstacles\[0\]"),
+    (("obstacles", 0, "hi"), [0.3, 0.05, 0.25], r"obstacles\[0\].*inside the container"),
+    (("params",), [1, 2], "params"),
+    (("params", "viscosity"), -1.0, "params.viscosity"),
+    (("params", "scheme"), "fastest", "params.*scheme"),
+    (("params", "lambda_v"), 0.0, "params.lambda_v"),
+    (("params", "particle_radius"), 0.01, "params.particle_radius"),
+    (("params", "viscosty"), 0.1, "params.viscosty"),
+    (("params", "gravity"), [0, -9.81], "params.*gravity"),
+    (("params", "dt_max"), "big", "params.*dt_max"),
+    (("unknown",), 1, "unknown"),
+]
+
+
+@pytest.mark.parametrize("path,value,pattern", BAD, ids=[f"{'.'.join(map(str, p))}={v!r}" for p, v, _ in BAD])
+def test_bad_scene_field_is_named(path, value, pattern):
+    with pytest.raises(ValueError, match=pattern):
+        scene_from_dict(with_change(path, value), memory_bytes=2**34)
+
+
+def test_overlaps_are_rejected():
+    d = copy.deepcopy(GOOD)
+    d["obstacles"].append({"lo": [0.27, 0.0, 0.1], "hi": [0.35, 0.1, 0.18]})
+    with pytest.raises(ValueError, match=r"obstacles\[1\].*overlap obstacles\[0\]"):
+        scene_from_dict(d)
+    d = copy.deepcopy(GOOD)
+    d["fluid_blocks"].append({"lo": [0.05, 0.1, 0.0], "hi": [0.2, 0.25, 0.2]})
+    with pytest.raises(ValueError, match=r"fluid_blocks\[1\].*overlap fluid_blocks\[0\]"):
+        scene_from_dict(d)
+
+
+def test_bad_files(tmp_path):
+    (tmp_path / "broken.toml").write_text("particle_radius = [\n")
+    with pytest.raises(ValueError, match="not valid TOML"):
+        read_scene(tmp_path / "broken.toml")
+    (tmp_path / "broken.json").write_text("{")
+    with pytest.raises(ValueError, match="not valid JSON"):
+        read_scene(tmp_path / "broken.json")
+    with pytest.raises(ValueError, match="must end in .toml or .json"):
+        read_scene(tmp_path / "scene.yaml")
+    with pytest.raises(ValueError, match="No such file"):
+        read_scene(tmp_path / "missing.toml")
+
+
+def test_cli_runs_a_scene_file_and_reports_bad_ones(tmp_path):
+    d = copy.deepcopy(GOOD)
+    d["particle_radius"], d["end_time"] = 0.02, 0.02
+    (tmp_path / "s.toml").write_text(to_toml(d))
+    out = tmp_path / "run"
+    subprocess.run([sys.executable, "-m", "itsph.cli", "run", str(tmp_path / "s.toml"), "--out", str(out)],
+                   check=True, capture_output=True)
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "completed" and summary["params"]["scheme"] == "individual"
+    info = subprocess.run([sys.executable, "-m", "itsph.cli", "info", str(out)], capture_output=True, text=True,
+                          check=True)
+    assert "completed" in info.stdout and "individual" in info.stdout
+    d["params"]["viscosity"] = -1
+    (tmp_path / "bad.toml").write_text(to_toml(d))
+    proc = subprocess.run([sys.executable, "-m", "itsph.cli", "run", str(tmp_path / "bad.toml")],
+                          capture_output=True, text=True)
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1 and "params.viscosity" in proc.stderr
