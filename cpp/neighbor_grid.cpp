@@ -128,37 +128,25 @@ void NeighborGrid::find_neighbors(const std::vector<Vec3>& query, const std::vec
             if (lin != cached) {
                 cached = lin;
                 n_cand = 0;
-                for (int dz = -1; dz <= 1; ++dz) {
-                    const int z = c[2] + dz;
-                    if (z < 0 || z >= m_dims[2]) continue;
-                    for (int dy = -1; dy <= 1; ++dy) {
-                        const int y = c[1] + dy;
-                        if (y < 0 || y >= m_dims[1]) continue;
-                        for (int dx = -1; dx <= 1; ++dx) {
-                            const int xx = c[0] + dx;
-                            if (xx < 0 || xx >= m_dims[0]) continue;
-                            const std::uint32_t cell = m_zrank[linear(xx, y, z)];
-                            const Index kb = m_cell_start[cell], ke = m_cell_start[cell + 1];
-                            const std::size_t need = n_cand + (ke - kb) + 1;
-                            if (s.cx.size() < need) {
-                                const std::size_t cap = std::max<std::size_t>(2 * need, 256);
-                                s.cx.resize(cap);
-                                s.cy.resize(cap);
-                                s.cz.resize(cap);
-                                s.cj.resize(cap);
-                            }
-                            for (Index kk = kb; kk < ke; ++kk) {
-                                const Index j = m_order[kk];
-                                const Vec3& xj = x[j];
-                                s.cx[n_cand] = xj[0];
-                                s.cy[n_cand] = xj[1];
-                                s.cz[n_cand] = xj[2];
-                                s.cj[n_cand] = j;
-                                ++n_cand;
-                            }
-                        }
+                for_each_cell_range(c, [&](Index kb, Index ke) {
+                    const std::size_t need = n_cand + (ke - kb) + 1;
+                    if (s.cx.size() < need) {
+                        const std::size_t cap = std::max<std::size_t>(2 * need, 256);
+                        s.cx.resize(cap);
+                        s.cy.resize(cap);
+                        s.cz.resize(cap);
+                        s.cj.resize(cap);
                     }
-                }
+                    for (Index kk = kb; kk < ke; ++kk) {
+                        const Index j = m_order[kk];
+                        const Vec3& xj = x[j];
+                        s.cx[n_cand] = xj[0];
+                        s.cy[n_cand] = xj[1];
+                        s.cz[n_cand] = xj[2];
+                        s.cj[n_cand] = j;
+                        ++n_cand;
+                    }
+                });
             }
             if (buf.size() < size + n_cand + 4) buf.resize(std::max(2 * buf.size(), size + n_cand + 4));
             Index* w = buf.data() + size;

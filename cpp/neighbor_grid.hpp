@@ -57,10 +57,10 @@ class NeighborGrid {
     void find_neighbors(const std::vector<Vec3>& query, const std::vector<Vec3>& x,
                         const std::vector<Index>* rows, NeighborList& out) const;
 
-    /// f(j) for every stored point j in the 27 cells around p (a superset of the neighbours).
+    /// f(begin, end) for the sorted-slot range of each of the (up to) 27 cells around the
+    /// cell with coordinates c, in a fixed order (z, then y, then x).
     template <class F>
-    void for_each_candidate(const Vec3& p, F&& f) const {
-        const std::array<int, 3> c = cell_coords(p);
+    void for_each_cell_range(const std::array<int, 3>& c, F&& f) const {
         for (int dz = -1; dz <= 1; ++dz) {
             const int z = c[2] + dz;
             if (z < 0 || z >= m_dims[2]) continue;
@@ -71,10 +71,18 @@ class NeighborGrid {
                     const int x = c[0] + dx;
                     if (x < 0 || x >= m_dims[0]) continue;
                     const std::uint32_t cell = m_zrank[linear(x, y, z)];
-                    for (Index k = m_cell_start[cell]; k < m_cell_start[cell + 1]; ++k) f(m_order[k]);
+                    f(m_cell_start[cell], m_cell_start[cell + 1]);
                 }
             }
         }
+    }
+
+    /// f(j) for every stored point j in the 27 cells around p (a superset of the neighbours).
+    template <class F>
+    void for_each_candidate(const Vec3& p, F&& f) const {
+        for_each_cell_range(cell_coords(p), [&](Index kb, Index ke) {
+            for (Index k = kb; k < ke; ++k) f(m_order[k]);
+        });
     }
 
     Real cell_size() const { return m_cell_size; }
