@@ -2,11 +2,13 @@
 
     itsph scenes
     itsph run dam-break --until 1 --fps 30 --out runs/dam-break
+    itsph render runs/dam-break --frames last --color speed
 """
 from __future__ import annotations
 
 import argparse
 import json
+import signal
 import sys
 import time
 from pathlib import Path
@@ -49,6 +51,48 @@ class Progress:
             self.stream.write("\n")
 
 
+class _Interrupted(Exception):
+    """Raised at a frame boundary after Ctrl-C (SIGINT) was received."""
+
+
+class _StopOnSigint:
+    """While active, the first SIGINT only asks the run to stop after the frame being computed.
+
+    The engine releases the GIL and does not look at signals, so a KeyboardInterrupt
+    could otherwise surface at any bytecode after it returns, e.g. halfway through
+    writing a frame. With this the run stops at a frame boundary: the frame at the
+    stop time is written, then the summary. A second SIGINT raises KeyboardInterrupt
+    at once (files are still written atomically). If SIGINT is ignored (SIG_IGN) or
+    this is not the main thread, nothing is changed.
+    """
+
+    def __init__(self) -> None:
+        self.requested = False
+        self.previous = None
+
+    def _handler(self, signum, frame) -> None:
+        if self.requested:
+            raise KeyboardInterrupt
+        self.requested = True
+
+    def __enter__(self) -> "_StopOnSigint":
+        try:
+            if signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+                self.previous = signal.signal(signal.SIGINT, self._handler)
+        except ValueError:  # not the main thread
+            self.previous = None
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if self.previous is not None:
+            signal.signal(signal.SIGINT, self.previous)
+            self.previous = None
+
+    def check(self) -> None:
+        if self.requested:
+            raise _Interrupted
+
+
 def _run(args) -> int:
     settings = {}
     if args.scheme:
@@ -74,34 +118,54 @@ def _run(args) -> int:
     sim = Simulation(scene)
     print(f"itsph: {scene.name}: {sim.world.fluid_count} fluid + {sim.world.boundary_count} boundary particles, "
           f"scheme {sim.params.scheme}, until {until:g} s, writing to {out}", file=sys.stderr)
-    writer = FrameWriter(out, sim)
-    writer.write_frame()
-    progress = Progress(until)
     status, error = "completed", None
-    try:
-        def frame(s):
+    # SIGINT only sets a flag from here until the summary is written (see _StopOnSigint).
+    with _StopOnSigint() as stop:
+        writer = FrameWriter(out, sim)
+        try:
             writer.write_frame()
-            progress.update(s)
-        sim.advance(until, frame, every=1.0 / args.fps)
-    except KeyboardInterrupt:
-        status = "interrupted"
-    except _core.BlowUpError as err:
-        status, error = "blew up", str(err)
-    finally:
-        progress.close()
-    write_json(out / "summary.json", {
-        "scene": scene.name, "status": status, "error": error, "sim_time": sim.time, "until": until,
-        "fluid_particles": sim.world.fluid_count, "boundary_particles": sim.world.boundary_count,
-        "params": {name: getattr(sim.params, name) for name in
-                   ("particle_radius", "rest_density", "speed_of_sound", "viscosity", "boundary_friction",
-                    "scheme", "dt_fixed", "dt_max", "lambda_v", "lambda_f", "lambda_c")},
-        "stats": sim.stats, "frames": len(writer.frames), "machine": machine(),
-        "version": _version()})
+            progress = Progress(until)
+            stop.check()
+
+            def frame(s):
+                writer.write_frame()
+                progress.update(s)
+                stop.check()
+            try:
+                sim.advance(until, frame, every=1.0 / args.fps)
+            finally:
+                progress.close()
+        except (KeyboardInterrupt, _Interrupted):
+            status = "interrupted"
+        except _core.BlowUpError as err:
+            status, error = "blew up", str(err)
+        write_json(out / "summary.json", {
+            "scene": scene.name, "status": status, "error": error, "sim_time": sim.time, "until": until,
+            "fluid_particles": sim.world.fluid_count, "boundary_particles": sim.world.boundary_count,
+            "params": {name: getattr(sim.params, name) for name in
+                       ("particle_radius", "rest_density", "speed_of_sound", "viscosity", "boundary_friction",
+                        "scheme", "dt_fixed", "dt_max", "lambda_v", "lambda_f", "lambda_c")},
+            "stats": sim.stats, "frames": len(writer.frames), "machine": machine(),
+            "version": _version()})
     if error:
         print(f"itsph: {error}", file=sys.stderr)
     print(f"itsph: {status} at t = {sim.time:.4f} s; {len(writer.frames)} frames in {out.resolve()} "
           f"(open {out.resolve() / 'fluid.pvd'} in ParaView)")
     return 0 if status == "completed" else (130 if status == "interrupted" else 3)
+
+
+def _render(args) -> int:
+    from . import render
+    try:
+        written = render.render_run(args.run_dir, frames=args.frames, color=args.color, out=args.out)
+    except ImportError:
+        print(f"itsph: {render.INSTALL_HINT}", file=sys.stderr)
+        return 2
+    for path in written:
+        print(path)
+    if not any(p.name == "timeline.png" for p in written):
+        print(f"itsph: no steps.csv in {args.run_dir}, so no timeline.png", file=sys.stderr)
+    return 0
 
 
 def _info(run_dir: str) -> int:
@@ -140,10 +204,18 @@ def main(argv=None) -> int:
     run.add_argument("--particles", type=int, help="about this many fluid particles")
     info = sub.add_parser("info", help="what a run folder holds (its summary.json)")
     info.add_argument("run_dir")
+    ren = sub.add_parser("render", help="PNG previews of a run's frames and a time-step timeline (needs matplotlib)")
+    ren.add_argument("run_dir")
+    ren.add_argument("--frames", default="last", help="all, last (default) or a comma list of frame numbers: 0,5,10")
+    ren.add_argument("--color", choices=["speed", "active"], default="speed",
+                     help="colour particles by speed |v| (default) or by the active flag of the last step")
+    ren.add_argument("--out", help="folder for the PNGs (default RUN_DIR/render)")
     args = parser.parse_args(argv)
     try:
         if args.command == "info":
             return _info(args.run_dir)
+        if args.command == "render":
+            return _render(args)
         if args.command == "scenes":
             for name in builtin_scene_names():
                 s = _core.builtin_scene(name)
@@ -153,6 +225,9 @@ def main(argv=None) -> int:
     except ValueError as err:
         print(f"itsph: error: {err}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print("itsph: interrupted", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":

@@ -1,0 +1,167 @@
+"""PNG previews of a run folder: particles projected on the x–y plane, and a Δt/active timeline.
+
+Needs matplotlib (``pip install itsph[render]``); it is imported only when a
+picture is drawn, and always with the non-interactive Agg canvas, so this works
+on machines without a display.
+
+    from itsph.render import render_run
+    render_run("runs/dam-break", frames="last", color="speed")
+"""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import meshio
+import numpy as np
+
+from .output import _atomic_write, read_pvd, read_steps
+
+INSTALL_HINT = "rendering needs matplotlib: pip install itsph[render]"
+COLORS = ("speed", "active")
+
+
+def _matplotlib():
+    """(Figure, FigureCanvasAgg), or ImportError naming the extra to install."""
+    try:
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
+    except ImportError as err:
+        raise ImportError(f"{INSTALL_HINT} ({err})") from None
+    return Figure, FigureCanvasAgg
+
+
+def select_frames(spec: str, count: int) -> list[int]:
+    """Frame indices from 'all', 'last' or a comma list like '0,5,10' (negative counts from the end)."""
+    spec = spec.strip()
+    if count == 0:
+        raise ValueError("the run has no frames")
+    if spec == "all":
+        return list(range(count))
+    if spec == "last":
+        return [count - 1]
+    out = []
+    for part in spec.split(","):
+        try:
+            i = int(part)
+        except ValueError:
+            raise ValueError(f"--frames must be all, last or a comma list of frame numbers, got {spec!r}") from None
+        j = i + count if i < 0 else i
+        if not 0 <= j < count:
+            raise ValueError(f"--frames: frame {i} does not exist (the run has frames 0..{count - 1})")
+        out.append(j)
+    return out
+
+
+def _save(fig, canvas_cls, path: Path) -> None:
+    canvas_cls(fig)
+    _atomic_write(path, lambda tmp: fig.savefig(tmp, format="png", dpi=100))
+
+
+def _bounds(*point_sets: np.ndarray) -> tuple[tuple[float, float], tuple[float, float]]:
+    pts = [p[:, :2] for p in point_sets if len(p)]
+    if not pts:
+        return (0.0, 1.0), (0.0, 1.0)
+    allp = np.concatenate(pts)
+    lo, hi = allp.min(axis=0), allp.max(axis=0)
+    pad = 0.03 * max(float((hi - lo).max()), 1e-9)
+    return (lo[0] - pad, hi[0] + pad), (lo[1] - pad, hi[1] + pad)
+
+
+def render_frame(path: Path, mesh: meshio.Mesh, boundary: np.ndarray, *, color: str = "speed",
+                 time: float | None = None, vmax: float | None = None, title: str = "") -> Path:
+    """One PNG: fluid particles of `mesh` on the x–y plane over grey boundary particles."""
+    if color not in COLORS:
+        raise ValueError(f"--color must be one of {', '.join(COLORS)}, got {color!r}")
+    Figure, Canvas = _matplotlib()
+    x = np.asarray(mesh.points)
+    order = np.argsort(x[:, 2], kind="stable")  # viewed from +z: nearer particles drawn on top
+    x = x[order]
+    fig = Figure(figsize=(8, 5))
+    ax = fig.add_subplot()
+    (x0, x1), (y0, y1) = _bounds(x, boundary)
+    size = float(np.clip(8000.0 / max(1, len(x)), 1.0, 12.0))
+    if len(boundary):
+        ax.scatter(boundary[:, 0], boundary[:, 1], s=float(np.clip(2000.0 / len(boundary), 0.3, 4.0)), c="0.7",
+                   linewidths=0, label="boundary")
+    if color == "speed":
+        if "velocity" not in mesh.point_data:
+            raise ValueError(f"{path.name}: the frame has no 'velocity' array")
+        speed = np.linalg.norm(np.asarray(mesh.point_data["velocity"]).reshape(len(x), -1)[order], axis=1)
+        sc = ax.scatter(x[:, 0], x[:, 1], s=size, c=speed, cmap="viridis", vmin=0.0,
+                        vmax=vmax if vmax else max(float(speed.max(initial=0.0)), 1e-9), linewidths=0)
+        fig.colorbar(sc, ax=ax, label="speed |v| [m/s]")
+    else:
+        if "active" not in mesh.point_data:
+            raise ValueError(f"{path.name}: the frame has no 'active' array (written by an older itsph?)")
+        active = np.asarray(mesh.point_data["active"]).reshape(-1)[order] != 0
+        ax.scatter(x[~active, 0], x[~active, 1], s=size, c="tab:blue", linewidths=0,
+                   label=f"waiting ({int((~active).sum())})")
+        ax.scatter(x[active, 0], x[active, 1], s=size, c="tab:orange", linewidths=0,
+                   label=f"active ({int(active.sum())})")
+        ax.legend(loc="upper right", markerscale=max(1.0, 6.0 / size), fontsize="small")
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(title + (f"  t = {time:.4f} s" if time is not None else ""))
+    _save(fig, Canvas, path)
+    return path
+
+
+def render_timeline(path: Path, steps: dict[str, np.ndarray], title: str = "") -> Path:
+    """timeline.png: the last step's Δt (log scale) and active fraction at each frame time."""
+    Figure, Canvas = _matplotlib()
+    t, dt, act = steps["time"], steps["dt"], steps["active_fraction"]
+    keep = dt > 0  # the frame before the first step has no step
+    fig = Figure(figsize=(8, 5))
+    ax1, ax2 = fig.subplots(2, 1, sharex=True)
+    ax1.plot(t[keep], dt[keep], ".-", color="tab:blue")
+    if keep.any():
+        ax1.set_yscale("log")
+    ax1.set_ylabel("Δt of last step [s]")
+    ax1.grid(True, which="both", alpha=0.3)
+    ax2.plot(t[keep], 100.0 * act[keep], ".-", color="tab:orange")
+    ax2.set_ylim(0, 105)
+    ax2.set_ylabel("active [%]")
+    ax2.set_xlabel("simulated time [s]")
+    ax2.grid(True, alpha=0.3)
+    ax1.set_title(title or "time steps")
+    _save(fig, Canvas, path)
+    return path
+
+
+def render_run(run_dir: str | os.PathLike, frames: str = "last", color: str = "speed",
+               out: str | os.PathLike | None = None) -> list[Path]:
+    """PNGs of the chosen frames of a run folder (frame_NNNNN.png) and timeline.png; returns their paths.
+
+    Frames are those fluid.pvd lists (the complete ones). The speed colour scale is
+    shared by all rendered frames. timeline.png needs steps.csv (written by
+    `itsph run`); without it the timeline is skipped.
+    """
+    run = Path(run_dir)
+    pvd = run / "fluid.pvd"
+    if not pvd.is_file():
+        raise ValueError(f"{run}: not a run folder (no fluid.pvd)")
+    if color not in COLORS:
+        raise ValueError(f"--color must be one of {', '.join(COLORS)}, got {color!r}")
+    _matplotlib()  # fail before doing any work
+    series = read_pvd(pvd)
+    chosen = select_frames(frames, len(series))
+    out_dir = Path(out) if out is not None else run / "render"
+    out_dir.mkdir(parents=True, exist_ok=True)
+    bpath = run / "boundary.vtu"
+    boundary = np.asarray(meshio.read(bpath).points) if bpath.is_file() else np.zeros((0, 3))
+    meshes = [(i, series[i][0], meshio.read(run / series[i][1])) for i in chosen]
+    vmax = None
+    if color == "speed":
+        speeds = [np.linalg.norm(np.asarray(m.point_data["velocity"]).reshape(len(m.points), -1), axis=1).max(
+            initial=0.0) for _, _, m in meshes if "velocity" in m.point_data]
+        vmax = max(speeds, default=0.0) or None
+    written = [render_frame(out_dir / f"frame_{i:05d}.png", m, boundary, color=color, time=t, vmax=vmax,
+                            title=f"{run.name} frame {i}") for i, t, m in meshes]
+    steps = run / "steps.csv"
+    if steps.is_file():
+        written.append(render_timeline(out_dir / "timeline.png", read_steps(steps), title=f"{run.name}: time steps"))
+    return written

@@ -1,0 +1,175 @@
+"""Run folders: per-particle active/individual_dt arrays, steps.csv, `itsph render`, Ctrl-C."""
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+import xml.etree.ElementTree as ET
+
+import meshio
+import numpy as np
+import pytest
+
+import itsph
+from itsph.output import STEPS_COLUMNS, FrameWriter, read_steps
+
+CLI = [sys.executable, "-m", "itsph.cli"]
+# one thread: these runs are small, and OpenMP barriers on a busy shared machine only slow them down
+ENV = dict(os.environ, OMP_NUM_THREADS="1")
+
+
+def pvd_frames(run):
+    return [(float(d.get("timestep")), d.get("file")) for d in ET.parse(run / "fluid.pvd").getroot().iter("DataSet")]
+
+
+@pytest.fixture(scope="module")
+def individual_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("ind") / "run"
+    subprocess.run(CLI + ["run", "dam-break", "--particles", "1000", "--until", "0.06", "--fps", "50",
+                          "--scheme", "individual", "--out", str(out)],
+                   capture_output=True, text=True, check=True, env=ENV)
+    return out
+
+
+def test_individual_frames_carry_active_and_individual_dt(individual_run):
+    frames = pvd_frames(individual_run)
+    steps = read_steps(individual_run / "steps.csv")
+    assert len(frames) == 4
+    for k, (t, name) in enumerate(frames):
+        mesh = meshio.read(individual_run / name)
+        pd = mesh.point_data
+        assert {"velocity", "density", "pressure", "id", "active", "individual_dt"} <= set(pd)
+        active, dti = np.asarray(pd["active"]).ravel(), np.asarray(pd["individual_dt"]).ravel()
+        assert len(active) == len(dti) == len(mesh.points) == 1000
+        assert np.issubdtype(active.dtype, np.integer) and set(np.unique(active)) <= {0, 1}
+        assert np.issubdtype(dti.dtype, np.floating) and np.isfinite(dti).all()
+        if k == 0:  # before the first step: all active, no step taken yet
+            assert active.all() and steps["dt"][0] == 0
+            continue
+        assert (dti > 0).all() and dti.max() < 0.02
+        # the frame's flags are the last step's: their mean is the logged active fraction
+        assert active.mean() == pytest.approx(steps["active_fraction"][k], abs=1e-6)
+        assert 0 < active.mean() < 1  # individual stepping really leaves some particles waiting
+
+
+def test_global_scheme_writes_active_ones_and_no_individual_dt(tmp_path):
+    sim = itsph.Simulation(itsph.Scene.builtin("dam-break", 300), scheme="global")
+    sim.advance(0.004)
+    writer = FrameWriter(tmp_path, sim)
+    mesh = meshio.read(writer.write_frame())
+    assert "individual_dt" not in mesh.point_data
+    active = np.asarray(mesh.point_data["active"]).ravel()
+    assert len(active) == len(mesh.points) and (active == 1).all()
+    steps = read_steps(tmp_path / "steps.csv")
+    assert steps["time"][0] == pytest.approx(sim.time) and steps["dt"][0] == pytest.approx(sim.report["dt"])
+    assert steps["active_fraction"][0] == 1.0
+
+
+def test_steps_csv_one_row_per_frame(individual_run):
+    text = (individual_run / "steps.csv").read_text()
+    lines = text.splitlines()
+    assert lines[0] == ",".join(STEPS_COLUMNS) and text.endswith("\n")
+    steps = read_steps(individual_run / "steps.csv")
+    frames = pvd_frames(individual_run)
+    assert list(steps["frame"]) == list(range(len(frames)))
+    assert steps["time"] == pytest.approx([t for t, _ in frames], abs=1e-9)
+    assert (steps["dt"][1:] > 0).all() and (steps["v_max"][1:] > 0).all()
+    assert np.isfinite(steps["max_density_error"]).all()
+
+
+def test_read_steps_ignores_a_torn_last_line(tmp_path):
+    path = tmp_path / "steps.csv"
+    path.write_text(",".join(STEPS_COLUMNS) + "\n0,0,0,0,0,0\n1,0.02,1e-4,0.5,0.3,0.01\n2,0.04,1e-")
+    steps = read_steps(path)
+    assert list(steps["frame"]) == [0, 1] and steps["active_fraction"][1] == 0.5
+
+
+def _is_png(path):
+    return path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_render_frames_and_timeline(individual_run, tmp_path):
+    pytest.importorskip("matplotlib")
+    out = tmp_path / "pics"
+    proc = subprocess.run(CLI + ["render", str(individual_run), "--frames", "0,-1", "--color", "active",
+                                 "--out", str(out)], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    assert sorted(p.name for p in out.iterdir()) == ["frame_00000.png", "frame_00003.png", "timeline.png"]
+    assert all(_is_png(p) for p in out.iterdir())
+    proc = subprocess.run(CLI + ["render", str(individual_run)], capture_output=True, text=True)  # last, speed
+    assert proc.returncode == 0, proc.stderr
+    default = individual_run / "render"
+    assert sorted(p.name for p in default.iterdir()) == ["frame_00003.png", "timeline.png"]
+    assert not [p for p in default.iterdir() if p.name.startswith(".")]
+
+
+def test_render_all_frames_in_process(individual_run, tmp_path):
+    pytest.importorskip("matplotlib")
+    from itsph.render import render_run
+    written = render_run(individual_run, frames="all", color="speed", out=tmp_path)
+    assert [p.name for p in written] == [f"frame_{i:05d}.png" for i in range(4)] + ["timeline.png"]
+    assert all(_is_png(p) for p in written)
+
+
+@pytest.mark.parametrize("args, message", [(["--frames", "7"], "frame 7 does not exist"),
+                                           (["--frames", "x"], "--frames must be")])
+def test_render_bad_frames_exit_2(individual_run, tmp_path, args, message):
+    pytest.importorskip("matplotlib")
+    proc = subprocess.run(CLI + ["render", str(individual_run), "--out", str(tmp_path)] + args,
+                          capture_output=True, text=True)
+    assert proc.returncode == 2 and message in proc.stderr
+
+
+def test_render_not_a_run_folder_exit_2(tmp_path):
+    proc = subprocess.run(CLI + ["render", str(tmp_path)], capture_output=True, text=True)
+    assert proc.returncode == 2 and "not a run folder" in proc.stderr
+
+
+def test_render_without_matplotlib_exits_2_naming_the_extra(individual_run, tmp_path):
+    code = ("import sys; sys.modules['matplotlib'] = None; from itsph.cli import main; "
+            f"sys.exit(main(['render', {str(individual_run)!r}, '--out', {str(tmp_path)!r}]))")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert proc.returncode == 2
+    assert proc.stderr.count("\n") == 1 and "pip install itsph[render]" in proc.stderr
+    assert not list(tmp_path.iterdir())
+
+
+def test_ctrl_c_stops_cleanly_with_complete_frames(tmp_path):
+    out = tmp_path / "run"
+    log = open(tmp_path / "log.txt", "w")
+    # SIGINT may be ignored in the test runner (background jobs); the child must see the default handler
+    proc = subprocess.Popen(CLI + ["run", "dam-break", "--particles", "2000", "--until", "5", "--fps", "50",
+                                   "--out", str(out)], stdout=log, stderr=subprocess.STDOUT, env=ENV,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    try:
+        deadline = time.monotonic() + 60
+        while len(list(out.glob("fluid_*.vtu"))) < 3:
+            assert proc.poll() is None, (tmp_path / "log.txt").read_text()
+            assert time.monotonic() < deadline, "no 3 frames within 60 s"
+            time.sleep(0.05)
+        proc.send_signal(signal.SIGINT)
+        rc = proc.wait(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+        log.close()
+    output = (tmp_path / "log.txt").read_text()
+    assert rc == 130, output
+    assert "Traceback" not in output
+    summary = json.loads((out / "summary.json").read_text())
+    frames = pvd_frames(out)
+    assert summary["status"] == "interrupted"
+    assert 0 < summary["sim_time"] < 5
+    assert summary["frames"] == len(frames) >= 3
+    assert summary["sim_time"] == pytest.approx(frames[-1][0], abs=1e-9)  # stopped at a written frame
+    for t, name in frames:
+        mesh = meshio.read(out / name)
+        assert len(mesh.points) == summary["fluid_particles"]
+        assert {"velocity", "density", "pressure", "id", "active"} <= set(mesh.point_data)
+        assert np.isfinite(mesh.point_data["density"]).all()
+    steps = read_steps(out / "steps.csv")
+    assert steps["time"] == pytest.approx([t for t, _ in frames], abs=1e-9)
+    assert not [p.name for p in out.iterdir() if p.name.startswith(".")]
+    assert sorted(p.name for p in out.glob("fluid_*.vtu")) == sorted(name for _, name in frames)
