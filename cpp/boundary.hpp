@@ -22,6 +22,11 @@ struct BoundarySet {
     std::vector<Real> volume;  ///< Akinci volume V_b [m^3], (B,)
     std::vector<Real> psi;     ///< Ψ_b = γ_b ρ0 V_b [kg], (B,)
     std::vector<Vec3> v;       ///< velocity [m/s], (B,); zero for static solids
+    // Particles [static_count, B) belong to dynamic bodies:
+    std::size_t static_count = 0;      ///< particles of the static solids, first in the arrays
+    std::vector<std::uint32_t> body;   ///< body of each dynamic particle, (B − static_count,)
+    std::vector<Vec3> x_local;         ///< position in its body's frame [m], (B − static_count,)
+    std::vector<Vec3> force;           ///< force of the fluid on it, Eq. 12 [N], (B − static_count,)
 
     std::size_t size() const { return x.size(); }
 };

@@ -15,6 +15,7 @@ const char* stage_name(Stage s) {
         case Stage::DensityPressure: return "density_pressure";
         case Stage::Accelerations: return "accelerations";
         case Stage::TimeStep: return "time_step";
+        case Stage::RigidBodies: return "rigid_bodies";
         case Stage::Integrate: return "integrate";
         case Stage::Count: break;
     }
@@ -63,6 +64,7 @@ void fill_block(const Box& block, const SceneSetup& s, Real d, std::vector<Vec3>
                 if (!s.container.contains(p, -(r - tol))) continue;
                 bool in_solid = false;
                 for (const Box& o : s.obstacles) in_solid = in_solid || o.contains(p, r - tol);
+                for (const RigidBodySettings& b : s.bodies) in_solid = in_solid || b.contains(p, r - tol);
                 if (!in_solid) out.push_back(p);
             }
 }
@@ -115,6 +117,7 @@ World::World(const SimParams& params, const SceneSetup& setup)
     m_fluid.x = x;
     for (std::size_t i = 0; i < x.size(); ++i) m_fluid.id[i] = static_cast<Index>(i);
     init_boundary(std::move(xb));
+    init_bodies(setup);
 }
 
 World::World(const SimParams& params, const Box& domain, const std::vector<Vec3>& x, const std::vector<Vec3>& v,
@@ -153,7 +156,118 @@ void World::init_boundary(std::vector<Vec3> xb) {
     m_boundary.psi.resize(m_boundary.size());
     for (std::size_t b = 0; b < m_boundary.size(); ++b) m_boundary.psi[b] = m_params.boundary_volume_factor * m_params.rest_density * m_boundary.volume[b];
     m_boundary.v.assign(m_boundary.size(), Vec3::Zero());
+    m_boundary.static_count = m_boundary.size();
     if (m_params.scheme == Scheme::Individual) m_fluid.enable_individual();
+}
+
+void World::init_bodies(const SceneSetup& setup) {
+    if (setup.bodies.empty()) return;  // no dynamic body: no Bullet world
+    for (std::size_t b = 0; b < setup.bodies.size(); ++b) {
+        const RigidBodySettings& s = setup.bodies[b];
+        const std::string field = "bodies[" + std::to_string(b) + "]";
+        if (!s.size.allFinite() || !(s.size.minCoeff() > 0))
+            throw std::invalid_argument(field + ".size must be finite and > 0 on every axis");
+        if (!std::isfinite(s.density) || !(s.density > 0))
+            throw std::invalid_argument(field + ".density must be finite and > 0, got " + std::to_string(s.density));
+        if (!s.position.allFinite() || !s.velocity.allFinite() || !s.angular_velocity.allFinite() ||
+            !std::isfinite(s.orientation.norm()) || !(s.orientation.norm() > 0))
+            throw std::invalid_argument(field + ": position, orientation and velocities must be finite");
+        if (!setup.container.contains(s.position))
+            throw std::invalid_argument(field + ".position must be inside the container");
+    }
+    SceneSetup normalised = setup;
+    for (RigidBodySettings& s : normalised.bodies) s.orientation.normalize();
+    m_coupling = std::make_unique<RigidCoupling>(normalised.bodies, setup.container, setup.open_top,
+                                                 setup.obstacles, m_params.gravity);
+    // Each body: one layer of particles r behind its surface, Akinci volumes of its own.
+    const Real r = m_params.particle_radius, d = m_params.spacing();
+    BoundarySet& bs = m_boundary;
+    bs.static_count = bs.size();
+    for (std::size_t b = 0; b < normalised.bodies.size(); ++b) {
+        const Vec3 half = (normalised.bodies[b].size / 2 - Vec3::Constant(r)).cwiseMax(Vec3::Zero());
+        const std::vector<Vec3> local = sample_box_surface(Box{-half, half}, d, false);
+        const std::vector<Real> volume = akinci_volumes(local, m_constants.kernel);
+        for (std::size_t k = 0; k < local.size(); ++k) {
+            bs.x_local.push_back(local[k]);
+            bs.body.push_back(static_cast<std::uint32_t>(b));
+            bs.volume.push_back(volume[k]);
+            bs.psi.push_back(m_params.boundary_volume_factor * m_params.rest_density * volume[k]);
+        }
+    }
+    const std::size_t dynamic = bs.x_local.size();
+    bs.x.resize(bs.static_count + dynamic);
+    bs.v.resize(bs.static_count + dynamic);
+    bs.force.assign(dynamic, Vec3::Zero());
+    m_dynamic_rows.resize(dynamic);
+    for (std::size_t k = 0; k < dynamic; ++k) m_dynamic_rows[k] = static_cast<Index>(bs.static_count + k);
+    place_body_particles();
+    m_boundary_grid->build(bs.x);
+}
+
+void World::place_body_particles() {
+    BoundarySet& bs = m_boundary;
+    parallel_for(bs.x_local.size(), [&](std::size_t k) {
+        const RigidBodyState& s = m_coupling->state(bs.body[k]);
+        const Vec3 arm = s.orientation * bs.x_local[k];
+        bs.x[bs.static_count + k] = s.position + arm;                         // x = R x_local + c
+        bs.v[bs.static_count + k] = s.velocity + s.angular_velocity.cross(arm);  // v = v_c + ω × (x − c)
+    });
+}
+
+void World::compute_body_forces() {
+    if (!m_coupling) return;
+    BoundarySet& bs = m_boundary;
+    m_fluid_grid->find_neighbors(bs.x, m_fluid.x, &m_dynamic_rows, m_body_fluid_nbrs);
+    const CubicSplineKernel& W = m_constants.kernel;
+    const Real h = W.h(), eps_h2 = 0.01 * h * h;
+    const Real fric = m_constants.sigma * h * m_constants.sound_speed / 2;  // ν ρ_i, as in Eq. 11
+    const Real m = m_constants.mass;
+    // Eq. 12, the counterpart of Eqs. 10–11 pair by pair: the fluid particle i gets
+    // −m (k p_i/ρ_i² + Π_ik) Ψ_k ∇W_ik, the boundary particle k the opposite.
+    parallel_for(m_dynamic_rows.size(), [&](std::size_t r) {
+        const Index k = m_dynamic_rows[r];
+        Vec3 f = Vec3::Zero();
+        for (Index n = m_body_fluid_nbrs.begin(r); n < m_body_fluid_nbrs.end(r); ++n) {
+            const Index i = m_body_fluid_nbrs.indices[n];
+            const Vec3 xik = m_fluid.x[i] - bs.x[k];
+            const Real rhoi = m_fluid.rho[i];
+            const Real kb = m_fluid.p[i] >= 0 ? Real(2) : m_constants.adhesion;
+            Real coeff = kb * (m_fluid.p[i] / (rhoi * rhoi));
+            const Real vx = (m_fluid.v[i] - bs.v[k]).dot(xik);
+            if (vx < 0) coeff += -(fric / rhoi) * vx / (xik.squaredNorm() + eps_h2);
+            f += (m * coeff) * W.grad_w(xik);
+        }
+        bs.force[r] = bs.psi[k] * f;
+    });
+}
+
+void World::wake_near_bodies() {
+    if (!m_coupling) return;
+    // Line 17 with moving boundary neighbours: Δt_i ≤ λ_v h / |v_i − v_k| (serial: a min
+    // per fluid particle over the bodies' particles, the same for any thread count).
+    const BoundarySet& bs = m_boundary;
+    const Real lh = m_params.lambda_v * m_params.support();
+    for (std::size_t r = 0; r < m_dynamic_rows.size(); ++r) {
+        const Index k = m_dynamic_rows[r];
+        for (Index n = m_body_fluid_nbrs.begin(r); n < m_body_fluid_nbrs.end(r); ++n) {
+            const Index i = m_body_fluid_nbrs.indices[n];
+            const Real rel = (m_fluid.v[i] - bs.v[k]).norm();
+            if (rel > 0) m_fluid.individual_dt[i] = std::min(m_fluid.individual_dt[i], lh / rel);
+        }
+    }
+}
+
+void World::advance_bodies(Real dt) {
+    if (!m_coupling) return;
+    const BoundarySet& bs = m_boundary;
+    std::vector<Vec3> force(m_coupling->size(), Vec3::Zero()), torque(m_coupling->size(), Vec3::Zero());
+    for (std::size_t r = 0; r < bs.force.size(); ++r) {  // a fixed order: deterministic sums
+        const std::uint32_t b = bs.body[r];
+        force[b] += bs.force[r];                                                            // Eq. 13
+        torque[b] += (bs.x[bs.static_count + r] - m_coupling->state(b).position).cross(bs.force[r]);  // Eq. 14
+    }
+    m_coupling->step(force, torque, dt);
+    place_body_particles();
 }
 
 template <class F>
@@ -161,13 +275,14 @@ void World::timed(Stage s, F&& f) {
     const auto start = std::chrono::steady_clock::now();
     f();
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    m_report.stage_seconds[static_cast<int>(s)] = sec;
+    m_report.stage_seconds[static_cast<int>(s)] += sec;  // a stage may run in two parts
     m_stats.stage_seconds[static_cast<int>(s)] += sec;
 }
 
 void World::step(Real max_dt) {
     m_report.step = m_stats.steps;
     m_report.t = m_time;
+    m_report.stage_seconds.fill(0);
     const Real dt = m_params.scheme == Scheme::Individual ? step_individual(max_dt) : step_global(max_dt);
     m_time += dt;
     m_report.dt = dt;
@@ -185,7 +300,11 @@ Real World::step_global(Real max_dt) {
     timed(Stage::Accelerations, [&] { compute_accelerations(); });       // 4. dv/dt (Eqs. 5, 10, 11)
     Real dt = 0;
     timed(Stage::TimeStep, [&] { dt = choose_dt(max_dt); });             // 5. Δt (constant or Eq. 19)
-    timed(Stage::Integrate, [&] { integrate(dt); });                     // 6. v, x (Eqs. 23–24, Δt' = Δt)
+    timed(Stage::RigidBodies, [&] {                                      // 6. Eqs. 12–14, Bullet by Δt
+        compute_body_forces();
+        advance_bodies(dt);
+    });
+    timed(Stage::Integrate, [&] { integrate(dt); });                     // 7. v, x (Eqs. 23–24, Δt' = Δt)
     m_report.active = m_fluid.size();
     m_report.active_fraction = m_fluid.empty() ? 0 : 1;
     return dt;
@@ -224,9 +343,16 @@ Real World::step_individual(Real max_dt) {
             m_all_lists_valid = true;
         }
         compute_individual_dt(f, m_all_fluid_nbrs);                            // line 17
+    });
+    timed(Stage::RigidBodies, [&] {
+        compute_body_forces();                                                 // lines 14–15 (Eq. 12)
+        wake_near_bodies();                                                    // line 17, moving neighbours
+    });
+    timed(Stage::TimeStep, [&] {
         dt = std::min({min_individual_dt(f), m_params.dt_max, max_dt});       // line 18 (Eq. 21)
         update_extrema();
     });
+    timed(Stage::RigidBodies, [&] { advance_bodies(dt); });                   // lines 19–22
     timed(Stage::Integrate, [&] { integrate_individual(dt); });               // lines 23–26
     m_report.active = m_active_rows.size();
     m_report.active_fraction = f.empty() ? 0 : static_cast<Real>(m_active_rows.size()) / static_cast<Real>(f.size());
@@ -240,6 +366,7 @@ void World::advance_to(Real t_end) {
 }
 
 void World::build_grid() {
+    if (m_coupling) m_boundary_grid->build(m_boundary.x);  // bodies move their boundary particles
     m_fluid_grid->build(m_fluid.x);
     if (reorder_due()) {
         m_fluid.permute(m_fluid_grid->order());

@@ -15,6 +15,7 @@
 #include "fluid_state.hpp"
 #include "neighbor_grid.hpp"
 #include "params.hpp"
+#include "rigid_coupling.hpp"
 #include "time_stepping.hpp"
 #include "wcsph.hpp"
 
@@ -26,10 +27,11 @@ struct SceneSetup {
     bool open_top = true;           ///< no wall at y = container.hi.y
     std::vector<Box> fluid_blocks;  ///< boxes filled with fluid particles on a lattice of spacing d [m]
     std::vector<Box> obstacles;     ///< static solid boxes [m]
+    std::vector<RigidBodySettings> bodies;  ///< dynamic boxes, coupled through Bullet
 };
 
 /// The stages of one step; their timers are what the bench prints.
-enum class Stage : int { Grid, NeighborLists, DensityPressure, Accelerations, TimeStep, Integrate, Count };
+enum class Stage : int { Grid, NeighborLists, DensityPressure, Accelerations, TimeStep, RigidBodies, Integrate, Count };
 constexpr int kStageCount = static_cast<int>(Stage::Count);
 const char* stage_name(Stage s);
 
@@ -104,9 +106,18 @@ class World {
     const StepReport& last_report() const { return m_report; }
     const RunStats& stats() const { return m_stats; }
     Real total_mass() const { return m_constants.mass * static_cast<Real>(m_fluid.size()); }
+    /// The rigid bodies (null without dynamic bodies: then there is no Bullet world).
+    const RigidCoupling* rigid_bodies() const { return m_coupling.get(); }
+
+    // Rigid coupling stages (no-ops without bodies):
+    void compute_body_forces();          ///< Eq. 12 on every dynamic boundary particle
+    void advance_bodies(Real dt);        ///< Eqs. 13–14, Bullet by dt, boundary particles follow
 
    private:
     void init_boundary(std::vector<Vec3> xb);
+    void init_bodies(const SceneSetup& setup);
+    void place_body_particles();
+    void wake_near_bodies();
     void update_extrema();
     void integrate_individual(Real dt);
     [[noreturn]] void report_blow_up(std::size_t i, Real dt) const;
@@ -130,6 +141,10 @@ class World {
     NeighborList m_merge_scratch;
     std::vector<Real> m_drho;          ///< dρ/dt of the active rows
     bool m_all_lists_valid = false;    ///< m_all_fluid_nbrs matches the current particle order
+    // Rigid bodies only:
+    std::unique_ptr<RigidCoupling> m_coupling;
+    std::vector<Index> m_dynamic_rows;     ///< boundary indices of the dynamic particles
+    NeighborList m_body_fluid_nbrs;        ///< fluid neighbours of each dynamic boundary particle
     Real m_time = 0;
     StepReport m_report;
     RunStats m_stats;

@@ -51,8 +51,43 @@ void register_params(py::module_& m) {
                    ", hi=" + py::repr(vec3_tuple(b.hi)).cast<std::string>() + ")";
         });
 
-    py::class_<SceneSetup>(m, "SceneSetup", "Scene geometry: container, fluid blocks, obstacles")
+    py::class_<RigidBodySettings>(m, "RigidBodySettings", "A dynamic box coupled to the fluid through Bullet; SI units")
         .def(py::init<>())
+        .def_property(
+            "size", [](const RigidBodySettings& b) { return vec3_tuple(b.size); },
+            [](RigidBodySettings& b, py::handle v) { b.size = to_vec3(v, "size"); }, "edge lengths [m]")
+        .def_readwrite("density", &RigidBodySettings::density, "[kg/m^3]")
+        .def_property(
+            "position", [](const RigidBodySettings& b) { return vec3_tuple(b.position); },
+            [](RigidBodySettings& b, py::handle v) { b.position = to_vec3(v, "position"); }, "centre of mass [m]")
+        .def_property(
+            "orientation",
+            [](const RigidBodySettings& b) {
+                return py::make_tuple(b.orientation.w(), b.orientation.x(), b.orientation.y(), b.orientation.z());
+            },
+            [](RigidBodySettings& b, py::handle v) {
+                std::vector<Real> q;
+                try {
+                    q = v.cast<std::vector<Real>>();
+                } catch (const py::cast_error&) {
+                }
+                if (q.size() != 4) throw py::value_error("orientation must be a quaternion (w, x, y, z), got " + py::repr(v).cast<std::string>());
+                b.orientation = Eigen::Quaternion<Real>(q[0], q[1], q[2], q[3]);
+            },
+            "unit quaternion (w, x, y, z), body to world")
+        .def_property(
+            "velocity", [](const RigidBodySettings& b) { return vec3_tuple(b.velocity); },
+            [](RigidBodySettings& b, py::handle v) { b.velocity = to_vec3(v, "velocity"); }, "[m/s]")
+        .def_property(
+            "angular_velocity", [](const RigidBodySettings& b) { return vec3_tuple(b.angular_velocity); },
+            [](RigidBodySettings& b, py::handle v) { b.angular_velocity = to_vec3(v, "angular_velocity"); }, "[rad/s]")
+        .def_readwrite("friction", &RigidBodySettings::friction)
+        .def_readwrite("restitution", &RigidBodySettings::restitution)
+        .def_property_readonly("mass", &RigidBodySettings::mass, "[kg]");
+
+    py::class_<SceneSetup>(m, "SceneSetup", "Scene geometry: container, fluid blocks, obstacles, rigid bodies")
+        .def(py::init<>())
+        .def_readwrite("bodies", &SceneSetup::bodies)
         .def_readwrite("container", &SceneSetup::container)
         .def_readwrite("open_top", &SceneSetup::open_top)
         .def_readwrite("fluid_blocks", &SceneSetup::fluid_blocks)

@@ -84,6 +84,42 @@ void register_world(py::module_& m) {
         .def_property_readonly("boundary_positions", [](py::object self) {
             return vec3_view(const_cast<std::vector<Vec3>&>(self.cast<World&>().boundary().x), self, false);
         })
+        .def_property_readonly("boundary_velocities", [](py::object self) {
+            return vec3_view(const_cast<std::vector<Vec3>&>(self.cast<World&>().boundary().v), self, false);
+        })
+        .def_property_readonly("boundary_psi", [](py::object self) {
+            return scalar_view(const_cast<std::vector<Real>&>(self.cast<World&>().boundary().psi), self, false);
+        }, "(B,) Psi_b = gamma_b rho0 V_b [kg]")
+        .def_property_readonly("boundary_body", [](const World& w) {
+            const BoundarySet& b = w.boundary();
+            py::array_t<std::int64_t> out(static_cast<py::ssize_t>(b.size()));
+            auto o = out.mutable_unchecked<1>();
+            for (std::size_t k = 0; k < b.size(); ++k) o(k) = k < b.static_count ? std::int64_t(-1) : static_cast<std::int64_t>(b.body[k - b.static_count]);
+            return out;
+        }, "(B,) body index of each boundary particle, -1 for static solids (a copy)")
+        .def_property_readonly("boundary_forces", [](py::object self) {
+            return vec3_view(const_cast<std::vector<Vec3>&>(self.cast<World&>().boundary().force), self, false);
+        }, "(dynamic particles, 3) force of the fluid on each particle of a body, Eq. 12 [N]")
+        .def_property_readonly("bodies", [](const World& w) {
+            py::list out;
+            const RigidCoupling* c = w.rigid_bodies();
+            for (std::size_t b = 0; c && b < c->size(); ++b) {
+                const RigidBodyState& s = c->state(b);
+                py::dict d;
+                d["position"] = vec3_tuple(s.position);
+                d["orientation"] = py::make_tuple(s.orientation.w(), s.orientation.x(), s.orientation.y(), s.orientation.z());
+                d["velocity"] = vec3_tuple(s.velocity);
+                d["angular_velocity"] = vec3_tuple(s.angular_velocity);
+                d["fluid_force"] = vec3_tuple(s.fluid_force);
+                d["fluid_torque"] = vec3_tuple(s.fluid_torque);
+                d["mass"] = c->settings(b).mass();
+                d["size"] = vec3_tuple(c->settings(b).size);
+                out.append(d);
+            }
+            return out;
+        }, "state of each rigid body after the last step: pose, velocities, fluid force and torque (SI)")
+        .def_property_readonly("has_bullet_world", [](const World& w) { return w.rigid_bodies() != nullptr; })
+        .def("compute_body_forces", &World::compute_body_forces)
         .def_property_readonly("boundary_volumes", [](py::object self) {
             return scalar_view(const_cast<std::vector<Real>&>(self.cast<World&>().boundary().volume), self, false);
         })

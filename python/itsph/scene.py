@@ -97,6 +97,7 @@ class Scene:
     container: _core.Box
     fluid_blocks: list = field(default_factory=list)
     obstacles: list = field(default_factory=list)
+    bodies: list = field(default_factory=list)
     open_top: bool = True
     params: _core.SimParams = field(default_factory=_core.SimParams)
     end_time: float = 1.0
@@ -130,6 +131,34 @@ class Scene:
         self.obstacles.append(_box(lo, hi, f"obstacles[{len(self.obstacles)}]"))
         return self
 
+    def add_body(self, size: Vec3, density: float, position: Vec3, *, orientation=(1.0, 0.0, 0.0, 0.0),
+                 velocity: Vec3 = (0, 0, 0), angular_velocity: Vec3 = (0, 0, 0), friction: float = 0.5,
+                 restitution: float = 0.1) -> "Scene":
+        """A dynamic box: edge lengths `size` (m), `density` (kg/m^3), centre of mass `position` (m),
+        `orientation` a unit quaternion (w, x, y, z), velocities in m/s and rad/s; Bullet's contact
+        friction and restitution. Fluid particles overlapping it are not created."""
+        k = len(self.bodies)
+        b = _core.RigidBodySettings()
+        size3 = _vec3(size, f"bodies[{k}].size")
+        if not all(s > 0 for s in size3):
+            raise ValueError(f"bodies[{k}].size must be > 0 on every axis [m], got {size3}")
+        density = float(density)
+        if not (math.isfinite(density) and density > 0):
+            raise ValueError(f"bodies[{k}].density must be finite and > 0 [kg/m^3], got {density!r}")
+        q = tuple(float(x) for x in orientation)
+        if len(q) != 4 or not all(math.isfinite(x) for x in q) or abs(math.sqrt(sum(x * x for x in q)) - 1) > 1e-6:
+            raise ValueError(f"bodies[{k}].orientation must be a unit quaternion (w, x, y, z), got {orientation!r}")
+        for name, value, rule in (("friction", friction, "finite and >= 0"), ("restitution", restitution, "in [0, 1]")):
+            value = float(value)
+            if not math.isfinite(value) or value < 0 or (name == "restitution" and value > 1):
+                raise ValueError(f"bodies[{k}].{name} must be {rule}, got {value!r}")
+        b.size, b.density, b.position, b.orientation = size3, density, _vec3(position, f"bodies[{k}].position"), q
+        b.velocity = _vec3(velocity, f"bodies[{k}].velocity")
+        b.angular_velocity = _vec3(angular_velocity, f"bodies[{k}].angular_velocity")
+        b.friction, b.restitution = float(friction), float(restitution)
+        self.bodies.append(b)
+        return self
+
     def set(self, **settings) -> "Scene":
         """Change settings (see PARAMETERS); ValueError naming a bad field."""
         self.params = make_params(self.params, **settings)
@@ -148,6 +177,7 @@ class Scene:
         s.open_top = self.open_top
         s.fluid_blocks = list(self.fluid_blocks)
         s.obstacles = list(self.obstacles)
+        s.bodies = list(self.bodies)
         return s
 
 
@@ -234,6 +264,12 @@ class Simulation:
     def boundary_positions(self) -> np.ndarray:
         """(B, 3) [m], read-only view."""
         return self.world.boundary_positions
+
+    @property
+    def bodies(self) -> list[dict]:
+        """Each rigid body after the last step: position, orientation (w, x, y, z), velocity,
+        angular_velocity, fluid_force (N), fluid_torque (N m), mass, size."""
+        return self.world.bodies
 
     @property
     def report(self) -> dict:

@@ -1,0 +1,126 @@
+#include "rigid_coupling.hpp"
+
+#include <btBulletDynamicsCommon.h>
+
+#include <algorithm>
+
+namespace itsph {
+
+static_assert(sizeof(btScalar) == sizeof(Real), "Bullet must be built in the precision of Real (bullet-float64)");
+
+bool RigidBodySettings::contains(const Vec3& p, Real margin) const {
+    const Vec3 local = orientation.conjugate() * (p - position);
+    return (local.array().abs() < (size / 2).array() + margin).all();
+}
+
+struct RigidCoupling::Bullet {
+    btDefaultCollisionConfiguration config;
+    btCollisionDispatcher dispatcher{&config};
+    btDbvtBroadphase broadphase;
+    btSequentialImpulseConstraintSolver solver;
+    btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+    std::vector<std::unique_ptr<btCollisionShape>> shapes;
+    std::vector<std::unique_ptr<btDefaultMotionState>> motions;
+    std::vector<std::unique_ptr<btRigidBody>> statics;
+    std::vector<std::unique_ptr<btRigidBody>> bodies;
+
+    ~Bullet() {
+        for (auto& b : bodies) world.removeRigidBody(b.get());
+        for (auto& b : statics) world.removeRigidBody(b.get());
+    }
+
+    btRigidBody* add(const Vec3& half, const btTransform& pose, Real mass, Real margin, Real friction,
+                     Real restitution) {
+        auto shape = std::make_unique<btBoxShape>(btVector3(half[0], half[1], half[2]));
+        shape->setMargin(margin);
+        btVector3 inertia(0, 0, 0);
+        if (mass > 0) shape->calculateLocalInertia(mass, inertia);
+        auto motion = std::make_unique<btDefaultMotionState>(pose);
+        btRigidBody::btRigidBodyConstructionInfo info(mass, motion.get(), shape.get(), inertia);
+        info.m_friction = friction;
+        info.m_restitution = restitution;
+        auto body = std::make_unique<btRigidBody>(info);
+        btRigidBody* raw = body.get();
+        world.addRigidBody(raw);
+        shapes.push_back(std::move(shape));
+        motions.push_back(std::move(motion));
+        (mass > 0 ? bodies : statics).push_back(std::move(body));
+        return raw;
+    }
+};
+
+namespace {
+btVector3 bt(const Vec3& v) { return btVector3(v[0], v[1], v[2]); }
+Vec3 eig(const btVector3& v) { return Vec3(v.x(), v.y(), v.z()); }
+}  // namespace
+
+RigidCoupling::RigidCoupling(const std::vector<RigidBodySettings>& bodies, const Box& container, bool open_top,
+                             const std::vector<Box>& obstacles, const Vec3& gravity)
+    : m_bullet(std::make_unique<Bullet>()), m_settings(bodies), m_state(bodies.size()) {
+    m_bullet->world.setGravity(bt(gravity));
+    // Static solids: the container walls as slabs outside its faces, and the obstacles.
+    const Vec3 size = container.size();
+    const Real thick = std::max(size.maxCoeff(), Real(0.1));
+    const Real static_margin = 1e-3 * size.minCoeff();
+    for (int a = 0; a < 3; ++a) {
+        for (int side = 0; side < 2; ++side) {
+            if (a == 1 && side == 1 && open_top) continue;
+            Vec3 half = size / 2 + Vec3::Constant(thick);
+            half[a] = thick / 2;
+            Vec3 centre = (container.lo + container.hi) / 2;
+            centre[a] = side ? container.hi[a] + thick / 2 : container.lo[a] - thick / 2;
+            btTransform pose;
+            pose.setIdentity();
+            pose.setOrigin(bt(centre));
+            m_bullet->add(half, pose, 0, static_margin, 0.5, 0.1);
+        }
+    }
+    for (const Box& o : obstacles) {
+        btTransform pose;
+        pose.setIdentity();
+        pose.setOrigin(bt((o.lo + o.hi) / 2));
+        m_bullet->add(o.size() / 2, pose, 0, 1e-3 * o.size().minCoeff(), 0.5, 0.1);
+    }
+    for (const RigidBodySettings& s : bodies) {
+        btTransform pose;
+        pose.setIdentity();
+        pose.setOrigin(bt(s.position));
+        pose.setRotation(btQuaternion(s.orientation.x(), s.orientation.y(), s.orientation.z(), s.orientation.w()));
+        // A collision margin small against the body: 2% of its smallest edge.
+        btRigidBody* body = m_bullet->add(s.size / 2, pose, s.mass(), 0.02 * s.size.minCoeff(), s.friction,
+                                          s.restitution);
+        body->setLinearVelocity(bt(s.velocity));
+        body->setAngularVelocity(bt(s.angular_velocity));
+        body->setActivationState(DISABLE_DEACTIVATION);  // fluid forces keep acting on a resting body
+        body->setDamping(0, 0);
+    }
+    read_states();
+}
+
+RigidCoupling::~RigidCoupling() = default;
+
+void RigidCoupling::step(const std::vector<Vec3>& force, const std::vector<Vec3>& torque, Real dt) {
+    for (std::size_t b = 0; b < m_bullet->bodies.size(); ++b) {
+        btRigidBody* body = m_bullet->bodies[b].get();
+        body->applyCentralForce(bt(force[b]));
+        body->applyTorque(bt(torque[b]));
+        m_state[b].fluid_force = force[b];
+        m_state[b].fluid_torque = torque[b];
+    }
+    m_bullet->world.stepSimulation(dt, 0, dt);  // no sub-steps: exactly the fluid's Δt
+    read_states();
+}
+
+void RigidCoupling::read_states() {
+    for (std::size_t b = 0; b < m_bullet->bodies.size(); ++b) {
+        const btRigidBody* body = m_bullet->bodies[b].get();
+        const btTransform& t = body->getCenterOfMassTransform();
+        const btQuaternion q = t.getRotation();
+        m_state[b].position = eig(t.getOrigin());
+        m_state[b].orientation = Eigen::Quaternion<Real>(q.w(), q.x(), q.y(), q.z());
+        m_state[b].velocity = eig(body->getLinearVelocity());
+        m_state[b].angular_velocity = eig(body->getAngularVelocity());
+    }
+}
+
+}  // namespace itsph

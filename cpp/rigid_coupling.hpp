@@ -1,0 +1,72 @@
+// itsph — two-way rigid–fluid coupling through Bullet (paper Section IV, Eqs. 12–14).
+//
+// Dynamic boxes are sampled with boundary particles (Akinci volumes per body). The
+// fluid pushes each boundary particle with the exact counterpart of Eqs. 10–11
+// (Eq. 12); the forces are summed per body into a force and a torque about its
+// centre of mass (Eqs. 13–14), in a fixed order, and handed to a Bullet world
+// (double precision) that advances the bodies by exactly the fluid's Δt. The
+// boundary particles then follow their body: x = R x_local + c, v = v_c + ω × (x − c).
+// Container walls and obstacles are static Bullet bodies, so bodies collide with
+// them and with each other. A scene without dynamic bodies creates no Bullet world.
+//
+// Only rigid_coupling.cpp includes Bullet.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <memory>
+
+#include "types.hpp"
+
+namespace itsph {
+
+/// A dynamic box. SI units.
+struct RigidBodySettings {
+    Vec3 size = Vec3::Constant(0.1);                    ///< edge lengths [m]
+    Real density = 500;                                 ///< [kg/m^3]
+    Vec3 position = Vec3::Zero();                       ///< centre of mass [m]
+    Eigen::Quaternion<Real> orientation = Eigen::Quaternion<Real>::Identity();  ///< body to world
+    Vec3 velocity = Vec3::Zero();                       ///< of the centre of mass [m/s]
+    Vec3 angular_velocity = Vec3::Zero();               ///< [rad/s]
+    Real friction = 0.5;                                ///< Bullet contact friction [-]
+    Real restitution = 0.1;                             ///< Bullet restitution [-]
+
+    Real mass() const { return density * size.prod(); }
+    /// True when the world point p is inside the box grown by `margin`.
+    bool contains(const Vec3& p, Real margin) const;
+};
+
+/// A body's state after the last step.
+struct RigidBodyState {
+    Vec3 position = Vec3::Zero();
+    Eigen::Quaternion<Real> orientation = Eigen::Quaternion<Real>::Identity();
+    Vec3 velocity = Vec3::Zero();
+    Vec3 angular_velocity = Vec3::Zero();
+    Vec3 fluid_force = Vec3::Zero();   ///< Σ F_k of the last step (Eq. 13) [N]
+    Vec3 fluid_torque = Vec3::Zero();  ///< Σ (x_k − c) × F_k (Eq. 14) [N m]
+};
+
+class RigidCoupling {
+   public:
+    RigidCoupling(const std::vector<RigidBodySettings>& bodies, const Box& container, bool open_top,
+                  const std::vector<Box>& obstacles, const Vec3& gravity);
+    ~RigidCoupling();
+    RigidCoupling(const RigidCoupling&) = delete;
+    RigidCoupling& operator=(const RigidCoupling&) = delete;
+
+    std::size_t size() const { return m_state.size(); }
+    const RigidBodyState& state(std::size_t b) const { return m_state[b]; }
+    const RigidBodySettings& settings(std::size_t b) const { return m_settings[b]; }
+
+    /// Bullet advances every body by exactly dt under gravity, contacts and the given
+    /// fluid forces and torques (per body).
+    void step(const std::vector<Vec3>& force, const std::vector<Vec3>& torque, Real dt);
+
+   private:
+    struct Bullet;
+    std::unique_ptr<Bullet> m_bullet;
+    std::vector<RigidBodySettings> m_settings;
+    std::vector<RigidBodyState> m_state;
+    void read_states();
+};
+
+}  // namespace itsph
