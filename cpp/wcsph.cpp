@@ -105,6 +105,34 @@ struct KernelTerms {
 inline __m128d dot3(__m128d ax, __m128d ay, __m128d az, __m128d bx, __m128d by, __m128d bz) {
     return _mm_add_pd(_mm_add_pd(_mm_mul_pd(ax, bx), _mm_mul_pd(ay, by)), _mm_mul_pd(az, bz));
 }
+
+/// The terms of two pairs (i, j0) and (i, j1) shared by the force loops: x_ij, |x_ij|²,
+/// ∇W_ij = f x_ij and v_ij·x_ij, for particle i at (px, py, pz) with velocity (ux, uy, uz).
+struct PairTerms {
+    __m128d xx, xy, xz, r2, f, gx, gy, gz, vdx;
+};
+
+template <class Kernel>
+inline PairTerms pair_terms(const Vec3* xs, const Vec3* vs, Index j0, Index j1, __m128d px, __m128d py, __m128d pz,
+                            __m128d ux, __m128d uy, __m128d uz, const Kernel& K) {
+    PairTerms t;
+    __m128d vx, vy, vz;
+    gather3(xs, j0, j1, t.xx, t.xy, t.xz);
+    gather3(vs, j0, j1, vx, vy, vz);
+    t.xx = _mm_sub_pd(px, t.xx);
+    t.xy = _mm_sub_pd(py, t.xy);
+    t.xz = _mm_sub_pd(pz, t.xz);
+    vx = _mm_sub_pd(ux, vx);
+    vy = _mm_sub_pd(uy, vy);
+    vz = _mm_sub_pd(uz, vz);
+    t.r2 = dot3(t.xx, t.xy, t.xz, t.xx, t.xy, t.xz);
+    t.f = K.grad_factor(t.r2);
+    t.gx = _mm_mul_pd(t.xx, t.f);
+    t.gy = _mm_mul_pd(t.xy, t.f);
+    t.gz = _mm_mul_pd(t.xz, t.f);
+    t.vdx = dot3(vx, vy, vz, t.xx, t.xy, t.xz);
+    return t;
+}
 #endif
 
 }  // namespace
@@ -200,21 +228,10 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
             const __m128d vpi = _mm_set1_pd(pi_rho2), vrhoi = _mm_set1_pd(rhoi), vvisc = _mm_set1_pd(visc);
             for (; n + 2 <= fe; n += 2) {
                 const Index j0 = fidx[n], j1 = fidx[n + 1];
-                __m128d xx, xy, xz, vx, vy, vz;
-                gather3(fluid.x.data(), j0, j1, xx, xy, xz);
-                gather3(fluid.v.data(), j0, j1, vx, vy, vz);
-                xx = _mm_sub_pd(px, xx);
-                xy = _mm_sub_pd(py, xy);
-                xz = _mm_sub_pd(pz, xz);
-                vx = _mm_sub_pd(ux, vx);
-                vy = _mm_sub_pd(uy, vy);
-                vz = _mm_sub_pd(uz, vz);
-                const __m128d r2 = dot3(xx, xy, xz, xx, xy, xz);
-                const __m128d f = K.grad_factor(r2);
-                const __m128d gx = _mm_mul_pd(xx, f), gy = _mm_mul_pd(xy, f), gz = _mm_mul_pd(xz, f);
+                const PairTerms t = pair_terms(fluid.x.data(), fluid.v.data(), j0, j1, px, py, pz, ux, uy, uz, K);
+                const __m128d r2 = t.r2, f = t.f, gx = t.gx, gy = t.gy, gz = t.gz, vdx = t.vdx;
                 const __m128d rhoj = gather1(fluid.rho.data(), j0, j1);
                 __m128d coeff = _mm_add_pd(vpi, _mm_set_pd(pr2(j1), pr2(j0)));
-                const __m128d vdx = dot3(vx, vy, vz, xx, xy, xz);
                 // coeff += −(visc / (ρ_i + ρ_j)) · vx / (|x|² + εh²) where vx < 0
                 const __m128d nu = _mm_xor_pd(sign, _mm_div_pd(vvisc, _mm_add_pd(vrhoi, rhoj)));
                 const __m128d pi = _mm_div_pd(_mm_mul_pd(nu, vdx), _mm_add_pd(r2, eps));
@@ -256,19 +273,8 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
             Real bacc_z = 0;
             for (; n + 2 <= be; n += 2) {
                 const Index b0 = bidx[n], b1 = bidx[n + 1];
-                __m128d xx, xy, xz, vx, vy, vz;
-                gather3(boundary.x.data(), b0, b1, xx, xy, xz);
-                gather3(boundary.v.data(), b0, b1, vx, vy, vz);
-                xx = _mm_sub_pd(px, xx);
-                xy = _mm_sub_pd(py, xy);
-                xz = _mm_sub_pd(pz, xz);
-                vx = _mm_sub_pd(ux, vx);
-                vy = _mm_sub_pd(uy, vy);
-                vz = _mm_sub_pd(uz, vz);
-                const __m128d r2 = dot3(xx, xy, xz, xx, xy, xz);
-                const __m128d f = K.grad_factor(r2);
-                const __m128d gx = _mm_mul_pd(xx, f), gy = _mm_mul_pd(xy, f), gz = _mm_mul_pd(xz, f);
-                const __m128d vdx = dot3(vx, vy, vz, xx, xy, xz);
+                const PairTerms t = pair_terms(boundary.x.data(), boundary.v.data(), b0, b1, px, py, pz, ux, uy, uz, K);
+                const __m128d r2 = t.r2, f = t.f, gx = t.gx, gy = t.gy, gz = t.gz, vdx = t.vdx;
                 const __m128d pi = _mm_div_pd(_mm_mul_pd(nu, vdx), _mm_add_pd(r2, eps));
                 const __m128d coeff = select(_mm_cmplt_pd(vdx, _mm_setzero_pd()), _mm_add_pd(vc0, pi), vc0);
                 const __m128d c = _mm_mul_pd(gather1(boundary.psi.data(), b0, b1), coeff);
