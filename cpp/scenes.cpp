@@ -1,5 +1,6 @@
 #include "scenes.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 
 namespace itsph {
@@ -36,6 +37,40 @@ SceneSetup dam_break_obstacle() {
     return s;
 }
 
+RigidBodySettings cube(Real side, Real density, const Vec3& centre) {
+    RigidBodySettings b;
+    b.size = Vec3::Constant(side);
+    b.density = density;
+    b.position = centre;
+    return b;
+}
+
+/// A box of density 500 kg/m^3 (8 cm) released at the surface of a 0.24 m wide tank of water 0.15 m deep.
+SceneSetup floating_box() {
+    SceneSetup s;
+    s.container = box(0, 0, 0, 0.24, 0.4, 0.24);
+    s.fluid_blocks = {box(0, 0, 0, 0.24, 0.15, 0.24)};
+    s.bodies = {cube(0.08, 500, Vec3(0.12, 0.19, 0.12))};
+    return s;
+}
+
+/// Paper Fig. 2 (no dimensions given there): a 4 x 4 array of light cubes (6 cm, 400 kg/m^3,
+/// tilted a little each) dropped from 0.25-0.35 m above the floor into a 0.8 x 0.8 m tank
+/// with 0.15 m of water.
+SceneSetup sixteen_cubes() {
+    SceneSetup s;
+    s.container = box(0, 0, 0, 0.8, 0.6, 0.8);
+    s.fluid_blocks = {box(0, 0, 0, 0.8, 0.15, 0.8)};
+    for (int i = 0; i < 4; ++i)
+        for (int k = 0; k < 4; ++k) {
+            RigidBodySettings b = cube(0.06, 400, Vec3(0.16 + 0.16 * i, 0.25 + 0.03 * ((i + k) % 4), 0.16 + 0.16 * k));
+            b.orientation = Eigen::Quaternion<Real>(Eigen::AngleAxis<Real>(0.2 * (i - 1.5), Vec3(0, 0, 1)) *
+                                                    Eigen::AngleAxis<Real>(0.15 * (k - 1.5), Vec3(1, 0, 0)));
+            s.bodies.push_back(b);
+        }
+    return s;
+}
+
 struct Entry {
     const char* name;
     const char* description;
@@ -48,6 +83,8 @@ const Entry kScenes[] = {
     {"dam-break", "Martin & Moyce dam break, column twice as high as wide (a = 0.1 m)", dam_break, 20000, 1.0},
     {"hydrostatic-tank", "a tank of water at rest, 0.3 m deep", hydrostatic_tank, 5000, 3.0},
     {"dam-break-obstacle", "SPHERIC Test 2: breaking dam with a box obstacle (MARIN)", dam_break_obstacle, 30000, 6.0},
+    {"floating-box", "a light box (500 kg/m^3) released at the surface of a tank of water", floating_box, 8640, 2.0},
+    {"sixteen-cubes", "paper Fig. 2: a 4 x 4 array of light cubes dropped into water", sixteen_cubes, 50000, 3.0},
 };
 
 }  // namespace

@@ -134,3 +134,20 @@ def test_heavy_box_sinks_and_keeps_fluid_out():
     local = rel + 2 * np.cross(-u, np.cross(-u, rel) + w_ * rel)
     inside = np.all(np.abs(local) < side / 2, axis=1)
     assert not inside.any()
+
+
+@pytest.mark.parametrize("scheme", ["constant", "global", "individual"])
+def test_sixteen_cubes_scene_runs(scheme):
+    """The paper's Fig. 2 scene at a coarse resolution, into the splash: no blow-up, no leak."""
+    settings = {"dt_fixed": 2e-4} if scheme == "constant" else {}
+    scene = itsph.Scene.builtin("sixteen-cubes", particles=6000, scheme=scheme, **settings)
+    sim = itsph.Simulation(scene)
+    assert len(sim.bodies) == 16 and sim.world.has_bullet_world
+    sim.advance(0.3)
+    x = np.array(sim.positions)
+    lo, hi = np.array(scene.container.lo), np.array(scene.container.hi)
+    assert np.all(x >= lo) and np.all(x[:, [0, 2]] <= hi[[0, 2]])
+    ys = [b["position"][1] for b in sim.bodies]
+    assert max(ys) < 0.25  # every cube has fallen
+    print(f"sixteen cubes, {scheme}: {sim.world.fluid_count} fluid particles, cube heights "
+          f"{min(ys):.3f}-{max(ys):.3f} m at t = 0.3 s, active {sim.stats['avg_active_fraction']:.2f}")

@@ -117,7 +117,7 @@ class Scene:
             raise ValueError(f"particles must be a positive integer, got {particles!r}")
         s = _core.builtin_scene(name, int(particles or 0))
         scene = cls(container=s.setup.container, fluid_blocks=list(s.setup.fluid_blocks),
-                    obstacles=list(s.setup.obstacles), open_top=s.setup.open_top,
+                    obstacles=list(s.setup.obstacles), bodies=list(s.setup.bodies), open_top=s.setup.open_top,
                     params=make_params(s.params, **settings), end_time=s.end_time, name=s.name)
         return scene
 
