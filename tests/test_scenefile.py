@@ -48,8 +48,9 @@ def test_round_trip(tmp_path, suffix):
     assert (tmp_path / f"again{suffix}").read_text() == path.read_text()  # written back identically
 
 
-def test_builtin_scene_round_trips(tmp_path):
-    scene = itsph.Scene.builtin("dam-break-obstacle", particles=2000)
+@pytest.mark.parametrize("name", ["dam-break-obstacle", "sixteen-cubes"])
+def test_builtin_scene_round_trips(tmp_path, name):
+    scene = itsph.Scene.builtin(name, particles=2000)
     write_scene(tmp_path / "s.toml", scene)
     again, _ = read_scene(tmp_path / "s.toml")
     assert same_scene(scene, again)
@@ -93,6 +94,17 @@ BAD = [
     (("params", "gravity"), [0, -9.81], "params.*gravity"),
     (("params", "dt_max"), "big", "params.*dt_max"),
     (("unknown",), 1, "unknown"),
+    (("bodies",), {"size": [0.1, 0.1, 0.1]}, "bodies"),
+    (("bodies",), [{"size": [0.1, 0.1, 0.1], "density": 500}], r"bodies\[0\].position.*required"),
+    (("bodies",), [{"size": [0.1, 0.1], "density": 500, "position": [0.2, 0.2, 0.1]}], r"bodies\[0\].size"),
+    (("bodies",), [{"size": [0.1, 0.1, 0.1], "density": -5, "position": [0.2, 0.2, 0.1]}], r"bodies\[0\].*density"),
+    (("bodies",), [{"size": [0.1, 0.1, 0.1], "density": 500, "position": [0.2, 0.9, 0.1]}],
+     r"bodies\[0\].position.*inside the container"),
+    (("bodies",), [{"size": [0.05] * 3, "density": 500, "position": [0.2, 0.2, 0.1]},
+                   {"size": [0.05] * 3, "density": 500, "position": [0.22, 0.2, 0.1]}], r"bodies\[1\].*overlap bodies\[0\]"),
+    (("bodies",), [{"size": [0.05] * 3, "density": 500, "position": [0.2, 0.2, 0.1], "orientation": [2, 0, 0, 0]}],
+     r"bodies\[0\].*orientation"),
+    (("bodies",), [{"size": [0.05] * 3, "density": 500, "position": [0.2, 0.2, 0.1], "mass": 3}], r"bodies\[0\].mass"),
 ]
 
 

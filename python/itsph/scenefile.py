@@ -20,6 +20,11 @@ A scene file holds only data (``tomllib``/``json``; nothing is executed)::
     lo = [0.4, 0.0, 0.0]
     hi = [0.45, 0.05, 0.1]
 
+    [[bodies]]                   # dynamic boxes (Bullet); orientation (w, x, y, z)
+    size = [0.05, 0.05, 0.05]
+    density = 500.0
+    position = [0.3, 0.3, 0.05]
+
     [params]                     # any of itsph.PARAMETERS
     scheme = "individual"
 
@@ -41,7 +46,10 @@ from . import _core
 from .scene import PARAMETERS, Scene, make_params
 
 #: Top-level keys of a scene file.
-KEYS = ("name", "particle_radius", "end_time", "fps", "container", "fluid_blocks", "obstacles", "params")
+KEYS = ("name", "particle_radius", "end_time", "fps", "container", "fluid_blocks", "obstacles", "bodies", "params")
+#: Keys of a rigid body, with defaults (None: required).
+BODY_KEYS = {"size": None, "density": None, "position": None, "orientation": [1.0, 0.0, 0.0, 0.0],
+             "velocity": [0.0, 0.0, 0.0], "angular_velocity": [0.0, 0.0, 0.0], "friction": 0.5, "restitution": 0.1}
 #: Bytes per fluid particle the engine needs, all arrays and neighbour lists included (measured order of magnitude).
 BYTES_PER_PARTICLE = 1200
 
@@ -131,6 +139,29 @@ def scene_from_dict(data: dict, *, memory_bytes: int | None = None) -> tuple[Sce
             if _overlap(blocks[i], blocks[j]):
                 _fail(f"fluid_blocks[{i}]", {"lo": list(blocks[i][0]), "hi": list(blocks[i][1])},
                       f"must not overlap fluid_blocks[{j}] (the particles would coincide)")
+    bodies = data.get("bodies", [])
+    if not isinstance(bodies, list):
+        _fail("bodies", bodies, "must be a list of tables")
+    body_boxes = []
+    for k, item in enumerate(bodies):
+        field = f"bodies[{k}]"
+        if not isinstance(item, dict):
+            _fail(field, item, "must be a table with size, density and position")
+        for key in item:
+            if key not in BODY_KEYS:
+                _fail(f"{field}.{key}", item[key], f"unknown key; known: {', '.join(BODY_KEYS)}")
+        for key, default in BODY_KEYS.items():
+            if default is None and key not in item:
+                _fail(f"{field}.{key}", None, "is required")
+        size = _vec3(item["size"], f"{field}.size")
+        centre = _vec3(item["position"], f"{field}.position")
+        reach = 0.5 * math.sqrt(sum(s * s for s in size))  # bounding sphere: conservative for any orientation
+        if not all(box[0][a] <= centre[a] <= box[1][a] for a in range(3)):
+            _fail(f"{field}.position", list(centre), "must lie inside the container")
+        for j, other in enumerate(body_boxes):
+            if sum((a - b) ** 2 for a, b in zip(centre, other[0])) < (reach + other[1]) ** 2:
+                _fail(field, item, f"must not overlap bodies[{j}] (bounding spheres touch)")
+        body_boxes.append((centre, reach))
     params = data.get("params", {})
     if not isinstance(params, dict):
         _fail("params", params, "must be a table")
@@ -150,6 +181,13 @@ def scene_from_dict(data: dict, *, memory_bytes: int | None = None) -> tuple[Sce
         scene.add_fluid_block(lo, hi)
     for lo, hi in obstacles:
         scene.add_obstacle(lo, hi)
+    for k, item in enumerate(bodies):
+        b = {key: item.get(key, default) for key, default in BODY_KEYS.items()}
+        try:
+            scene.add_body(b["size"], b["density"], b["position"], orientation=b["orientation"], velocity=b["velocity"],
+                           angular_velocity=b["angular_velocity"], friction=b["friction"], restitution=b["restitution"])
+        except (TypeError, ValueError) as err:
+            raise ValueError(f"bodies[{k}]: {err}") from None
     if blocks and "speed_of_sound" not in params:
         scene.auto_speed_of_sound()
     try:
@@ -173,6 +211,10 @@ def scene_to_dict(scene: Scene, fps: float = 30.0) -> dict:
     return {"name": scene.name, "particle_radius": scene.params.particle_radius, "end_time": scene.end_time,
             "fps": fps, "container": {**box(scene.container), "open_top": scene.open_top},
             "fluid_blocks": [box(b) for b in scene.fluid_blocks], "obstacles": [box(b) for b in scene.obstacles],
+            "bodies": [{"size": list(b.size), "density": b.density, "position": list(b.position),
+                        "orientation": list(b.orientation), "velocity": list(b.velocity),
+                        "angular_velocity": list(b.angular_velocity), "friction": b.friction,
+                        "restitution": b.restitution} for b in scene.bodies],
             "params": params}
 
 
@@ -192,7 +234,7 @@ def to_toml(data: dict) -> str:
     """TOML text of a scene description (scalars, then [container], [[...]] lists, [params])."""
     lines = [f"{k} = {_toml_value(v)}" for k, v in data.items() if not isinstance(v, (dict, list))]
     lines += ["", "[container]"] + [f"{k} = {_toml_value(v)}" for k, v in data["container"].items()]
-    for key in ("fluid_blocks", "obstacles"):
+    for key in ("fluid_blocks", "obstacles", "bodies"):
         for item in data.get(key, []):
             lines += ["", f"[[{key}]]"] + [f"{k} = {_toml_value(v)}" for k, v in item.items()]
     if data.get("params"):
