@@ -38,10 +38,11 @@ void apply_scheme_defaults(SimParams& p, Scheme s) {
         p.lambda_v = 0.05;
         p.lambda_f = 0.025;
         p.lambda_c = 0;
-    } else {
-        p.lambda_v = 0.4;
-        p.lambda_f = 0.25;
-        p.lambda_c = 0.2;
+    } else {  // the SimParams defaults are the global scheme's
+        const SimParams defaults;
+        p.lambda_v = defaults.lambda_v;
+        p.lambda_f = defaults.lambda_f;
+        p.lambda_c = defaults.lambda_c;
     }
 }
 

@@ -277,14 +277,15 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
                 const __m128d r2 = t.r2, f = t.f, gx = t.gx, gy = t.gy, gz = t.gz, vdx = t.vdx;
                 const __m128d pi = _mm_div_pd(_mm_mul_pd(nu, vdx), _mm_add_pd(r2, eps));
                 const __m128d coeff = select(_mm_cmplt_pd(vdx, _mm_setzero_pd()), _mm_add_pd(vc0, pi), vc0);
-                const __m128d c = _mm_mul_pd(gather1(boundary.psi.data(), b0, b1), coeff);
+                const __m128d psi = gather1(boundary.psi.data(), b0, b1);
+                const __m128d c = _mm_mul_pd(psi, coeff);
                 const __m128d tx = _mm_mul_pd(c, gx), ty = _mm_mul_pd(c, gy), tz = _mm_mul_pd(c, gz);
                 bacc_xy = _mm_add_pd(bacc_xy, _mm_unpacklo_pd(tx, ty));
                 bacc_xy = _mm_add_pd(bacc_xy, _mm_unpackhi_pd(tx, ty));
                 bacc_z += lane0(tz);
                 bacc_z += lane1(tz);
                 if (drho) {
-                    const __m128d q = _mm_mul_pd(gather1(boundary.psi.data(), b0, b1), _mm_mul_pd(f, vdx));
+                    const __m128d q = _mm_mul_pd(psi, _mm_mul_pd(f, vdx));
                     rate_boundary += lane0(q);
                     rate_boundary += lane1(q);
                 }
