@@ -25,9 +25,22 @@ if(NOT OpenMP_CXX_FOUND)
   message(FATAL_ERROR "itsph needs OpenMP: install g++ (Debian package g++, which ships libgomp)")
 endif()
 
-# The engine. No -march=native: wheels stay portable and results reproducible.
-file(GLOB ITSPH_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/*.cpp)
-add_library(itsph_engine STATIC ${ITSPH_ENGINE_SOURCES})
+# The engine, layer by layer (README, "Architecture"). No -march=native: wheels stay
+# portable and results reproducible.
+add_library(itsph_engine STATIC
+  cpp/core/params.cpp
+  cpp/neighbors/neighbor_grid.cpp
+  cpp/sph/fluid_state.cpp
+  cpp/sph/boundary.cpp
+  cpp/sph/wcsph.cpp
+  cpp/stepping/time_stepping.cpp
+  cpp/rigid/rigid_coupling.cpp
+  cpp/world/world.cpp
+  cpp/scenes/scene_setup.cpp
+  cpp/scenes/scenes.cpp
+  cpp/io/checkpoint.cpp
+  cpp/io/probes.cpp
+)
 target_include_directories(itsph_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
 target_link_libraries(itsph_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE PkgConfig::BULLET)
 target_compile_options(itsph_engine PRIVATE -Wall -Wextra)
@@ -35,8 +48,14 @@ target_compile_options(itsph_engine PRIVATE -Wall -Wextra)
 # The Python extension module itsph._core.
 find_package(Python 3.10 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG REQUIRED)
-file(GLOB ITSPH_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/bindings/*.cpp)
-pybind11_add_module(_core ${ITSPH_BINDING_SOURCES})
+pybind11_add_module(_core
+  cpp/bindings/module.cpp
+  cpp/bindings/params_bindings.cpp
+  cpp/bindings/kernel_bindings.cpp
+  cpp/bindings/world_bindings.cpp
+  cpp/bindings/checkpoint_bindings.cpp
+  cpp/bindings/probe_bindings.cpp
+)
 target_link_libraries(_core PRIVATE itsph_engine)
 
 # The benchmark executable.

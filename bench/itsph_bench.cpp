@@ -12,9 +12,9 @@
 #include <sstream>
 #include <string>
 
-#include "parallel.hpp"
-#include "scenes.hpp"
-#include "world.hpp"
+#include "core/parallel.hpp"
+#include "scenes/scenes.hpp"
+#include "world/world.hpp"
 
 using namespace itsph;
 

@@ -153,7 +153,7 @@ def fluid_inside_body(sim, body):
     return int(np.sum(np.all(np.abs(local) < half, axis=1)))
 
 
-# --- probes (cpp/probes.hpp), brute force over all particles ---------------------------
+# --- probes (cpp/io/probes.hpp), brute force over all particles ---------------------------
 
 def shepard_sum(q, x, rho, mass, h):
     """S(q) = sum_j (m / rho_j) W(|q - x_j|) at the points q (M, 3)."""

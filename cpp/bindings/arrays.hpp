@@ -4,7 +4,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
-#include "../types.hpp"
+#include "core/types.hpp"
 
 namespace itsph::bindings {
 

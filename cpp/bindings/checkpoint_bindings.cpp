@@ -5,7 +5,7 @@
 #include <cstring>
 #include <tuple>
 
-#include "../checkpoint.hpp"
+#include "io/checkpoint.hpp"
 #include "arrays.hpp"
 
 namespace py = pybind11;

@@ -1,10 +1,10 @@
 // Bindings of the stand-alone building blocks, for tests against NumPy references.
 #include <pybind11/stl.h>
 
-#include "../boundary.hpp"
-#include "../kernel.hpp"
-#include "../neighbor_grid.hpp"
-#include "../wcsph.hpp"
+#include "sph/boundary.hpp"
+#include "core/kernel.hpp"
+#include "neighbors/neighbor_grid.hpp"
+#include "sph/wcsph.hpp"
 #include "arrays.hpp"
 
 namespace py = pybind11;

@@ -1,8 +1,8 @@
 // Bindings of the settings: SimParams, Box, SceneSetup and the built-in scenes.
 #include <pybind11/stl.h>
 
-#include "../params.hpp"
-#include "../scenes.hpp"
+#include "core/params.hpp"
+#include "scenes/scenes.hpp"
 #include "arrays.hpp"
 
 namespace py = pybind11;

@@ -1,8 +1,8 @@
 // Bindings of the probes: ProbeSettings and ProbeSet.
 #include <pybind11/stl.h>
 
-#include "../probes.hpp"
-#include "../world.hpp"
+#include "io/probes.hpp"
+#include "world/world.hpp"
 #include "arrays.hpp"
 
 namespace py = pybind11;

@@ -1,7 +1,7 @@
 // Bindings of the World: stepping, state views, reports.
 #include <pybind11/stl.h>
 
-#include "../world.hpp"
+#include "world/world.hpp"
 #include "arrays.hpp"
 
 namespace py = pybind11;

@@ -11,8 +11,8 @@
 // counted twice.
 #pragma once
 
-#include "kernel.hpp"
-#include "types.hpp"
+#include "core/kernel.hpp"
+#include "core/types.hpp"
 
 namespace itsph {
 

@@ -1,12 +1,12 @@
-#include "boundary.hpp"
+#include "sph/boundary.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <limits>
 
-#include "format.hpp"
-#include "neighbor_grid.hpp"
-#include "parallel.hpp"
+#include "core/format.hpp"
+#include "neighbors/neighbor_grid.hpp"
+#include "core/parallel.hpp"
 
 namespace itsph {
 

@@ -1,4 +1,4 @@
-#include "rigid_coupling.hpp"
+#include "rigid/rigid_coupling.hpp"
 
 #include <btBulletDynamicsCommon.h>
 

@@ -8,7 +8,7 @@
 // The gradient at |x| = 0 is 0 (the kernel is flat there).
 #pragma once
 
-#include "types.hpp"
+#include "core/types.hpp"
 
 namespace itsph {
 

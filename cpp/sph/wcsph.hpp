@@ -19,11 +19,11 @@
 // when rows is null), so the same code serves all particles or a subset.
 #pragma once
 
-#include "boundary.hpp"
-#include "fluid_state.hpp"
-#include "kernel.hpp"
-#include "neighbor_grid.hpp"
-#include "params.hpp"
+#include "sph/boundary.hpp"
+#include "sph/fluid_state.hpp"
+#include "core/kernel.hpp"
+#include "neighbors/neighbor_grid.hpp"
+#include "core/params.hpp"
 
 namespace itsph {
 

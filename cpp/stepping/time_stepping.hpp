@@ -7,9 +7,9 @@
 // when the fluid is at rest and the first two terms grow without bound.
 #pragma once
 
-#include "params.hpp"
-#include "fluid_state.hpp"
-#include "parallel.hpp"
+#include "core/params.hpp"
+#include "sph/fluid_state.hpp"
+#include "core/parallel.hpp"
 
 namespace itsph {
 

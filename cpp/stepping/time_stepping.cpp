@@ -1,12 +1,12 @@
-#include "time_stepping.hpp"
+#include "stepping/time_stepping.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "fluid_state.hpp"
-#include "neighbor_grid.hpp"
-#include "parallel.hpp"
+#include "sph/fluid_state.hpp"
+#include "neighbors/neighbor_grid.hpp"
+#include "core/parallel.hpp"
 
 namespace itsph {
 

@@ -13,7 +13,7 @@
 // (persistent manifolds with warm-starting impulses) are not part of the checkpoint.
 #pragma once
 
-#include "world.hpp"
+#include "world/world.hpp"
 
 namespace itsph {
 

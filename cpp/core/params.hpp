@@ -5,7 +5,7 @@
 // the field and the value of anything out of range.
 #pragma once
 
-#include "types.hpp"
+#include "core/types.hpp"
 
 namespace itsph {
 

@@ -1,4 +1,4 @@
-#include "neighbor_grid.hpp"
+#include "neighbors/neighbor_grid.hpp"
 
 #include <algorithm>
 #include <limits>
@@ -8,8 +8,8 @@
 #include <emmintrin.h>
 #endif
 
-#include "format.hpp"
-#include "parallel.hpp"
+#include "core/format.hpp"
+#include "core/parallel.hpp"
 
 namespace itsph {
 

@@ -1,4 +1,4 @@
-#include "checkpoint.hpp"
+#include "io/checkpoint.hpp"
 
 #include <sstream>
 

@@ -1,6 +1,6 @@
-#include "fluid_state.hpp"
+#include "sph/fluid_state.hpp"
 
-#include "parallel.hpp"
+#include "core/parallel.hpp"
 
 namespace itsph {
 

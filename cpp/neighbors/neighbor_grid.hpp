@@ -15,7 +15,7 @@
 
 #include <array>
 
-#include "types.hpp"
+#include "core/types.hpp"
 
 namespace itsph {
 

@@ -1,11 +1,11 @@
-#include "world.hpp"
+#include "world/world.hpp"
 
 #include <algorithm>
 #include <limits>
 #include <sstream>
 
-#include "format.hpp"
-#include "parallel.hpp"
+#include "core/format.hpp"
+#include "core/parallel.hpp"
 
 namespace itsph {
 
@@ -35,45 +35,6 @@ double RunStats::wall_seconds() const {
 
 namespace {
 
-void check_box(const Box& b, const std::string& field) {
-    for (int a = 0; a < 3; ++a) {
-        if (!std::isfinite(b.lo[a]) || !std::isfinite(b.hi[a]) || !(b.hi[a] > b.lo[a])) {
-            std::ostringstream msg;
-            msg.precision(17);
-            msg << field << " must have finite lo < hi on every axis, got lo = (" << b.lo.transpose() << "), hi = ("
-                << b.hi.transpose() << ")";
-            throw std::invalid_argument(msg.str());
-        }
-    }
-}
-
-/// The region particles may occupy: the container grown by h (and, with an open
-/// top, by its own height upwards, room for splashes).
-Box domain_of(const SceneSetup& s, Real h) {
-    Box d{s.container.lo - Vec3::Constant(h), s.container.hi + Vec3::Constant(h)};
-    if (s.open_top) d.hi[1] += s.container.size()[1];
-    return d;
-}
-
-/// Lattice points of spacing d inside `block`, at least r = d/2 from its faces,
-/// kept only where they are inside the container and not within r of an obstacle.
-void fill_block(const Box& block, const SceneSetup& s, Real d, std::vector<Vec3>& out) {
-    const Real r = d / 2;
-    const Real tol = 1e-9 * d;
-    std::array<long, 3> n;
-    for (int a = 0; a < 3; ++a) n[a] = static_cast<long>(std::floor((block.size()[a] - d) / d + 1e-6)) + 1;
-    for (long k = 0; k < n[2]; ++k)
-        for (long j = 0; j < n[1]; ++j)
-            for (long i = 0; i < n[0]; ++i) {
-                const Vec3 p = block.lo + Vec3(r + d * i, r + d * j, r + d * k);
-                if (!s.container.contains(p, -(r - tol))) continue;
-                bool in_solid = false;
-                for (const Box& o : s.obstacles) in_solid = in_solid || o.contains(p, r - tol);
-                for (const RigidBodySettings& b : s.bodies) in_solid = in_solid || b.contains(p, r - tol);
-                if (!in_solid) out.push_back(p);
-            }
-}
-
 /// Eq. 15 for the particles of the moving bodies: Δt ≤ λ_v h / max_k |v_k|, so that no body
 /// moves more than λ_v h in one step (a fast body would otherwise jump into fluid that had no
 /// chance to push back: at dt_max = 5 ms a body at 20 m/s moves 10 cm). Infinite without bodies.
@@ -94,44 +55,14 @@ SimParams checked(const SimParams& p) {
 
 World::World(const SimParams& params, const SceneSetup& setup)
     : m_params(checked(params)), m_constants(params) {
-    check_box(setup.container, "container");
-    for (std::size_t b = 0; b < setup.fluid_blocks.size(); ++b)
-        check_box(setup.fluid_blocks[b], "fluid_blocks[" + std::to_string(b) + "]");
-    for (std::size_t b = 0; b < setup.obstacles.size(); ++b)
-        check_box(setup.obstacles[b], "obstacles[" + std::to_string(b) + "]");
-    const Real d = params.spacing();
-    m_domain = domain_of(setup, params.support());
-    m_solids = SolidGeometry{true, setup.container, setup.open_top, setup.obstacles};
-    // Boundary particles sit r behind each solid surface and the first fluid layer
-    // r in front of it: the two layers are one spacing apart, as in a lattice.
-    const Vec3 behind = Vec3::Constant(params.particle_radius);
-    std::vector<Vec3> xb = sample_box_surface(Box{setup.container.lo - behind, setup.container.hi + behind}, d,
-                                              setup.open_top);
-    for (const Box& o : setup.obstacles) {
-        // (an obstacle thinner than 2r gets a single mid-plane layer on that axis)
-        const Vec3 centre = (o.lo + o.hi) / 2;
-        const Box inner{(o.lo + behind).cwiseMin(centre), (o.hi - behind).cwiseMax(centre)};
-        const std::vector<Vec3> ob = sample_box_surface(inner, d, false);
-        xb.insert(xb.end(), ob.begin(), ob.end());
-    }
-    std::vector<Vec3> x;
-    for (std::size_t b = 0; b < setup.fluid_blocks.size(); ++b) {
-        const std::size_t before = x.size();
-        fill_block(setup.fluid_blocks[b], setup, d, x);
-        if (x.size() == before) {
-            std::ostringstream msg;
-            msg.precision(9);
-            msg << "fluid_blocks[" << b << "] = [(" << setup.fluid_blocks[b].lo.transpose() << "), ("
-                << setup.fluid_blocks[b].hi.transpose() << ")] holds no fluid particle: it must be at least one spacing d = "
-                << d << " m thick on every axis, inside the container and outside the obstacles";
-            throw std::invalid_argument(msg.str());
-        }
-    }
-    m_fluid.resize(x.size());
-    m_fluid.x = x;
-    for (std::size_t i = 0; i < x.size(); ++i) m_fluid.id[i] = static_cast<Index>(i);
-    init_boundary(std::move(xb));
-    init_bodies(setup);
+    SceneParticles scene = build_scene(m_params, setup);
+    m_domain = scene.domain;
+    m_solids = std::move(scene.solids);
+    m_fluid.resize(scene.fluid_x.size());
+    m_fluid.x = scene.fluid_x;
+    for (std::size_t i = 0; i < m_fluid.size(); ++i) m_fluid.id[i] = static_cast<Index>(i);
+    init_boundary(std::move(scene.boundary_x));
+    init_bodies(scene.bodies);
 }
 
 World::World(const SimParams& params, const Box& domain, const std::vector<Vec3>& x, const std::vector<Vec3>& v,
@@ -176,37 +107,17 @@ void World::init_boundary(std::vector<Vec3> xb) {
     if (is_individual(m_params.scheme)) m_fluid.enable_individual(m_params.scheme == Scheme::IndividualBinned);
 }
 
-void World::init_bodies(const SceneSetup& setup) {
-    if (setup.bodies.empty()) return;  // no dynamic body: no Bullet world
-    for (std::size_t b = 0; b < setup.bodies.size(); ++b) {
-        const RigidBodySettings& s = setup.bodies[b];
-        const std::string field = "bodies[" + std::to_string(b) + "]";
-        auto bad = [&](const std::string& name, const std::string& value, const std::string& rule) {
-            throw std::invalid_argument(field + "." + name + " = " + value + " must be " + rule);
-        };
-        if (!s.size.allFinite() || !(s.size.minCoeff() > 0)) bad("size", to_text(s.size), "finite and > 0 on every axis [m]");
-        if (!std::isfinite(s.density) || !(s.density > 0)) bad("density", to_text(s.density), "finite and > 0 [kg/m^3]");
-        if (!s.position.allFinite()) bad("position", to_text(s.position), "finite [m]");
-        const Eigen::Vector4d q(s.orientation.w(), s.orientation.x(), s.orientation.y(), s.orientation.z());
-        if (!q.allFinite() || !(q.norm() > 0))
-            bad("orientation", "(" + to_text(q[0]) + ", " + to_text(q[1]) + ", " + to_text(q[2]) + ", " + to_text(q[3]) + ")",
-                "a finite, non-zero quaternion (w, x, y, z)");
-        if (!s.velocity.allFinite()) bad("velocity", to_text(s.velocity), "finite [m/s]");
-        if (!s.angular_velocity.allFinite()) bad("angular_velocity", to_text(s.angular_velocity), "finite [rad/s]");
-        if (!setup.container.contains(s.position))
-            bad("position", to_text(s.position), "inside the container " + to_text(setup.container));
-    }
-    SceneSetup normalised = setup;
-    for (RigidBodySettings& s : normalised.bodies) s.orientation.normalize();
-    m_coupling = std::make_unique<RigidCoupling>(normalised.bodies, setup.container, setup.open_top,
-                                                 setup.obstacles, m_params.gravity);
+void World::init_bodies(const std::vector<RigidBodySettings>& bodies) {
+    if (bodies.empty()) return;  // no dynamic body: no Bullet world
+    m_coupling = std::make_unique<RigidCoupling>(bodies, m_solids.container, m_solids.open_top, m_solids.obstacles,
+                                                 m_params.gravity);
     // Each body: one layer of particles body_layer_depth·r behind its surface, Akinci
     // volumes of its own.
     const Real d = m_params.spacing();
     BoundarySet& bs = m_boundary;
     bs.static_count = bs.size();
-    for (std::size_t b = 0; b < normalised.bodies.size(); ++b) {
-        const Vec3 half = layer_half(normalised.bodies[b].size);
+    for (std::size_t b = 0; b < bodies.size(); ++b) {
+        const Vec3 half = layer_half(bodies[b].size);
         const std::vector<Vec3> local = sample_box_surface(Box{-half, half}, d, false);
         const std::vector<Real> volume = akinci_volumes(local, m_constants.kernel);
         for (std::size_t k = 0; k < local.size(); ++k) {

@@ -13,24 +13,16 @@
 #include <functional>
 #include <memory>
 
-#include "boundary.hpp"
-#include "fluid_state.hpp"
-#include "neighbor_grid.hpp"
-#include "params.hpp"
-#include "rigid_coupling.hpp"
-#include "time_stepping.hpp"
-#include "wcsph.hpp"
+#include "sph/boundary.hpp"
+#include "sph/fluid_state.hpp"
+#include "neighbors/neighbor_grid.hpp"
+#include "core/params.hpp"
+#include "rigid/rigid_coupling.hpp"
+#include "scenes/scene_setup.hpp"
+#include "stepping/time_stepping.hpp"
+#include "sph/wcsph.hpp"
 
 namespace itsph {
-
-/// The geometry of a scene: where the fluid is and which static solids bound it.
-struct SceneSetup {
-    Box container;                  ///< the tank; the fluid lives inside it [m]
-    bool open_top = true;           ///< no wall at y = container.hi.y
-    std::vector<Box> fluid_blocks;  ///< boxes filled with fluid particles on a lattice of spacing d [m]
-    std::vector<Box> obstacles;     ///< static solid boxes [m]
-    std::vector<RigidBodySettings> bodies;  ///< dynamic boxes, coupled through Bullet
-};
 
 /// The stages of one step; their timers are what the bench prints.
 enum class Stage : int { Grid, NeighborLists, DensityPressure, Accelerations, TimeStep, RigidBodies, Integrate, Count };
@@ -142,7 +134,7 @@ class World {
 
    private:
     void init_boundary(std::vector<Vec3> xb);
-    void init_bodies(const SceneSetup& setup);
+    void init_bodies(const std::vector<RigidBodySettings>& bodies);
     void place_body_particles();
     void wake_near_bodies();
     void update_extrema();

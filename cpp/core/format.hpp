@@ -5,7 +5,7 @@
 #include <sstream>
 #include <string>
 
-#include "types.hpp"
+#include "core/types.hpp"
 
 namespace itsph {
 

@@ -1,6 +1,6 @@
-#include "wcsph.hpp"
+#include "sph/wcsph.hpp"
 
-#include "parallel.hpp"
+#include "core/parallel.hpp"
 
 #ifdef __SSE2__
 #include <emmintrin.h>

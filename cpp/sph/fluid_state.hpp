@@ -1,7 +1,7 @@
 // itsph — the mutable state of the fluid particles, one contiguous array per field.
 #pragma once
 
-#include "types.hpp"
+#include "core/types.hpp"
 
 namespace itsph {
 

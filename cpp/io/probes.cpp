@@ -1,12 +1,12 @@
-#include "probes.hpp"
+#include "io/probes.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <set>
 #include <sstream>
 
-#include "format.hpp"
-#include "world.hpp"
+#include "core/format.hpp"
+#include "world/world.hpp"
 
 namespace itsph {
 

@@ -32,9 +32,9 @@
 #include <string>
 #include <vector>
 
-#include "kernel.hpp"
-#include "neighbor_grid.hpp"
-#include "types.hpp"
+#include "core/kernel.hpp"
+#include "neighbors/neighbor_grid.hpp"
+#include "core/types.hpp"
 
 namespace itsph {
 

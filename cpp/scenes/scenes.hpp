@@ -5,9 +5,9 @@
 // number of fluid particles (before solids remove any), r = (V_fluid/N)^(1/3)/2.
 #pragma once
 
-#include "params.hpp"
-#include "probes.hpp"
-#include "world.hpp"
+#include "core/params.hpp"
+#include "io/probes.hpp"
+#include "world/world.hpp"
 
 namespace itsph {
 

@@ -16,7 +16,7 @@
 #include <array>
 #include <memory>
 
-#include "types.hpp"
+#include "core/types.hpp"
 
 namespace itsph {
 

@@ -1,0 +1,42 @@
+// itsph — a scene's geometry, checked and turned into particles.
+//
+// A SceneSetup says where the fluid is and which solids bound it. build_scene()
+// checks it field by field (every error names the field, its value and the rule),
+// and turns it into what a World starts from: the fluid lattice (with the
+// particles that would overlap a solid dropped), the static boundary particles r
+// behind every solid surface, the region particles may occupy, and the bodies with
+// normalised orientations. Nothing here depends on the time-stepping scheme.
+#pragma once
+
+#include "core/params.hpp"
+#include "rigid/rigid_coupling.hpp"
+#include "sph/boundary.hpp"
+
+namespace itsph {
+
+/// The geometry of a scene: where the fluid is and which static solids bound it.
+struct SceneSetup {
+    Box container;                  ///< the tank; the fluid lives inside it [m]
+    bool open_top = true;           ///< no wall at y = container.hi.y
+    std::vector<Box> fluid_blocks;  ///< boxes filled with fluid particles on a lattice of spacing d [m]
+    std::vector<Box> obstacles;     ///< static solid boxes [m]
+    std::vector<RigidBodySettings> bodies;  ///< dynamic boxes, coupled through Bullet
+};
+
+/// What a World is built from.
+struct SceneParticles {
+    Box domain;                     ///< the region particles may occupy [m]
+    SolidGeometry solids;           ///< container and obstacles, for the non-penetration guard
+    std::vector<Vec3> fluid_x;      ///< fluid particles on the lattice [m], (N,)
+    std::vector<Vec3> boundary_x;   ///< static boundary particles [m], (B,)
+    std::vector<RigidBodySettings> bodies;  ///< as given, orientations normalised
+};
+
+/// Check `setup` and sample it at the spacing of `params`. Throws std::invalid_argument
+/// naming the first bad field.
+SceneParticles build_scene(const SimParams& params, const SceneSetup& setup);
+
+/// Throws std::invalid_argument unless b has finite lo < hi on every axis.
+void check_box(const Box& b, const std::string& field);
+
+}  // namespace itsph
