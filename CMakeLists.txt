@@ -34,7 +34,13 @@ add_library(itsph_engine STATIC
   cpp/sph/boundary.cpp
   cpp/sph/wcsph.cpp
   cpp/stepping/time_stepping.cpp
-  cpp/rigid/rigid_coupling.cpp
+  cpp/stepping/scheme.cpp
+  cpp/stepping/constant_scheme.cpp
+  cpp/stepping/global_scheme.cpp
+  cpp/stepping/individual_scheme.cpp
+  cpp/stepping/individual_binned_scheme.cpp
+  cpp/rigid/bullet_world.cpp
+  cpp/rigid/body_coupling.cpp
   cpp/world/world.cpp
   cpp/scenes/scene_setup.cpp
   cpp/scenes/scenes.cpp

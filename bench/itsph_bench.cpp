@@ -116,7 +116,7 @@ RunResult run(const BuiltinScene& scene, Real t_end, bool quiet) {
     for (int k = 0; k < kStageCount; ++k)
         j << (k ? ", " : "") << "\"" << stage_name(static_cast<Stage>(k)) << "\": " << s.stage_seconds[k];
     j << "}";
-    if (const RigidCoupling* bodies = world.rigid_bodies()) {
+    if (const BulletWorld* bodies = world.rigid_bodies()) {
         // Afloat: the lowest corner more than one spacing above the floor, and slow.
         std::size_t afloat = 0;
         j << ", \"bodies\": [";

@@ -6,6 +6,8 @@
 #include <tuple>
 
 #include "io/checkpoint.hpp"
+
+#include <type_traits>
 #include "arrays.hpp"
 
 namespace py = pybind11;
@@ -119,30 +121,13 @@ py::dict checkpoint_to_dict(const World& w) {
     d["report_int"] = pack<std::uint64_t>(report_int(c.report));
     d["report_real"] = pack<Real>(report_real(c.report));
     d["report_stage_s"] = array_of(std::vector<double>(c.report.stage_seconds.begin(), c.report.stage_seconds.end()));
-    const FluidState& f = c.fluid;
-    d["x"] = array_of(f.x);
-    d["v"] = array_of(f.v);
-    d["a"] = array_of(f.a);
-    d["rho"] = array_of(f.rho);
-    d["p"] = array_of(f.p);
-    d["id"] = array_of(f.id);
-    d["x_last"] = array_of(f.x_last);
-    d["v_last"] = array_of(f.v_last);
-    d["a_last"] = array_of(f.a_last);
-    d["rho_last"] = array_of(f.rho_last);
-    d["drho_last"] = array_of(f.drho_last);
-    d["t_last"] = array_of(f.t_last);
-    d["condition_dt"] = array_of(f.condition_dt);
-    d["individual_dt"] = array_of(f.individual_dt);
-    d["active"] = array_of(f.active);
-    d["bin"] = array_of(f.bin);
-    d["due_tick"] = array_of(f.due_tick);
-    d["tick"] = scalar(c.tick);
-    d["lists_valid"] = scalar(static_cast<std::uint8_t>(c.all_lists_valid));
-    d["nbr_offsets"] = array_of(c.all_lists_valid ? c.all_fluid_nbrs.offsets : std::vector<Index>{});
-    d["nbr_indices"] = array_of(c.all_lists_valid ? c.all_fluid_nbrs.indices : std::vector<Index>{});
-    d["body_particle_x"] = array_of(c.body_particle_x);
-    d["body_particle_v"] = array_of(c.body_particle_v);
+    for (const NamedField& f : c.fields)  // every named array, as the engine lists them
+        d[f.name.c_str()] = std::visit([&](const auto& a) -> py::object {
+            using T = typename std::decay_t<decltype(a)>::value_type;
+            if constexpr (!std::is_same_v<T, Vec3>)
+                if (f.scalar) return scalar(a.at(0));
+            return array_of(a);
+        }, f.data);
     std::vector<Real> basis;
     std::vector<Vec3> origin, vel, ang, force, torque;
     for (const BulletBodyState& s : c.bodies) {
@@ -175,30 +160,15 @@ void checkpoint_from_dict(World& w, const py::dict& d) {
     unpack<std::uint64_t>(d, "report_int", report_int(c.report));
     unpack<Real>(d, "report_real", report_real(c.report));
     c.report.stage_seconds = fixed_field<double, kStageCount>(d, "report_stage_s");
-    FluidState& f = c.fluid;
-    f.x = vec3_field(d, "x");
-    f.v = vec3_field(d, "v");
-    f.a = vec3_field(d, "a");
-    f.rho = vector_field<Real>(d, "rho");
-    f.p = vector_field<Real>(d, "p");
-    f.id = vector_field<Index>(d, "id");
-    f.x_last = vec3_field(d, "x_last");
-    f.v_last = vec3_field(d, "v_last");
-    f.a_last = vec3_field(d, "a_last");
-    f.rho_last = vector_field<Real>(d, "rho_last");
-    f.drho_last = vector_field<Real>(d, "drho_last");
-    f.t_last = vector_field<Real>(d, "t_last");
-    f.condition_dt = vector_field<Real>(d, "condition_dt");
-    f.individual_dt = vector_field<Real>(d, "individual_dt");
-    f.active = vector_field<std::uint8_t>(d, "active");
-    f.bin = vector_field<std::uint8_t>(d, "bin");
-    f.due_tick = vector_field<std::uint64_t>(d, "due_tick");
-    c.tick = scalar_field<std::uint64_t>(d, "tick");
-    c.all_lists_valid = scalar_field<std::uint8_t>(d, "lists_valid") != 0;
-    c.all_fluid_nbrs.offsets = vector_field<Index>(d, "nbr_offsets");
-    c.all_fluid_nbrs.indices = vector_field<Index>(d, "nbr_indices");
-    c.body_particle_x = vec3_field(d, "body_particle_x");
-    c.body_particle_v = vec3_field(d, "body_particle_v");
+    // The fields this World expects, with their types, come from its own checkpoint.
+    c.fields = w.save_checkpoint().fields;
+    for (NamedField& f : c.fields)
+        std::visit([&](auto& a) {
+            using T = typename std::decay_t<decltype(a)>::value_type;
+            if constexpr (std::is_same_v<T, Vec3>) a = vec3_field(d, f.name.c_str());
+            else if (f.scalar) a = std::vector<T>{scalar_field<T>(d, f.name.c_str())};
+            else a = vector_field<T>(d, f.name.c_str());
+        }, f.data);
     auto basis = field<Real>(d, "body_basis", 2, 9);
     const std::vector<Vec3> origin = vec3_field(d, "body_origin"), vel = vec3_field(d, "body_velocity"),
                             ang = vec3_field(d, "body_angular_velocity"), force = vec3_field(d, "body_fluid_force"),

@@ -36,6 +36,21 @@ py::tuple csr(const NeighborList& n) {
                           py::array_t<Index>(n.indices.size(), n.indices.data()));
 }
 
+/// A read-only view of one array of the individual schemes' state (empty under the others).
+template <class T>
+py::array individual_view(py::object self, std::vector<T> IndividualState::*field) {
+    const IndividualState* s = self.cast<World&>().individual_state();
+    static std::vector<T> none;
+    return scalar_view(s ? const_cast<std::vector<T>&>(s->*field) : none, self, false);
+}
+
+template <class T>
+py::array bin_view(py::object self, std::vector<T> BinState::*field) {
+    const BinState* s = self.cast<World&>().bin_state();
+    static std::vector<T> none;
+    return scalar_view(s ? const_cast<std::vector<T>&>(s->*field) : none, self, false);
+}
+
 }  // namespace
 
 namespace itsph::bindings {
@@ -100,9 +115,9 @@ void register_world(py::module_& m) {
              "restore a state from save_checkpoint (of a World built from the same params and scene); "
              "ValueError naming the first bad field, leaving the World unchanged")
         .def("build_grid", &World::build_grid)
-        .def("find_neighbors", &World::find_neighbors)
-        .def("compute_density_pressure", &World::compute_density_pressure)
-        .def("compute_accelerations", &World::compute_accelerations)
+        .def("find_neighbors", [](World& w) { w.find_neighbors(nullptr); })
+        .def("compute_density_pressure", [](World& w) { w.compute_density_pressure(nullptr); })
+        .def("compute_accelerations", [](World& w) { w.compute_accelerations(nullptr, nullptr); })
         .def("reorder", &World::reorder)
         .def_property_readonly("params", &World::params)
         .def_property_readonly("time", &World::time)
@@ -117,20 +132,22 @@ void register_world(py::module_& m) {
         .def_property_readonly("accelerations", [](py::object self) { return vec3_view(self.cast<World&>().fluid().a, self, false); })
         .def_property_readonly("densities", [](py::object self) { return scalar_view(self.cast<World&>().fluid().rho, self, false); })
         .def_property_readonly("pressures", [](py::object self) { return scalar_view(self.cast<World&>().fluid().p, self, false); })
-        .def_property_readonly("active", [](py::object self) { return scalar_view(self.cast<World&>().fluid().active, self, false); },
+        .def_property_readonly("active", [](py::object self) { return individual_view(self, &IndividualState::active); },
                                "(N,) 1 where the particle was updated in the last step (individual scheme; empty otherwise)")
-        .def_property_readonly("individual_dt", [](py::object self) { return scalar_view(self.cast<World&>().fluid().individual_dt, self, false); },
+        .def_property_readonly("individual_dt", [](py::object self) { return individual_view(self, &IndividualState::individual_dt); },
                                "(N,) Δt_i [s] (individual scheme; empty otherwise)")
-        .def_property_readonly("bins", [](py::object self) { return scalar_view(self.cast<World&>().fluid().bin, self, false); },
+        .def_property_readonly("bins", [](py::object self) { return bin_view(self, &BinState::bin); },
                                "(N,) step level b: Δt_i = dt_max / 2^b (individual-binned scheme; empty otherwise)")
-        .def_property_readonly("due_ticks", [](py::object self) { return scalar_view(self.cast<World&>().fluid().due_tick, self, false); },
+        .def_property_readonly("due_ticks", [](py::object self) { return bin_view(self, &BinState::due_tick); },
                                "(N,) tick of the next update, in ticks of dt_max / 2^40 (individual-binned scheme; empty otherwise)")
-        .def_property_readonly("condition_dt", [](py::object self) { return scalar_view(self.cast<World&>().fluid().condition_dt, self, false); },
+        .def_property_readonly("condition_dt", [](py::object self) { return individual_view(self, &IndividualState::condition_dt); },
                                "(N,) Δt'_i [s] (individual scheme; empty otherwise)")
-        .def_property_readonly("density_rate", [](py::object self) { return scalar_view(self.cast<World&>().fluid().drho_last, self, false); },
+        .def_property_readonly("density_rate", [](py::object self) { return individual_view(self, &IndividualState::drho_last); },
                                "(N,) dρ/dt at each particle's last update [kg/m^3/s] (individual scheme; empty otherwise)")
-        .def_property_readonly("t_last", [](py::object self) { return scalar_view(self.cast<World&>().fluid().t_last, self, false); },
+        .def_property_readonly("t_last", [](py::object self) { return individual_view(self, &IndividualState::t_last); },
                                "(N,) time of each particle's last update [s] (individual scheme; empty otherwise)")
+        .def_property_readonly("rho_last", [](py::object self) { return individual_view(self, &IndividualState::rho_last); },
+                               "(N,) density at each particle's last update [kg/m^3] (individual scheme; empty otherwise)")
         .def_property_readonly("ids", [](py::object self) { return scalar_view(self.cast<World&>().fluid().id, self, false); })
         .def_property_readonly("boundary_positions", [](py::object self) {
             return vec3_view(const_cast<std::vector<Vec3>&>(self.cast<World&>().boundary().x), self, false);
@@ -153,7 +170,7 @@ void register_world(py::module_& m) {
         }, "(dynamic particles, 3) force of the fluid on each particle of a body, Eq. 12 [N]")
         .def_property_readonly("bodies", [](const World& w) {
             py::list out;
-            const RigidCoupling* c = w.rigid_bodies();
+            const BulletWorld* c = w.rigid_bodies();
             for (std::size_t b = 0; c && b < c->size(); ++b) {
                 const RigidBodyState& s = c->state(b);
                 py::dict d;
@@ -171,7 +188,7 @@ void register_world(py::module_& m) {
         }, "state of each rigid body after the last step: pose, velocities, fluid force and torque (SI)")
         .def_property_readonly("has_bullet_world", [](const World& w) { return w.rigid_bodies() != nullptr; })
         .def("compute_body_pressures", &World::compute_body_pressures,
-             "body-fluid neighbours and, with extrapolate_body_pressure, p_k of every body particle (before the accelerations)")
+             "with extrapolate_body_pressure, p_k of every body particle (after find_neighbors, before the accelerations)")
         .def_property_readonly("boundary_pressures", [](py::object self) {
             return scalar_view(const_cast<std::vector<Real>&>(self.cast<World&>().boundary().pressure), self, false);
         }, "(dynamic particles,) p_k of each particle of a body, extrapolated from the fluid around it [Pa]")

@@ -1,7 +1,7 @@
 // itsph — basic types shared by every part of the engine.
 //
 // `Real` is the floating-point type of the whole engine. Bullet is linked in the
-// matching precision (its `-float64` libraries); rigid_coupling.cpp checks
+// matching precision (its `-float64` libraries); bullet_world.cpp checks
 // `sizeof(btScalar) == sizeof(Real)` at compile time.
 #pragma once
 

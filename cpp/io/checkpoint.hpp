@@ -13,6 +13,7 @@
 // (persistent manifolds with warm-starting impulses) are not part of the checkpoint.
 #pragma once
 
+#include "core/fields.hpp"
 #include "world/world.hpp"
 
 namespace itsph {
@@ -22,12 +23,9 @@ struct WorldCheckpoint {
     Real time = 0;                      ///< t [s]
     RunStats stats;                     ///< totals so far (stats.steps drives the reorder schedule)
     StepReport report;                  ///< the last step's report
-    FluidState fluid;                   ///< every per-particle array, in the World's current row order
-    NeighborList all_fluid_nbrs;        ///< individual: every particle's fluid neighbours from its last update
-    bool all_lists_valid = false;       ///< individual: all_fluid_nbrs matches the rows
-    std::uint64_t tick = 0;             ///< individual-binned: the clock in ticks (bins and due ticks are in `fluid`)
-    std::vector<Vec3> body_particle_x;  ///< dynamic boundary particles [m], (D,)
-    std::vector<Vec3> body_particle_v;  ///< [m/s], (D,)
+    /// The named arrays: the fluid's fields (FluidState::for_each_field, in the World's current
+    /// row order), the scheme's (SteppingScheme::save), body_particle_x and body_particle_v.
+    FieldSet fields;
     std::vector<BulletBodyState> bodies;  ///< (bodies,)
 };
 

@@ -9,7 +9,7 @@
 #pragma once
 
 #include "core/params.hpp"
-#include "rigid/rigid_coupling.hpp"
+#include "rigid/bullet_world.hpp"
 #include "sph/boundary.hpp"
 
 namespace itsph {

@@ -1,4 +1,8 @@
 // itsph — the mutable state of the fluid particles, one contiguous array per field.
+//
+// The fields are listed once, in for_each_field: reordering, checkpoints (save,
+// validate, restore) and the bindings iterate that list. A stepping scheme keeps
+// its own per-particle state (stepping/individual_state.hpp) with a list of its own.
 #pragma once
 
 #include "core/types.hpp"
@@ -13,29 +17,29 @@ struct FluidState {
     std::vector<Real> p;    ///< pressure [Pa], (N,)
     std::vector<Index> id;  ///< stable particle id, unchanged by reordering, (N,)
 
-    // Individual time stepping (paper Section V), allocated by enable_individual():
-    // the state at each particle's last update, and its steps.
-    std::vector<Vec3> x_last;        ///< x(t_last) [m], (N,)
-    std::vector<Vec3> v_last;        ///< v(t_last) [m/s], (N,)
-    std::vector<Vec3> a_last;        ///< dv/dt(t_last) [m/s^2], (N,)
-    std::vector<Real> rho_last;      ///< ρ(t_last) [kg/m^3], (N,)
-    std::vector<Real> drho_last;     ///< dρ/dt(t_last), Eq. 1 [kg/m^3/s], (N,)
-    std::vector<Real> t_last;        ///< time of the last update t_i^last [s], (N,)
-    std::vector<Real> condition_dt;  ///< Δt'_i, Eq. 20 terms of the particle itself [s], (N,)
-    std::vector<Real> individual_dt; ///< Δt_i = min over neighbours j of Δt'_j, Eq. 20 [s], (N,)
-    std::vector<std::uint8_t> active;  ///< 1 when updated in the current step, Eq. 22, (N,)
-    // The binned variant only (enable_individual(true)): steps dt_max / 2^bin, times in ticks.
-    std::vector<std::uint8_t> bin;        ///< step level: Δt_i = dt_max / 2^bin, (N,)
-    std::vector<std::uint64_t> due_tick;  ///< the tick at which the particle is next updated, (N,)
+    /// f(name, array) for every per-particle field, in a fixed order (the checkpoint's names).
+    template <class Self, class F>
+    static void for_each_field(Self& s, F&& f) {
+        f("x", s.x);
+        f("v", s.v);
+        f("a", s.a);
+        f("rho", s.rho);
+        f("p", s.p);
+        f("id", s.id);
+    }
 
     std::size_t size() const { return x.size(); }
     bool empty() const { return x.empty(); }
     void resize(std::size_t n);
-    /// Allocate the individual-stepping state: last state = current, t_last = 0, Δt_i = 0
-    /// (so that every particle is active in the first step).
-    void enable_individual(bool binned = false);
     /// Reorder every array: new slot s holds the particle that was at order[s].
     void permute(const std::vector<Index>& order);
 };
 
+/// Reorder one per-particle array in place (its address kept, so NumPy views stay valid):
+/// new slot s holds the element that was at order[s]. Empty arrays are left alone.
+template <class T>
+void permute_array(std::vector<T>& data, const std::vector<Index>& order);
+
 }  // namespace itsph
+
+#include "sph/fluid_state_impl.hpp"

@@ -1,6 +1,7 @@
 #include "sph/wcsph.hpp"
 
 #include "core/parallel.hpp"
+#include "sph/akinci_boundary.hpp"
 
 #ifdef __SSE2__
 #include <emmintrin.h>
@@ -8,9 +9,6 @@
 
 namespace itsph {
 
-namespace {
-constexpr Real kEpsilon = 0.01;  ///< ε of the viscosity denominator, |x|² + εh²
-}
 
 Real lattice_kernel_sum(const CubicSplineKernel& kernel, Real spacing) {
     const int n = static_cast<int>(std::ceil(kernel.h() / spacing)) + 1;
@@ -34,6 +32,15 @@ WcsphConstants::WcsphConstants(const SimParams& p)
       adhesion(p.adhesion),
       extrapolate_body_pressure(p.extrapolate_body_pressure),
       gravity(p.gravity) {}
+
+AkinciTerms WcsphConstants::akinci_terms() const {
+    return AkinciTerms{sigma * kernel.h() * sound_speed / 2, kViscosityEpsilon * kernel.h() * kernel.h(), adhesion};
+}
+
+BoundaryPressure WcsphConstants::boundary_pressure(const BoundarySet& boundary) const {
+    const bool own = extrapolate_body_pressure && boundary.static_count < boundary.size();
+    return BoundaryPressure(own ? boundary.pressure.data() : nullptr, boundary.static_count);
+}
 
 Real WcsphConstants::pressure(Real rho) const {
     const Real ratio = rho / rest_density;
@@ -204,9 +211,10 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
     const KernelTerms K(W);
     (void)K;
     const Real h = W.h();
-    const Real eps_h2 = kEpsilon * h * h;
+    const Real eps_h2 = kViscosityEpsilon * h * h;
     const Real visc = 2 * k.alpha * h * k.sound_speed;   // ν (ρ_i + ρ_j)
-    const Real fric = k.sigma * h * k.sound_speed / 2;   // ν ρ_i at a boundary
+    const AkinciTerms akinci = k.akinci_terms();
+    const BoundaryPressure boundary_pressure = k.boundary_pressure(boundary);
     parallel_for_dynamic(fluid_nbrs.rows(), 512, [&](std::size_t r) {
         const Index i = rows ? (*rows)[r] : static_cast<Index>(r);
         const Vec3 xi = fluid.x[i];
@@ -261,32 +269,33 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
             a_fluid += coeff * grad;
             if (drho) rate_fluid += (vi - fluid.v[j]).dot(grad);
         }
-        const Real kb = fluid.p[i] >= 0 ? Real(2) : k.adhesion;
-        Vec3 a_boundary = Vec3::Zero();  // Σ_k Ψ_k (...) ∇W_ik, times −1 below
+        // Eqs. 10–11 with every boundary neighbour k: −Ψ_k c_ik ∇W_ik (sph/akinci_boundary.hpp)
+        Vec3 a_boundary = Vec3::Zero();  // Σ_k Ψ_k c_ik ∇W_ik, times −1 below
         n = boundary_nbrs.begin(r);
         const Index be = boundary_nbrs.end(r);
         const Index* bidx = boundary_nbrs.indices.data();
 #ifdef __SSE2__
         {
-            const __m128d vc0 = _mm_set1_pd(kb * pi_rho2);
-            const __m128d nu = _mm_xor_pd(sign, _mm_set1_pd(fric / rhoi));
+            const __m128d vrhoi = _mm_set1_pd(rhoi), mirror = _mm_set1_pd(pi_rho2);
+            const bool mirrored = boundary_pressure.mirrored_everywhere();
             __m128d bacc_xy = _mm_setzero_pd();
             Real bacc_z = 0;
             for (; n + 2 <= be; n += 2) {
                 const Index b0 = bidx[n], b1 = bidx[n + 1];
                 const PairTerms t = pair_terms(boundary.x.data(), boundary.v.data(), b0, b1, px, py, pz, ux, uy, uz, K);
-                const __m128d r2 = t.r2, f = t.f, gx = t.gx, gy = t.gy, gz = t.gz, vdx = t.vdx;
-                const __m128d pi = _mm_div_pd(_mm_mul_pd(nu, vdx), _mm_add_pd(r2, eps));
-                const __m128d coeff = select(_mm_cmplt_pd(vdx, _mm_setzero_pd()), _mm_add_pd(vc0, pi), vc0);
+                const __m128d pr2 = mirrored ? mirror
+                                             : _mm_set_pd(boundary_pressure.pr2(b1, pi_rho2, rhoi),
+                                                          boundary_pressure.pr2(b0, pi_rho2, rhoi));
+                const __m128d coeff = akinci_pair_coefficient(pr2, vrhoi, t.vdx, t.r2, akinci);
                 const __m128d psi = gather1(boundary.psi.data(), b0, b1);
                 const __m128d c = _mm_mul_pd(psi, coeff);
-                const __m128d tx = _mm_mul_pd(c, gx), ty = _mm_mul_pd(c, gy), tz = _mm_mul_pd(c, gz);
+                const __m128d tx = _mm_mul_pd(c, t.gx), ty = _mm_mul_pd(c, t.gy), tz = _mm_mul_pd(c, t.gz);
                 bacc_xy = _mm_add_pd(bacc_xy, _mm_unpacklo_pd(tx, ty));
                 bacc_xy = _mm_add_pd(bacc_xy, _mm_unpackhi_pd(tx, ty));
                 bacc_z += lane0(tz);
                 bacc_z += lane1(tz);
                 if (drho) {
-                    const __m128d q = _mm_mul_pd(psi, _mm_mul_pd(f, vdx));
+                    const __m128d q = _mm_mul_pd(psi, _mm_mul_pd(t.f, t.vdx));
                     rate_boundary += lane0(q);
                     rate_boundary += lane1(q);
                 }
@@ -298,22 +307,11 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
             const Index b = bidx[n];
             const Vec3 xib = xi - boundary.x[b];
             const Vec3 grad = W.grad_w(xib);
-            Real coeff = kb * pi_rho2;
             const Real vx = (vi - boundary.v[b]).dot(xib);
-            if (vx < 0) coeff += -(fric / rhoi) * vx / (xib.squaredNorm() + eps_h2);
+            const Real coeff = akinci_pair_coefficient(boundary_pressure.pr2(b, pi_rho2, rhoi), rhoi, vx,
+                                                       xib.squaredNorm(), akinci);
             a_boundary += (boundary.psi[b] * coeff) * grad;
             if (drho) rate_boundary += boundary.psi[b] * (vi - boundary.v[b]).dot(grad);
-        }
-        if (k.extrapolate_body_pressure && boundary.static_count < boundary.size()) {
-            // body particles: their own pressure p_k in place of the mirrored p_i
-            for (Index q = boundary_nbrs.begin(r); q < be; ++q) {
-                const Index b = bidx[q];
-                if (static_cast<std::size_t>(b) < boundary.static_count) continue;
-                const Real pk = boundary.pressure[b - boundary.static_count];
-                const Real kk = pk >= 0 ? Real(2) : k.adhesion;
-                const Vec3 grad = W.grad_w(xi - boundary.x[b]);
-                a_boundary += (boundary.psi[b] * (kk * pk / (rhoi * rhoi) - kb * pi_rho2)) * grad;
-            }
         }
         fluid.a[i] = k.gravity - k.mass * a_fluid - a_boundary;
         if (drho) drho[r] = k.mass * rate_fluid + rate_boundary;

@@ -6,19 +6,17 @@
 // Acceleration of fluid particle i:
 //   a_i = − Σ_j m (p_i/ρ_i² + p_j/ρ_j²) ∇W_ij           pressure, Eq. 5
 //         − Σ_j m Π_ij ∇W_ij                            artificial viscosity
-//         − k p_i/ρ_i² Σ_k Ψ_k ∇W_ik                     boundary pressure, Eq. 10 (k = 2 for p ≥ 0)
-//           (at a rigid body's particles, with SimParams::extrapolate_body_pressure, the pressure
-//            p_k extrapolated to the body particle in place of the mirrored p_i:
-//            − Σ_k k p_k/ρ_i² Ψ_k ∇W_ik, and Eq. 12 to match)
-//         − Σ_k Ψ_k Π_ik ∇W_ik                           boundary friction, Eq. 11
+//         − Σ_k Ψ_k c_ik ∇W_ik                           boundary pressure and friction, Eqs. 10–11
+//                                                         (the Akinci pair term, sph/akinci_boundary.hpp)
 //         + g
 // with Π_ij = −ν min(v_ij·x_ij, 0)/(|x_ij|² + εh²), ε = 0.01, and
-//   ν = 2αhc/(ρ_i + ρ_j) between fluid particles, ν = σhc/(2ρ_i) at a boundary (Akinci 2012).
+//   ν = 2αhc/(ρ_i + ρ_j) between fluid particles.
 //
 // Both stages work on the rows of neighbour lists: row r is particle rows[r] (or r
 // when rows is null), so the same code serves all particles or a subset.
 #pragma once
 
+#include "sph/akinci_boundary.hpp"
 #include "sph/boundary.hpp"
 #include "sph/fluid_state.hpp"
 #include "core/kernel.hpp"
@@ -45,6 +43,10 @@ struct WcsphConstants {
     Vec3 gravity;       ///< g [m/s^2]
 
     Real pressure(Real rho) const;  ///< Tait equation [Pa]
+    AkinciTerms akinci_terms() const;  ///< the constants of the fluid–boundary pair term
+    /// The pressure policy of the pair term for this boundary: p_k at body particles when
+    /// extrapolate_body_pressure and the scene has bodies, the mirrored p_i elsewhere.
+    BoundaryPressure boundary_pressure(const BoundarySet& boundary) const;
 };
 
 /// Σ_j W(|x_j|) over an infinite cubic lattice of spacing d with support h.

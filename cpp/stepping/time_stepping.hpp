@@ -7,9 +7,10 @@
 // when the fluid is at rest and the first two terms grow without bound.
 #pragma once
 
+#include "core/parallel.hpp"
 #include "core/params.hpp"
 #include "sph/fluid_state.hpp"
-#include "core/parallel.hpp"
+#include "stepping/individual_state.hpp"
 
 namespace itsph {
 
@@ -35,30 +36,27 @@ struct NeighborList;
 
 /// Line 2, Eq. 22: particle i is active when its step has run out, t_last + Δt_i ≤ t
 /// (or always, with force_all_active). Fills `rows` with the active indices; returns their count.
-std::size_t select_active(FluidState& f, Real t, bool force_all, std::vector<Index>& rows);
+std::size_t select_active(IndividualState& s, Real t, bool force_all, std::vector<Index>& rows);
 
 /// Line 9: ρ_i(t) = ρ_last + (t − t_last) dρ/dt_last and p_i(t) of the inactive particles.
 template <class Pressure>
-void interpolate_inactive_density(FluidState& f, Real t, const Pressure& pressure);
-
-template <class Pressure>
-void interpolate_inactive_density(FluidState& f, Real t, const Pressure& pressure) {
+void interpolate_inactive_density(FluidState& f, const IndividualState& s, Real t, const Pressure& pressure) {
     parallel_for(f.size(), [&](std::size_t i) {
-        if (f.active[i]) return;
-        f.rho[i] = f.rho_last[i] + (t - f.t_last[i]) * f.drho_last[i];
+        if (s.active[i]) return;
+        f.rho[i] = s.rho_last[i] + (t - s.t_last[i]) * s.drho_last[i];
         f.p[i] = pressure(f.rho[i]);
     });
 }
 
 /// Lines 12–13 for the active rows: Δt'_i, and the current state becomes the last one.
-void record_active(FluidState& f, const std::vector<Index>& rows, const std::vector<Real>& drho, Real t,
-                   const SimParams& p);
+void record_active(IndividualState& s, const FluidState& f, const std::vector<Index>& rows,
+                   const std::vector<Real>& drho, Real t, const SimParams& p);
 
 /// Line 17: Δt_i = min over i's fluid neighbours j (itself included) of Δt'_j, for every particle.
-void compute_individual_dt(FluidState& f, const NeighborList& all_neighbors);
+void compute_individual_dt(IndividualState& s, const NeighborList& all_neighbors);
 
 /// Line 18: Δt = min_i Δt_i.
-Real min_individual_dt(const FluidState& f);
+Real min_individual_dt(const IndividualState& s);
 
 // ---- The binned variant (Scheme::IndividualBinned) -------------------------------
 // Time is counted in ticks of dt_max / 2^kTickBits, so that activity is decided in
@@ -68,7 +66,8 @@ constexpr int kTickBits = 40;  ///< the finest bin: dt_max / 2^40 (5e-3 s / 2^40
 inline std::uint64_t bin_ticks(int bin) { return std::uint64_t{1} << (kTickBits - bin); }
 
 /// Line 2 with bins: particle i is active when its due tick has come (due_tick ≤ tick).
-std::size_t select_due(FluidState& f, std::uint64_t tick, bool force_all, std::vector<Index>& rows);
+std::size_t select_due(IndividualState& s, const BinState& b, std::uint64_t tick, bool force_all,
+                       std::vector<Index>& rows);
 
 /// Line 17 with bins, after Δt_i is known for every particle (min over neighbours and
 /// moving bodies). Each particle's bin is the largest step dt_max / 2^b ≤ Δt_i, except:
@@ -76,10 +75,10 @@ std::size_t select_due(FluidState& f, std::uint64_t tick, bool force_all, std::v
 /// grown step; a sleeping particle's step never grows; and no step exceeds 4× the
 /// smallest step of the particle's neighbours. A particle whose bin shrank while asleep
 /// is woken at the next multiple of its new step. Δt_i becomes the step of its bin.
-void assign_bins(FluidState& f, const NeighborList& all_neighbors, std::uint64_t tick, Real dt_max,
+void assign_bins(IndividualState& s, BinState& b, const NeighborList& all_neighbors, std::uint64_t tick, Real dt_max,
                  std::vector<std::uint8_t>& scratch);
 
 /// Line 18 with bins: the earliest due tick (UINT64_MAX without particles).
-std::uint64_t next_due_tick(const FluidState& f);
+std::uint64_t next_due_tick(const BinState& b);
 
 }  // namespace itsph

@@ -1,9 +1,9 @@
-// itsph — the World: owns the fluid, the solids, the neighbour search and the clock.
+// itsph — the World: owns the fluid, the solids, the neighbour search, the rigid
+// bodies, the stepping scheme and the clock.
 //
 // There is no global state: everything a simulation needs hangs off one World.
-// World::step() runs the stages of one time step in the order of the paper's
-// Algorithm 1 (global schemes: every particle active), each timed under its
-// Stage name.
+// World::step() delegates to the scheme (stepping/scheme.hpp), which runs the stages
+// below in one order for every scheme, each timed once under its Stage name.
 #pragma once
 
 #include <array>
@@ -14,11 +14,13 @@
 #include <memory>
 
 #include "sph/boundary.hpp"
+#include "core/parallel.hpp"
 #include "sph/fluid_state.hpp"
 #include "neighbors/neighbor_grid.hpp"
 #include "core/params.hpp"
-#include "rigid/rigid_coupling.hpp"
+#include "rigid/body_coupling.hpp"
 #include "scenes/scene_setup.hpp"
+#include "stepping/scheme.hpp"
 #include "stepping/time_stepping.hpp"
 #include "sph/wcsph.hpp"
 
@@ -75,25 +77,47 @@ class World {
     /// velocities v), static boundary particles at xb, everything inside `domain`.
     World(const SimParams& params, const Box& domain, const std::vector<Vec3>& x, const std::vector<Vec3>& v,
           const std::vector<Vec3>& xb);
+    ~World();
 
-    /// One time step; Δt is the scheme's, shortened to at most max_dt.
+    /// One time step of the scheme; Δt is the scheme's, shortened to at most max_dt.
     void step(Real max_dt = std::numeric_limits<Real>::infinity());
-    /// Global schemes: every particle is updated (Algorithm 1 with all particles active).
-    Real step_global(Real max_dt);
-    /// The individual scheme, Algorithm 1: only the active particles are updated.
-    Real step_individual(Real max_dt);
     /// Step until time t_end (the last step is shortened to land on it). When `stop` is
     /// given it is called every `check_every` steps; if it returns true the run ends after
     /// the step just taken (a consistent state) and advance_to returns false.
     bool advance_to(Real t_end, const std::function<bool()>& stop = {}, int check_every = 50);
 
-    // Stages, in the order step() runs them (public for tests and tools).
-    void build_grid();                  ///< 1. counting sort by cell; reorder arrays when due
-    void find_neighbors();              ///< 2. fluid–fluid and fluid–boundary CSR lists
-    void compute_density_pressure();    ///< 3. Eq. 9 and Tait
-    void compute_accelerations();       ///< 4. Eqs. 5, 10, 11, viscosity, gravity
-    Real choose_dt(Real max_dt);        ///< 5. constant or Eq. 19
-    void integrate(Real dt);            ///< 6. semi-implicit Euler, non-penetration guard, blow-up check
+    // ---- Stages, called by the schemes in this order (public for tests and tools) ----
+    /// 1. counting sort by cell; reorders the fluid and the scheme's state when due
+    void build_grid();
+    /// 2. fluid–fluid and fluid–boundary CSR lists of `rows` (all when null), and the
+    ///    fluid neighbours of every body particle
+    void find_neighbors(const std::vector<Index>* rows = nullptr);
+    /// 3. Eq. 9 and Tait for `rows` (all when null)
+    void compute_density_pressure(const std::vector<Index>* rows = nullptr);
+    /// 3. p_k of the body particles (with extrapolate_body_pressure; no-op without bodies)
+    void compute_body_pressures();
+    /// 4. Eqs. 5, 10, 11, viscosity, gravity for `rows`; with drho also dρ/dt (Eq. 1) per row
+    void compute_accelerations(const std::vector<Index>* rows = nullptr, std::vector<Real>* drho = nullptr);
+    /// 4. Eq. 12 on every body particle (no-op without bodies)
+    void compute_body_forces();
+    /// 5. v_max, a_max and the largest compression into the step's report
+    void update_extrema();
+    /// 5. Eq. 15 for the bodies' particles (infinite without moving bodies)
+    Real body_cfl_dt() const;
+    /// 5. individual schemes: line 17 with moving boundary neighbours
+    void wake_near_bodies(std::vector<Real>& individual_dt) const;
+    /// 6. Eqs. 13–14, Bullet by dt, body particles follow (no-op without bodies)
+    void advance_bodies(Real dt);
+    /// 7. For every particle: move(i) (the scheme's Euler step), then the non-penetration
+    ///    guard (restart(i) for each particle it put back) and the blow-up check.
+    template <class Move, class Restart>
+    void integrate(Real dt, Move&& move, Restart&& restart);
+
+    /// Run f and add its wall time to stage s (each scheme times each stage once per step).
+    template <class F>
+    void timed(Stage s, F&& f);
+    /// The number of particles the step evaluated (for the report and stats).
+    void set_active_count(std::size_t n);
     /// Put the arrays in grid order now (stable ids keep track of particles).
     void reorder();
 
@@ -103,15 +127,21 @@ class World {
     FluidState& fluid() { return m_fluid; }
     const FluidState& fluid() const { return m_fluid; }
     const BoundarySet& boundary() const { return m_boundary; }
+    const NeighborGrid& fluid_grid() const { return *m_fluid_grid; }
     const NeighborList& fluid_neighbors() const { return m_fluid_nbrs; }
     const NeighborList& boundary_neighbors() const { return m_boundary_nbrs; }
+    const SteppingScheme& scheme() const { return *m_scheme; }
+    /// The individual schemes' per-particle state (null under the global schemes).
+    const IndividualState* individual_state() const;
+    /// The binned scheme's bins (null under the other schemes).
+    const BinState* bin_state() const;
     Real time() const { return m_time; }
     std::uint64_t step_count() const { return m_stats.steps; }
     const StepReport& last_report() const { return m_report; }
     const RunStats& stats() const { return m_stats; }
     Real total_mass() const { return m_constants.mass * static_cast<Real>(m_fluid.size()); }
     /// The rigid bodies (null without dynamic bodies: then there is no Bullet world).
-    const RigidCoupling* rigid_bodies() const { return m_coupling.get(); }
+    const BulletWorld* rigid_bodies() const { return m_bodies ? &m_bodies->bullet() : nullptr; }
 
     /// The per-body rows recorded since the last take (row-major, kBodyLogColumns per row);
     /// recording is on by default and happens only when the scene has bodies.
@@ -119,34 +149,17 @@ class World {
     bool recording_body_log() const { return m_record_body_log; }
     void set_recording_body_log(bool on) { m_record_body_log = on; }
 
-    /// The complete dynamic state (checkpoint.cpp): a World built from the same params and
+    /// The complete dynamic state (io/checkpoint.cpp): a World built from the same params and
     /// scene and given it continues bit for bit as this one would.
     WorldCheckpoint save_checkpoint() const;
     /// Throws std::invalid_argument naming the first field that does not fit this World.
     void restore_checkpoint(const WorldCheckpoint& c);
 
-    // Rigid coupling stages (no-ops without bodies):
-    void compute_body_pressures();       ///< body–fluid neighbours; with the option, p_k of the body particles
-    void compute_body_forces();          ///< Eq. 12 on every dynamic boundary particle
-    void place_body_boxes();             ///< m_body_boxes from the bodies' current poses
-    Vec3 layer_half(const Vec3& size) const;  ///< half extents of a body's layer box: size/2 − body_layer_depth·r
-    void advance_bodies(Real dt);        ///< Eqs. 13–14, Bullet by dt, boundary particles follow
-
    private:
     void init_boundary(std::vector<Vec3> xb);
-    void init_bodies(const std::vector<RigidBodySettings>& bodies);
-    void place_body_particles();
-    void wake_near_bodies();
-    void update_extrema();
     void log_bodies();
-    void integrate_individual(Real dt);
-    bool binned() const { return m_params.scheme == Scheme::IndividualBinned; }
-    Real tick_seconds() const { return std::ldexp(m_params.dt_max, -kTickBits); }  ///< one tick [s]
-    Real binned_dt(Real max_dt);  ///< line 18 with bins: up to the next due tick, or to max_dt
     [[noreturn]] void report_blow_up(std::size_t i, Real dt) const;
     bool reorder_due() const;
-    template <class F>
-    void timed(Stage s, F&& f);
 
     SimParams m_params;
     WcsphConstants m_constants;
@@ -154,30 +167,49 @@ class World {
     FluidState m_fluid;
     BoundarySet m_boundary;
     SolidGeometry m_solids;
-    std::vector<MovingBox> m_body_boxes;  ///< the bodies' layer boxes, for the guard, after they moved
     std::unique_ptr<NeighborGrid> m_fluid_grid;
     std::unique_ptr<NeighborGrid> m_boundary_grid;
     NeighborList m_fluid_nbrs, m_boundary_nbrs;  ///< rows: all particles (global) or the active ones (individual)
-    // Individual stepping only:
-    std::vector<Index> m_active_rows;  ///< indices of the active particles
-    std::vector<Index> m_row_of;       ///< particle -> its row in the active lists, or kNoRow
-    NeighborList m_all_fluid_nbrs;     ///< every particle's fluid neighbours, from its last update
-    NeighborList m_merge_scratch;
-    std::vector<Real> m_drho;          ///< dρ/dt of the active rows
-    bool m_all_lists_valid = false;    ///< m_all_fluid_nbrs matches the current particle order
-    // The binned variant only:
-    std::uint64_t m_tick = 0;          ///< the time in ticks of dt_max / 2^kTickBits
-    std::uint64_t m_next_tick = 0;     ///< the tick at the end of the current step
-    std::vector<std::uint8_t> m_bin_scratch;
-    // Rigid bodies only:
-    std::unique_ptr<RigidCoupling> m_coupling;
-    std::vector<Index> m_dynamic_rows;     ///< boundary indices of the dynamic particles
-    NeighborList m_body_fluid_nbrs;        ///< fluid neighbours of each dynamic boundary particle
-    std::vector<Real> m_body_log;          ///< rows of kBodyLogColumns not yet taken
+    std::unique_ptr<BodyCoupling> m_bodies;      ///< null without dynamic bodies
+    std::unique_ptr<SteppingScheme> m_scheme;
+    std::vector<Real> m_body_log;                ///< rows of kBodyLogColumns not yet taken
     bool m_record_body_log = true;
     Real m_time = 0;
     StepReport m_report;
     RunStats m_stats;
 };
+
+template <class F>
+void World::timed(Stage s, F&& f) {
+    const auto start = std::chrono::steady_clock::now();
+    f();
+    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    m_report.stage_seconds[static_cast<int>(s)] = sec;
+    m_stats.stage_seconds[static_cast<int>(s)] += sec;
+}
+
+template <class Move, class Restart>
+void World::integrate(Real dt, Move&& move, Restart&& restart) {
+    Index first_bad = std::numeric_limits<Index>::max();
+    std::uint64_t corrections = 0;
+    const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(m_fluid.size());
+#pragma omp parallel for schedule(static) reduction(min : first_bad) reduction(+ : corrections)
+    for (std::ptrdiff_t s = 0; s < count; ++s) {
+        const std::size_t i = static_cast<std::size_t>(s);
+        move(i);
+        Vec3& x = m_fluid.x[i];
+        Vec3& v = m_fluid.v[i];
+        bool corrected = m_solids.enforce(x, v);
+        if (m_bodies) corrected = m_bodies->enforce(x, v) || corrected;
+        if (corrected) {
+            restart(i);
+            ++corrections;
+        }
+        if (!x.allFinite() || !v.allFinite() || !m_domain.contains(x)) first_bad = std::min(first_bad, static_cast<Index>(i));
+    }
+    m_report.boundary_corrections = corrections;
+    m_stats.boundary_corrections += corrections;
+    if (first_bad != std::numeric_limits<Index>::max()) report_blow_up(first_bad, dt);
+}
 
 }  // namespace itsph

@@ -1,4 +1,4 @@
-#include "rigid/rigid_coupling.hpp"
+#include "rigid/bullet_world.hpp"
 
 #include <btBulletDynamicsCommon.h>
 
@@ -13,7 +13,7 @@ bool RigidBodySettings::contains(const Vec3& p, Real margin) const {
     return (local.array().abs() < (size / 2).array() + margin).all();
 }
 
-struct RigidCoupling::Bullet {
+struct BulletWorld::Bullet {
     btDefaultCollisionConfiguration config;
     btCollisionDispatcher dispatcher{&config};
     btDbvtBroadphase broadphase;
@@ -54,7 +54,7 @@ btVector3 bt(const Vec3& v) { return btVector3(v[0], v[1], v[2]); }
 Vec3 eig(const btVector3& v) { return Vec3(v.x(), v.y(), v.z()); }
 }  // namespace
 
-RigidCoupling::RigidCoupling(const std::vector<RigidBodySettings>& bodies, const Box& container, bool open_top,
+BulletWorld::BulletWorld(const std::vector<RigidBodySettings>& bodies, const Box& container, bool open_top,
                              const std::vector<Box>& obstacles, const Vec3& gravity)
     : m_bullet(std::make_unique<Bullet>()), m_settings(bodies), m_state(bodies.size()) {
     m_bullet->world.setGravity(bt(gravity));
@@ -97,9 +97,9 @@ RigidCoupling::RigidCoupling(const std::vector<RigidBodySettings>& bodies, const
     read_states();
 }
 
-RigidCoupling::~RigidCoupling() = default;
+BulletWorld::~BulletWorld() = default;
 
-void RigidCoupling::step(const std::vector<Vec3>& force, const std::vector<Vec3>& torque, Real dt) {
+void BulletWorld::step(const std::vector<Vec3>& force, const std::vector<Vec3>& torque, Real dt) {
     for (std::size_t b = 0; b < m_bullet->bodies.size(); ++b) {
         btRigidBody* body = m_bullet->bodies[b].get();
         body->applyCentralForce(bt(force[b]));
@@ -111,7 +111,7 @@ void RigidCoupling::step(const std::vector<Vec3>& force, const std::vector<Vec3>
     read_states();
 }
 
-void RigidCoupling::read_states() {
+void BulletWorld::read_states() {
     for (std::size_t b = 0; b < m_bullet->bodies.size(); ++b) {
         const btRigidBody* body = m_bullet->bodies[b].get();
         const btTransform& t = body->getCenterOfMassTransform();
@@ -127,7 +127,7 @@ void RigidCoupling::read_states() {
 
 namespace itsph {
 
-std::vector<BulletBodyState> RigidCoupling::save() const {
+std::vector<BulletBodyState> BulletWorld::save() const {
     std::vector<BulletBodyState> out(size());
     for (std::size_t b = 0; b < out.size(); ++b) {
         const btRigidBody* body = m_bullet->bodies[b].get();
@@ -143,7 +143,7 @@ std::vector<BulletBodyState> RigidCoupling::save() const {
     return out;
 }
 
-void RigidCoupling::restore(const std::vector<BulletBodyState>& states) {
+void BulletWorld::restore(const std::vector<BulletBodyState>& states) {
     if (states.size() != size())
         throw std::invalid_argument("checkpoint has " + std::to_string(states.size()) + " rigid bodies, the scene " +
                                     std::to_string(size()));
@@ -166,7 +166,7 @@ void RigidCoupling::restore(const std::vector<BulletBodyState>& states) {
     read_states();
 }
 
-std::size_t RigidCoupling::contact_points() const {
+std::size_t BulletWorld::contact_points() const {
     std::size_t n = 0;
     btDispatcher& d = m_bullet->dispatcher;  // (its manifold accessor is not const)
     for (int m = 0; m < d.getNumManifolds(); ++m) n += static_cast<std::size_t>(d.getManifoldByIndexInternal(m)->getNumContacts());

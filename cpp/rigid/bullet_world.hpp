@@ -1,15 +1,12 @@
-// itsph — two-way rigid–fluid coupling through Bullet (paper Section IV, Eqs. 12–14).
+// itsph — the Bullet world of the rigid bodies (paper Section IV).
 //
-// Dynamic boxes are sampled with boundary particles (Akinci volumes per body). The
-// fluid pushes each boundary particle with the exact counterpart of Eqs. 10–11
-// (Eq. 12); the forces are summed per body into a force and a torque about its
-// centre of mass (Eqs. 13–14), in a fixed order, and handed to a Bullet world
-// (double precision) that advances the bodies by exactly the fluid's Δt. The
-// boundary particles then follow their body: x = R x_local + c, v = v_c + ω × (x − c).
-// Container walls and obstacles are static Bullet bodies, so bodies collide with
-// them and with each other. A scene without dynamic bodies creates no Bullet world.
+// Each dynamic box is a Bullet rigid body (double precision); container walls and
+// obstacles are static Bullet bodies, so bodies collide with them and with each
+// other. BulletWorld::step advances every body by exactly the fluid's Δt under
+// gravity, contacts and the fluid's force and torque (Eqs. 13–14, summed by
+// rigid/body_coupling). A scene without dynamic bodies creates no Bullet world.
 //
-// Only rigid_coupling.cpp includes Bullet.
+// Only bullet_world.cpp includes Bullet.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -57,13 +54,13 @@ struct BulletBodyState {
     Vec3 fluid_torque = Vec3::Zero();  ///< of the last step [N m]
 };
 
-class RigidCoupling {
+class BulletWorld {
    public:
-    RigidCoupling(const std::vector<RigidBodySettings>& bodies, const Box& container, bool open_top,
+    BulletWorld(const std::vector<RigidBodySettings>& bodies, const Box& container, bool open_top,
                   const std::vector<Box>& obstacles, const Vec3& gravity);
-    ~RigidCoupling();
-    RigidCoupling(const RigidCoupling&) = delete;
-    RigidCoupling& operator=(const RigidCoupling&) = delete;
+    ~BulletWorld();
+    BulletWorld(const BulletWorld&) = delete;
+    BulletWorld& operator=(const BulletWorld&) = delete;
 
     std::size_t size() const { return m_state.size(); }
     const RigidBodyState& state(std::size_t b) const { return m_state[b]; }

@@ -1,0 +1,40 @@
+#include "stepping/global_scheme.hpp"
+
+#include "world/world.hpp"
+
+namespace itsph {
+
+Real GlobalScheme::step(World& w, Real max_dt) {
+    Real dt = 0;
+    w.timed(Stage::Grid, [&] { w.build_grid(); });                     // 1. grid, counting sort in Z-order
+    w.timed(Stage::NeighborLists, [&] { w.find_neighbors(nullptr); });  // 2. fluid, boundary, body neighbours
+    w.timed(Stage::DensityPressure, [&] {                              // 3. ρ (Eq. 9), p (Tait), p_k
+        w.compute_density_pressure(nullptr);
+        w.compute_body_pressures();
+    });
+    w.timed(Stage::Accelerations, [&] {                                // 4. dv/dt (Eqs. 5, 10, 11), Eq. 12
+        w.compute_accelerations(nullptr, nullptr);
+        w.compute_body_forces();
+    });
+    w.timed(Stage::TimeStep, [&] {                                     // 5. Δt (constant or Eq. 19)
+        w.update_extrema();
+        dt = choose_dt(w, max_dt);
+    });
+    w.timed(Stage::RigidBodies, [&] { w.advance_bodies(dt); });         // 6. Eqs. 13–14, Bullet by Δt
+    w.timed(Stage::Integrate, [&] {                                    // 7. v, x (Eqs. 23–24, Δt' = Δt)
+        FluidState& f = w.fluid();
+        w.integrate(dt, [&](std::size_t i) {
+            f.v[i] += dt * f.a[i];  // Eq. 23
+            f.x[i] += dt * f.v[i];  // Eq. 24
+        }, [](std::size_t) {});
+    });
+    w.set_active_count(w.fluid().size());
+    return dt;
+}
+
+Real GlobalScheme::choose_dt(World& w, Real max_dt) const {
+    const Real dt = std::min(system_dt(w.params(), w.last_report().extrema), w.body_cfl_dt());  // Eq. 19, Eq. 15
+    return std::min(dt, max_dt);
+}
+
+}  // namespace itsph

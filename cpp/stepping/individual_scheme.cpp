@@ -1,0 +1,126 @@
+#include "stepping/individual_scheme.hpp"
+
+#include <algorithm>
+
+#include "stepping/time_stepping.hpp"
+#include "world/world.hpp"
+
+namespace itsph {
+
+IndividualScheme::IndividualScheme(const SimParams& params, const std::vector<Vec3>& x, const std::vector<Vec3>& v)
+    : m_force_all(params.force_all_active) {
+    m_state.reset(x, v);
+}
+
+Real IndividualScheme::step(World& w, Real max_dt) {
+    FluidState& f = w.fluid();
+    const Real t = w.time();
+    Real dt = 0;
+    w.timed(Stage::Grid, [&] {
+        w.build_grid();                                                     //    (reorders m_state when due)
+        select_active_rows(w);                                              // 2. select active (Eq. 22)
+    });
+    w.timed(Stage::NeighborLists, [&] { w.find_neighbors(&m_active); });   // 3–4. lists of the active
+    w.timed(Stage::DensityPressure, [&] {
+        w.compute_density_pressure(&m_active);                              // 5–7. ρ_i(t), p_i(t) of the active
+        interpolate_inactive_density(f, m_state, t, [&](Real rho) { return w.constants().pressure(rho); });  // 8–9
+        w.compute_body_pressures();                                         //    p_k from the fluid at t
+    });
+    w.timed(Stage::Accelerations, [&] {
+        w.compute_accelerations(&m_active, &m_drho);                        // 10–11. dv_i/dt, dρ_i/dt
+        record_active(m_state, f, m_active, m_drho, t, w.params());         // 12–13. Δt'_i, t_last = t
+        w.compute_body_forces();                                            // 14–15. Eq. 12
+    });
+    w.timed(Stage::TimeStep, [&] {
+        update_all_lists(w);                                                // 16. every particle's neighbours
+        compute_individual_dt(m_state, m_all_nbrs);                         // 17. Δt_i = min_j Δt'_j
+        dt = system_step(w, max_dt);                                        // 17–18. bodies; Δt = min_i Δt_i
+        w.update_extrema();
+    });
+    w.timed(Stage::RigidBodies, [&] { w.advance_bodies(dt); });            // 19–22. Eqs. 13–14, Bullet
+    w.timed(Stage::Integrate, [&] { integrate(w, dt); });                  // 23–26. v, x from the last state
+    w.set_active_count(m_active.size());
+    return dt;                                                              // 27. t = t + Δt (World::step)
+}
+
+void IndividualScheme::select_active_rows(World& w) { select_active(m_state, w.time(), m_force_all, m_active); }
+
+Real IndividualScheme::system_step(World& w, Real max_dt) {
+    w.wake_near_bodies(m_state.individual_dt);  // line 17 with moving boundary neighbours
+    return std::min({min_individual_dt(m_state), w.params().dt_max, max_dt, w.body_cfl_dt()});  // line 18 (Eq. 21)
+}
+
+void IndividualScheme::update_all_lists(World& w) {
+    const FluidState& f = w.fluid();
+    if (m_all_lists_valid) {
+        m_row_of.assign(f.size(), kNoRow);
+        for (std::size_t r = 0; r < m_active.size(); ++r) m_row_of[m_active[r]] = static_cast<Index>(r);
+        merge_neighbor_rows(m_all_nbrs, w.fluid_neighbors(), m_row_of, m_merge_scratch);
+        std::swap(m_all_nbrs, m_merge_scratch);
+    } else {
+        w.fluid_grid().find_neighbors(f.x, f.x, nullptr, m_all_nbrs);
+        m_all_lists_valid = true;
+    }
+}
+
+void IndividualScheme::integrate(World& w, Real dt) {
+    FluidState& f = w.fluid();
+    IndividualState& s = m_state;
+    const Real t = w.time();
+    w.integrate(dt, [&](std::size_t i) {
+        const Real dt_i = (t - s.t_last[i]) + dt;  // line 24: Δt' = t + Δt − t_last (exactly Δt when active)
+        f.v[i] = s.v_last[i] + dt_i * s.a_last[i];   // line 25, Eq. 23
+        f.x[i] = s.x_last[i] + dt_i * f.v[i];        // line 26, Eq. 24
+    }, [&](std::size_t i) {  // put back on a wall by the guard: restart from there
+        s.x_last[i] = f.x[i];
+        s.v_last[i] = f.v[i];
+        restart(i, t + dt);
+    });
+}
+
+void IndividualScheme::restart(std::size_t i, Real t_next) {
+    m_state.t_last[i] = t_next;
+    m_state.individual_dt[i] = 0;
+}
+
+void IndividualScheme::permute(const std::vector<Index>& order) {
+    IndividualState::for_each_field(m_state, [&](const char*, auto& array) { permute_array(array, order); });
+    m_all_lists_valid = false;  // the lists hold the old indices
+}
+
+void IndividualScheme::save(FieldSet& out) const {
+    save_fields(m_state, out);
+    out.push_back(NamedField{"lists_valid", std::vector<std::uint8_t>{m_all_lists_valid}, true});
+    out.push_back(NamedField{"nbr_offsets", m_all_lists_valid ? m_all_nbrs.offsets : std::vector<Index>{}});
+    out.push_back(NamedField{"nbr_indices", m_all_lists_valid ? m_all_nbrs.indices : std::vector<Index>{}});
+}
+
+void IndividualScheme::check(const FieldSet& in, std::size_t n) const {
+    check_fields(m_state, in, n);
+    const auto& valid = field_of<std::uint8_t>(in, "lists_valid");
+    check_rows(valid, 1, "lists_valid");
+    if (!valid[0]) return;
+    const auto& offsets = field_of<Index>(in, "nbr_offsets");
+    const auto& indices = field_of<Index>(in, "nbr_indices");
+    check_rows(offsets, n + 1, "nbr_offsets");
+    if (offsets[0] != 0 || offsets[n] != indices.size())
+        bad_field("nbr_offsets", "must start at 0 and end at the length of nbr_indices (" + std::to_string(indices.size()) + ")");
+    for (std::size_t r = 0; r < n; ++r)
+        if (offsets[r + 1] < offsets[r]) bad_field("nbr_offsets", "must not decrease, row " + std::to_string(r + 1) + " does");
+    for (std::size_t k = 0; k < indices.size(); ++k)
+        if (indices[k] >= n)
+            bad_field("nbr_indices", "must be < " + std::to_string(n) + ", entry " + std::to_string(k) + " is " +
+                                         std::to_string(indices[k]));
+}
+
+void IndividualScheme::restore(const FieldSet& in) {
+    restore_fields(m_state, in);
+    m_all_lists_valid = field_of<std::uint8_t>(in, "lists_valid")[0] != 0;
+    m_all_nbrs = NeighborList{};
+    if (m_all_lists_valid) {
+        m_all_nbrs.offsets = field_of<Index>(in, "nbr_offsets");
+        m_all_nbrs.indices = field_of<Index>(in, "nbr_indices");
+    }
+}
+
+}  // namespace itsph

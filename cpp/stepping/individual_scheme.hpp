@@ -1,0 +1,57 @@
+// itsph — individual time stepping, the paper's Algorithm 1 (Section V, Eqs. 20–24).
+//
+// Every fluid particle advances with its own step Δt_i = min over its neighbours j of
+// Δt'_j; the system step is Δt = min_i Δt_i. Only the active particles — those whose
+// step has run out, t_last + Δt_i ≤ t (Eq. 22) — get new neighbour lists, densities,
+// forces and steps; the others keep their lists and forces from their last update and
+// extrapolate their density with dρ/dt (Eq. 1). Every particle moves every step, from
+// its last state (lines 23–26). With every particle forced active, the step is the
+// global scheme's, bit for bit (tests/test_individual.py).
+//
+// The scheme owns the per-particle state (IndividualState) and the persistent lists
+// of every particle's fluid neighbours (rows refreshed for the active particles).
+#pragma once
+
+#include "neighbors/neighbor_grid.hpp"
+#include "stepping/individual_state.hpp"
+#include "stepping/scheme.hpp"
+
+namespace itsph {
+
+class IndividualScheme : public SteppingScheme {
+   public:
+    IndividualScheme(const SimParams& params, const std::vector<Vec3>& x, const std::vector<Vec3>& v);
+
+    Real step(World& world, Real max_dt) override;
+    void permute(const std::vector<Index>& order) override;
+    void save(FieldSet& out) const override;
+    void check(const FieldSet& in, std::size_t particles) const override;
+    void restore(const FieldSet& in) override;
+
+    const IndividualState& state() const { return m_state; }
+
+   protected:
+    /// Line 2: the active particles (Eq. 22) into m_active.
+    virtual void select_active_rows(World& world);
+    /// Lines 17–18 after Δt_i = min_j Δt'_j: moving bodies, then the system step.
+    virtual Real system_step(World& world, Real max_dt);
+    /// A particle the guard put back on a wall (x_last, v_last already set there) restarts
+    /// at t_next and is woken next step.
+    virtual void restart(std::size_t i, Real t_next);
+
+    IndividualState m_state;
+    std::vector<Index> m_active;  ///< indices of the active particles
+    bool m_force_all;             ///< SimParams::force_all_active
+    NeighborList m_all_nbrs;      ///< every particle's fluid neighbours, from its last update
+
+   private:
+    void update_all_lists(World& world);  ///< every particle's fluid neighbours: fresh rows for the active
+    void integrate(World& world, Real dt);  ///< lines 23–26
+
+    std::vector<Real> m_drho;      ///< dρ/dt of the active rows (line 11)
+    NeighborList m_merge_scratch;
+    std::vector<Index> m_row_of;   ///< particle -> its row in the active lists, or kNoRow
+    bool m_all_lists_valid = false;  ///< m_all_nbrs matches the current particle order
+};
+
+}  // namespace itsph
