@@ -20,12 +20,8 @@ struct FluidState {
     /// f(name, array) for every per-particle field, in a fixed order (the checkpoint's names).
     template <class Self, class F>
     static void for_each_field(Self& s, F&& f) {
-        f("x", s.x);
-        f("v", s.v);
-        f("a", s.a);
-        f("rho", s.rho);
-        f("p", s.p);
-        f("id", s.id);
+        f("x", s.x), f("v", s.v), f("a", s.a);
+        f("rho", s.rho), f("p", s.p), f("id", s.id);
     }
 
     std::size_t size() const { return x.size(); }

@@ -114,6 +114,20 @@ inline __m128d dot3(__m128d ax, __m128d ay, __m128d az, __m128d bx, __m128d by, 
     return _mm_add_pd(_mm_add_pd(_mm_mul_pd(ax, bx), _mm_mul_pd(ay, by)), _mm_mul_pd(az, bz));
 }
 
+/// sum += lane 0, then lane 1 of q: the order of the scalar loop.
+inline void add_lanes(__m128d q, Real& sum) {
+    sum += lane0(q);
+    sum += lane1(q);
+}
+
+/// (Σx, Σy) and Σz += c ∇W for the two pairs, lane 0 first, as the scalar loop adds them.
+inline void add_lanes(__m128d c, __m128d gx, __m128d gy, __m128d gz, __m128d& acc_xy, Real& acc_z) {
+    const __m128d tx = _mm_mul_pd(c, gx), ty = _mm_mul_pd(c, gy);
+    acc_xy = _mm_add_pd(acc_xy, _mm_unpacklo_pd(tx, ty));
+    acc_xy = _mm_add_pd(acc_xy, _mm_unpackhi_pd(tx, ty));
+    add_lanes(_mm_mul_pd(c, gz), acc_z);
+}
+
 /// The terms of two pairs (i, j0) and (i, j1) shared by the force loops: x_ij, |x_ij|²,
 /// ∇W_ij = f x_ij and v_ij·x_ij, for particle i at (px, py, pz) with velocity (ux, uy, uz).
 struct PairTerms {
@@ -245,16 +259,8 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
                 const __m128d nu = _mm_xor_pd(sign, _mm_div_pd(vvisc, _mm_add_pd(vrhoi, rhoj)));
                 const __m128d pi = _mm_div_pd(_mm_mul_pd(nu, vdx), _mm_add_pd(r2, eps));
                 coeff = select(_mm_cmplt_pd(vdx, _mm_setzero_pd()), _mm_add_pd(coeff, pi), coeff);
-                const __m128d tx = _mm_mul_pd(coeff, gx), ty = _mm_mul_pd(coeff, gy), tz = _mm_mul_pd(coeff, gz);
-                acc_xy = _mm_add_pd(acc_xy, _mm_unpacklo_pd(tx, ty));
-                acc_xy = _mm_add_pd(acc_xy, _mm_unpackhi_pd(tx, ty));
-                acc_z += lane0(tz);
-                acc_z += lane1(tz);
-                if (drho) {
-                    const __m128d q = _mm_mul_pd(f, vdx);
-                    rate_fluid += lane0(q);
-                    rate_fluid += lane1(q);
-                }
+                add_lanes(coeff, gx, gy, gz, acc_xy, acc_z);
+                if (drho) add_lanes(_mm_mul_pd(f, vdx), rate_fluid);
             }
         }
         a_fluid = Vec3(lane0(acc_xy), lane1(acc_xy), acc_z);
@@ -288,17 +294,8 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
                                                           boundary_pressure.pr2(b0, pi_rho2, rhoi));
                 const __m128d coeff = akinci_pair_coefficient(pr2, vrhoi, t.vdx, t.r2, akinci);
                 const __m128d psi = gather1(boundary.psi.data(), b0, b1);
-                const __m128d c = _mm_mul_pd(psi, coeff);
-                const __m128d tx = _mm_mul_pd(c, t.gx), ty = _mm_mul_pd(c, t.gy), tz = _mm_mul_pd(c, t.gz);
-                bacc_xy = _mm_add_pd(bacc_xy, _mm_unpacklo_pd(tx, ty));
-                bacc_xy = _mm_add_pd(bacc_xy, _mm_unpackhi_pd(tx, ty));
-                bacc_z += lane0(tz);
-                bacc_z += lane1(tz);
-                if (drho) {
-                    const __m128d q = _mm_mul_pd(psi, _mm_mul_pd(t.f, t.vdx));
-                    rate_boundary += lane0(q);
-                    rate_boundary += lane1(q);
-                }
+                add_lanes(_mm_mul_pd(psi, coeff), t.gx, t.gy, t.gz, bacc_xy, bacc_z);
+                if (drho) add_lanes(_mm_mul_pd(psi, _mm_mul_pd(t.f, t.vdx)), rate_boundary);
             }
             a_boundary = Vec3(lane0(bacc_xy), lane1(bacc_xy), bacc_z);
         }

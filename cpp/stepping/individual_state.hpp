@@ -22,15 +22,9 @@ struct IndividualState {
 
     template <class Self, class F>
     static void for_each_field(Self& s, F&& f) {
-        f("x_last", s.x_last);
-        f("v_last", s.v_last);
-        f("a_last", s.a_last);
-        f("rho_last", s.rho_last);
-        f("drho_last", s.drho_last);
-        f("t_last", s.t_last);
-        f("condition_dt", s.condition_dt);
-        f("individual_dt", s.individual_dt);
-        f("active", s.active);
+        f("x_last", s.x_last), f("v_last", s.v_last), f("a_last", s.a_last);
+        f("rho_last", s.rho_last), f("drho_last", s.drho_last), f("t_last", s.t_last);
+        f("condition_dt", s.condition_dt), f("individual_dt", s.individual_dt), f("active", s.active);
     }
 
     std::size_t size() const { return t_last.size(); }
@@ -56,8 +50,7 @@ struct BinState {
 
     template <class Self, class F>
     static void for_each_field(Self& s, F&& f) {
-        f("bin", s.bin);
-        f("due_tick", s.due_tick);
+        f("bin", s.bin), f("due_tick", s.due_tick);
     }
     void reset(std::size_t n) {
         bin.assign(n, 0);
