@@ -6,13 +6,19 @@ Build a scene, run it, read the state as NumPy arrays::
     sim = itsph.Simulation(itsph.Scene.builtin("dam-break", particles=20000))
     sim.advance(0.3)
     sim.positions  # (N, 3) view of engine memory
+
+Modules (each imports only those listed before it; tests/test_imports.py checks that the
+package's imports have no cycle): _core (the C++ engine), version, atomic (atomic file
+writes), scene (Scene, PARAMETERS), output (run folders), scenefile (scene files), checkpoint
+(the checkpoint file), simulation (Simulation, save/load_checkpoint), metrics, validation
+(experimental data and shared validation scenes), render, cli.
 """
 from ._core import BlowUpError, Box
-from .scene import PARAMETERS, Scene, SimParams, Simulation, builtin_scene, builtin_scene_names, make_params
+from .scene import PARAMETERS, Scene, SimParams, builtin_scene, builtin_scene_names, make_params
 from .scenefile import read_scene, write_scene
 from .output import BODY_COLUMNS
-from .checkpoint import load_checkpoint, save_checkpoint
+from .simulation import Simulation, load_checkpoint, save_checkpoint
+from .version import __version__
 
-__version__ = "0.1.0"
 __all__ = ["BODY_COLUMNS", "BlowUpError", "Box", "PARAMETERS", "Scene", "SimParams", "Simulation", "builtin_scene",
            "builtin_scene_names", "load_checkpoint", "make_params", "read_scene", "save_checkpoint", "write_scene", "__version__"]

@@ -9,6 +9,11 @@ step, and whatever the caller adds (``itsph run`` adds its frame schedule). It i
 written atomically with ``np.savez`` and read with ``np.load(allow_pickle=False)``:
 no pickle, nothing in it is executed.
 
+This module only packs and unpacks the file (:func:`write_checkpoint`,
+:func:`read_checkpoint`); what a Simulation puts into one and how one becomes a
+Simulation again is :func:`itsph.simulation.save_checkpoint` and
+:func:`itsph.simulation.load_checkpoint`.
+
 A checkpoint restored into a new Simulation (same machine, same thread count)
 continues bit for bit as the original would, as long as no rigid body was in
 contact with a wall or another body when it was written: Bullet's contact caches
@@ -24,37 +29,32 @@ from pathlib import Path
 
 import numpy as np
 
-from . import _core
-from .output import _atomic_write
-from .scene import PARAMETERS, Scene, Simulation, make_params
+from .atomic import atomic_write
+from .version import __version__
 
 FORMAT = "itsph-checkpoint"
 VERSION = 1
+#: metadata keys this module writes itself
+RESERVED = ("format", "version", "itsph")
 
 
-def _params_dict(params: _core.SimParams) -> dict:
-    out = {}
-    for name in PARAMETERS:
-        v = getattr(params, name)
-        out[name] = list(v) if isinstance(v, tuple) else v
-    return out
-
-
-def save_checkpoint(path: str | os.PathLike, sim: Simulation, **extra) -> Path:
-    """Write sim's state to `path` (a .npz) atomically; `extra` goes into the metadata."""
-    from . import __version__
-    from .scenefile import scene_to_dict
+def write_checkpoint(path: str | os.PathLike, arrays: dict[str, np.ndarray], meta: dict) -> Path:
+    """Pack the engine's `arrays` (``World.save_checkpoint()``) and the JSON-ready `meta` into the
+    .npz `path`, atomically; the format, its version and the itsph version are added to `meta`.
+    ValueError naming the key when `meta` or `arrays` uses a name this module writes itself."""
     path = Path(path)
-    arrays = sim.world.save_checkpoint()
-    meta = {"format": FORMAT, "version": VERSION, "itsph": __version__, "scene": scene_to_dict(sim.scene),
-            "params": _params_dict(sim.params), "time": sim.time, "step": sim.world.step_count,
-            "contact_points": sim.world.contact_points, **extra}
-    arrays["meta"] = np.array(json.dumps(meta, sort_keys=True))
+    for key in RESERVED:
+        if key in meta:
+            raise ValueError(f"checkpoint metadata key {key!r} = {meta[key]!r}: reserved (written by itsph.checkpoint)")
+    if "meta" in arrays:
+        raise ValueError("checkpoint array name 'meta': reserved for the metadata")
+    text = json.dumps({"format": FORMAT, "version": VERSION, "itsph": __version__, **meta}, sort_keys=True)
+    entries = {**arrays, "meta": np.array(text)}
 
     def write(tmp):
         with open(tmp, "wb") as f:  # a file object: np.savez must not append ".npz" to the name
-            np.savez(f, **arrays)
-    _atomic_write(path, write)
+            np.savez(f, **entries)
+    atomic_write(path, write)
     return path
 
 
@@ -88,28 +88,3 @@ def read_checkpoint(path: str | os.PathLike) -> tuple[dict, dict]:
         if key not in meta:
             raise ValueError(f"{path}: checkpoint is missing the field 'meta.{key}'")
     return meta, arrays
-
-
-def load_checkpoint(path: str | os.PathLike) -> tuple[Simulation, dict]:
-    """A new Simulation in the state a checkpoint holds, and the checkpoint's metadata.
-
-    The scene and settings come from the file; ValueError naming the field when
-    anything in it is missing, of the wrong shape or dtype, or does not fit the scene.
-    """
-    from .scenefile import scene_from_dict
-    path = Path(path)
-    meta, arrays = read_checkpoint(path)
-    try:
-        scene, _ = scene_from_dict(meta["scene"])
-        scene.params = make_params(None, **meta["params"])
-    except (ValueError, TypeError, KeyError, AttributeError) as err:
-        raise ValueError(f"{path}: checkpoint field 'meta.scene' or 'meta.params' is not a valid scene: {err}") from None
-    sim = Simulation(scene)
-    try:
-        sim.world.restore_checkpoint(arrays)
-    except ValueError as err:
-        raise ValueError(f"{path}: {err}") from None
-    if sim.world.step_count != meta["step"] or sim.time != meta["time"]:
-        raise ValueError(f"{path}: checkpoint field 'meta.time'/'meta.step' ({meta['time']}, {meta['step']}) does "
-                         f"not match the arrays ({sim.time}, {sim.world.step_count})")
-    return sim, meta

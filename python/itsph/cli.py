@@ -14,11 +14,12 @@ import sys
 import time
 from pathlib import Path
 
-from . import _core
-from .checkpoint import load_checkpoint
+from . import _core, render
 from .output import FrameWriter, machine, write_json
-from .scene import Scene, Simulation, builtin_scene_names
+from .scene import Scene, builtin_scene_names
 from .scenefile import read_scene
+from .simulation import Simulation, load_checkpoint
+from .version import __version__
 
 
 class Progress:
@@ -193,7 +194,7 @@ def _drive(sim, out: Path, run: dict, resume_frames: int | None) -> int:
     next_ck = run.get("next_checkpoint")
 
     def checkpoint():
-        log = sim._probe_log
+        log = sim.probe_log
         sim.save_checkpoint(out / "checkpoint.npz", run=dict(run, frames=len(writer.frames), frame_base=base,
                                                               next_checkpoint=next_ck,
                                                               probe_rows=None if log is None else log.count))
@@ -218,7 +219,7 @@ def _drive(sim, out: Path, run: dict, resume_frames: int | None) -> int:
                 while base < until - 1e-12:
                     stop.in_engine = True
                     try:
-                        sim._advance_to(min(until, base + every))  # lands on probe sample times
+                        sim.advance(min(until, base + every))  # lands on probe sample times too
                     finally:
                         stop.in_engine = False
                     base = sim.time
@@ -253,7 +254,7 @@ def _drive(sim, out: Path, run: dict, resume_frames: int | None) -> int:
                         "scheme", "dt_fixed", "dt_max", "lambda_v", "lambda_f", "lambda_c")},
             "stats": sim.stats, "frames": len(writer.frames), "checkpoint_every": ck_every,
             "resumed_from_frame": None if resume_frames is None else resume_frames - 1,
-            "machine": machine(), "version": _version()})
+            "machine": machine(), "version": __version__})
     if error:
         print(f"itsph: {error}", file=sys.stderr)
     where = f" by {stopped_at['signal']} after step {stopped_at['step']}" if stopped_at else ""
@@ -263,7 +264,6 @@ def _drive(sim, out: Path, run: dict, resume_frames: int | None) -> int:
 
 
 def _render(args) -> int:
-    from . import render
     try:
         written = render.render_run(args.run_dir, frames=args.frames, color=args.color, out=args.out)
     except ImportError:
@@ -291,11 +291,6 @@ def _info(run_dir: str) -> int:
     if s.get("error"):
         print(f"error: {s['error']}")
     return 0
-
-
-def _version() -> str:
-    from . import __version__
-    return __version__
 
 
 def main(argv=None) -> int:

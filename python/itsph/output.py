@@ -11,25 +11,13 @@ from __future__ import annotations
 import json
 import os
 import platform
-import tempfile
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
 import meshio
 import numpy as np
 
-
-def _atomic_write(path: Path, write) -> None:
-    """Call write(tmp_path) and rename the result to path."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=path.suffix)
-    os.close(fd)
-    try:
-        write(tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+from .atomic import atomic_write
 
 
 def write_points_vtu(path: Path, points: np.ndarray, point_data: dict) -> None:
@@ -37,7 +25,7 @@ def write_points_vtu(path: Path, points: np.ndarray, point_data: dict) -> None:
     points = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 3)
     cells = [("vertex", np.arange(len(points), dtype=np.int64).reshape(-1, 1))] if len(points) else []
     mesh = meshio.Mesh(points, cells, point_data={k: np.ascontiguousarray(v) for k, v in point_data.items()})
-    _atomic_write(Path(path), lambda tmp: meshio.write(tmp, mesh, file_format="vtu"))
+    atomic_write(Path(path), lambda tmp: meshio.write(tmp, mesh, file_format="vtu"))
 
 
 def write_bodies_vtu(path: Path, bodies: list[dict]) -> None:
@@ -54,7 +42,7 @@ def write_bodies_vtu(path: Path, bodies: list[dict]) -> None:
                  "angular_velocity": vec("angular_velocity"), "fluid_force": vec("fluid_force"),
                  "fluid_torque": vec("fluid_torque")} if bodies else {}
     mesh = meshio.Mesh(points, cells, cell_data=cell_data)
-    _atomic_write(Path(path), lambda tmp: meshio.write(tmp, mesh, file_format="vtu"))
+    atomic_write(Path(path), lambda tmp: meshio.write(tmp, mesh, file_format="vtu"))
 
 
 def _rotation(q) -> np.ndarray:
@@ -72,15 +60,15 @@ def write_pvd(path: Path, frames: list[tuple[float, str]]) -> None:
     lines += [f'    <DataSet timestep="{t:.9g}" group="" part="0" file={quoteattr(f)}/>' for t, f in frames]
     lines += ["  </Collection>", "</VTKFile>", ""]
     text = "\n".join(lines)
-    _atomic_write(Path(path), lambda tmp: Path(tmp).write_text(text))
+    atomic_write(Path(path), lambda tmp: Path(tmp).write_text(text))
 
 
 def write_text(path: Path, text: str) -> None:
-    _atomic_write(Path(path), lambda tmp: Path(tmp).write_text(text))
+    atomic_write(Path(path), lambda tmp: Path(tmp).write_text(text))
 
 
 def write_json(path: Path, data: dict) -> None:
-    _atomic_write(Path(path), lambda tmp: Path(tmp).write_text(json.dumps(data, indent=2, sort_keys=True) + "\n"))
+    atomic_write(Path(path), lambda tmp: Path(tmp).write_text(json.dumps(data, indent=2, sort_keys=True) + "\n"))
 
 
 def machine() -> dict:
@@ -210,7 +198,7 @@ class ProbeLog:
         self.path, self.names, self.rate, self.t0 = Path(path), list(names), float(rate), float(t0)
         self.count = 0
         header = ",".join(["time"] + self.names) + "\n"
-        _atomic_write(self.path, lambda tmp: Path(tmp).write_text(header))
+        atomic_write(self.path, lambda tmp: Path(tmp).write_text(header))
 
     @classmethod
     def reopen(cls, path: str | os.PathLike, names: list[str], rate: float, t0: float, rows: int) -> "ProbeLog":
@@ -225,7 +213,7 @@ class ProbeLog:
         complete = lines[1:-1]  # the last element follows the last line break: incomplete or empty
         if len(complete) < rows:
             raise ValueError(f"{path}: rows = {rows} samples expected, the file holds {len(complete)}")
-        _atomic_write(path, lambda tmp: Path(tmp).write_text("\n".join([header] + complete[:rows]) + "\n"))
+        atomic_write(path, lambda tmp: Path(tmp).write_text("\n".join([header] + complete[:rows]) + "\n"))
         log = cls.__new__(cls)
         log.path, log.names, log.rate, log.t0, log.count = path, list(names), float(rate), float(t0), int(rows)
         return log

@@ -15,7 +15,8 @@ from pathlib import Path
 import meshio
 import numpy as np
 
-from .output import _atomic_write, read_pvd, read_steps
+from .atomic import atomic_write
+from .output import read_pvd, read_steps
 
 INSTALL_HINT = "rendering needs matplotlib: pip install itsph[render]"
 COLORS = ("speed", "active")
@@ -55,7 +56,7 @@ def select_frames(spec: str, count: int) -> list[int]:
 
 def _save(fig, canvas_cls, path: Path) -> None:
     canvas_cls(fig)
-    _atomic_write(path, lambda tmp: fig.savefig(tmp, format="png", dpi=100))
+    atomic_write(path, lambda tmp: fig.savefig(tmp, format="png", dpi=100))
 
 
 def _bounds(*point_sets: np.ndarray) -> tuple[tuple[float, float], tuple[float, float]]:

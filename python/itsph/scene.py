@@ -1,7 +1,8 @@
-"""Scene set-up and running: the Python face of the engine.
+"""Scene set-up: what the engine is to simulate.
 
 A :class:`Scene` is a plain description — container, fluid blocks, static
-obstacles and the simulation settings — and a :class:`Simulation` runs it::
+obstacles, rigid bodies, probes and the simulation settings — and an
+:class:`itsph.simulation.Simulation` runs it::
 
     import itsph
     scene = itsph.Scene.builtin("dam-break", particles=20000)
@@ -15,7 +16,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Callable, Sequence
+from typing import Sequence
 
 import numpy as np
 
@@ -264,175 +265,3 @@ def builtin_scene_names() -> list[str]:
 def builtin_scene(name: str, particles: int | None = None, **settings) -> Scene:
     """Shorthand for :meth:`Scene.builtin`."""
     return Scene.builtin(name, particles, **settings)
-
-
-class Simulation:
-    """A scene being simulated. State arrays are NumPy views of engine memory.
-
-    Rows are reordered for memory locality every `reorder_every` steps; `ids`
-    gives the stable particle id of each row.
-    """
-
-    def __init__(self, scene: Scene, **settings):
-        self.scene = scene
-        params = make_params(scene.params, **settings) if settings else scene.params
-        self.world = _core.World(params, scene.setup())
-        #: keep every body row in memory for body_history() (22 floats per body per step);
-        #: `itsph run` turns it off and streams the rows to bodies.csv instead
-        self.keep_body_history = True
-        self._body_pending: list[np.ndarray] = []
-        self._body_history: list[np.ndarray] = []
-        self.probes = _core.ProbeSet(list(scene.probes), self.world)  # validated against the domain
-        self._probe_log = None
-
-    @classmethod
-    def from_checkpoint(cls, path) -> "Simulation":
-        """A new Simulation in the state saved by :meth:`save_checkpoint` (scene and settings
-        come from the file); its body_history() starts empty."""
-        from .checkpoint import load_checkpoint
-        return load_checkpoint(path)[0]
-
-    def save_checkpoint(self, path, **meta):
-        """Write the complete state to `path` (.npz, atomically); `meta` is added to its
-        JSON metadata. See :mod:`itsph.checkpoint`."""
-        from .checkpoint import save_checkpoint
-        return save_checkpoint(path, self, **meta)
-
-    # --- running ---------------------------------------------------------
-    def step(self) -> dict:
-        """One time step; returns its report (dt, v_max, max density error, stage times)."""
-        self.world.step()
-        return self.world.last_report
-
-    def advance(self, until: float, callback: Callable[["Simulation"], None] | None = None,
-                every: float | None = None) -> None:
-        """Step to time `until` [s]; call `callback(self)` every `every` seconds of simulated time."""
-        until = float(until)
-        if not math.isfinite(until):
-            raise ValueError(f"until must be a finite time [s], got {until!r}")
-        if callback is None or every is None:
-            self._advance_to(until)
-            if callback is not None:
-                callback(self)
-            return
-        if not every > 0:
-            raise ValueError(f"every must be > 0 [s], got {every!r}")
-        while self.time < until - 1e-12:
-            self._advance_to(min(until, self.time + every))
-            callback(self)
-
-    # --- rigid body time series -----------------------------------------
-    def _pull_body_log(self) -> None:
-        rows = self.world.take_body_log()
-        if len(rows):
-            self._body_pending.append(rows)
-            if self.keep_body_history:
-                self._body_history.append(rows)
-
-    def take_body_log(self) -> np.ndarray:
-        """(rows, 22) body rows recorded since the last call, one per body per step
-        (columns itsph.BODY_COLUMNS: step, time, body, x, y, z, qw..qz, vx..vz, wx..wz,
-        fx..fz, tx..tz; SI units; forces and torques are the fluid's during that step)."""
-        self._pull_body_log()
-        rows = np.concatenate(self._body_pending) if self._body_pending else np.zeros((0, 22))
-        self._body_pending = []
-        return rows
-
-    def body_history(self, body: int | None = None) -> np.ndarray:
-        """(rows, 22) every body row since the start (or since the restore), optionally of one body."""
-        self._pull_body_log()
-        rows = np.concatenate(self._body_history) if self._body_history else np.zeros((0, 22))
-        return rows if body is None else rows[rows[:, 2] == body]
-
-    def _advance_to(self, until: float) -> None:
-        """world.advance_to, landing on every probe sample time on the way when recording."""
-        log = self._probe_log
-        while log is not None and log.next_time <= until + 1e-12:
-            self.world.advance_to(log.next_time)
-            log.append(self.time, self.probes.sample(self.world))
-        self.world.advance_to(until)
-
-    # --- probes ----------------------------------------------------------
-    @property
-    def probe_names(self) -> list[str]:
-        return list(self.probes.names)
-
-    def sample_probes(self) -> dict[str, float]:
-        """The probes' readings now: {name: value} (height [m], pressure [Pa], front [m])."""
-        return dict(zip(self.probes.names, self.probes.sample(self.world).tolist()))
-
-    def record_probes(self, path, rate: float, *, continue_after: int | None = None, t0: float = 0.0):
-        """Sample the probes `rate` times per simulated second into the CSV `path` (time, one column per
-        probe), from now on, during :meth:`advance`; a whole line per sample (see output.ProbeLog).
-
-        After a restore from a checkpoint written when the log held `continue_after` samples (its
-        ``count``; the log started at `t0`), continue that file instead: later lines are dropped.
-        """
-        from .output import ProbeLog
-        rate = rate if isinstance(rate, (int, float)) and not isinstance(rate, bool) else float("nan")
-        if not (math.isfinite(rate) and rate > 0):
-            raise ValueError(f"probe_rate = {rate!r} must be a finite number > 0 [Hz]")
-        if not len(self.probes.names):
-            raise ValueError(f"probe_rate = {rate!r}: scene {self.scene.name!r} has no probes to sample "
-                             "(add some with Scene.add_probe or [[probes]] in a scene file)")
-        if continue_after is not None:
-            self._probe_log = ProbeLog.reopen(path, self.probe_names, rate, t0, continue_after)
-            return self._probe_log
-        self._probe_log = ProbeLog(path, self.probe_names, rate, self.time)
-        self._probe_log.append(self.time, self.probes.sample(self.world))
-        return self._probe_log
-
-    # --- state -----------------------------------------------------------
-    @property
-    def time(self) -> float:
-        return self.world.time
-
-    @property
-    def params(self) -> _core.SimParams:
-        return self.world.params
-
-    @property
-    def positions(self) -> np.ndarray:
-        """(N, 3) [m], writable view."""
-        return self.world.positions
-
-    @property
-    def velocities(self) -> np.ndarray:
-        """(N, 3) [m/s], writable view."""
-        return self.world.velocities
-
-    @property
-    def densities(self) -> np.ndarray:
-        """(N,) [kg/m^3], read-only view."""
-        return self.world.densities
-
-    @property
-    def pressures(self) -> np.ndarray:
-        """(N,) [Pa], read-only view."""
-        return self.world.pressures
-
-    @property
-    def ids(self) -> np.ndarray:
-        """(N,) stable particle ids, read-only view."""
-        return self.world.ids
-
-    @property
-    def boundary_positions(self) -> np.ndarray:
-        """(B, 3) [m], read-only view."""
-        return self.world.boundary_positions
-
-    @property
-    def bodies(self) -> list[dict]:
-        """Each rigid body after the last step: position, orientation (w, x, y, z), velocity,
-        angular_velocity, fluid_force (N), fluid_torque (N m), mass, size."""
-        return self.world.bodies
-
-    @property
-    def report(self) -> dict:
-        """The last step: step, t, dt, v_max, a_max, max_density_error, stage_s."""
-        return self.world.last_report
-
-    @property
-    def stats(self) -> dict:
-        """Totals: steps, sim_time, avg_dt, max_density_error, wall_s, stage_s."""
-        return self.world.stats

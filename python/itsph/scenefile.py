@@ -1,6 +1,7 @@
 """Scenes as data: a plain description, read from TOML or JSON and written back.
 
-A scene file holds only data (``tomllib``/``json``; nothing is executed)::
+A scene file holds only data (read with ``tomllib``/``json``, nothing is executed; written
+with ``tomli-w``/``json``)::
 
     name = "my-tank"
     particle_radius = 0.005      # m
@@ -47,7 +48,10 @@ except ModuleNotFoundError:  # Python 3.10
     import tomli as tomllib
 from pathlib import Path
 
+import tomli_w
+
 from . import _core
+from .atomic import atomic_write
 from .scene import PARAMETERS, Scene, make_params
 
 #: Top-level keys of a scene file.
@@ -256,28 +260,10 @@ def _probe_to_dict(p) -> dict:
     return d
 
 
-def _toml_value(v) -> str:
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, (int, float)):
-        return repr(float(v)) if isinstance(v, float) else str(v)
-    if isinstance(v, str):
-        return json.dumps(v)
-    if isinstance(v, (list, tuple)):
-        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
-    raise TypeError(f"cannot write {v!r} to TOML")
-
-
 def to_toml(data: dict) -> str:
-    """TOML text of a scene description (scalars, then [container], [[...]] lists, [params])."""
-    lines = [f"{k} = {_toml_value(v)}" for k, v in data.items() if not isinstance(v, (dict, list))]
-    lines += ["", "[container]"] + [f"{k} = {_toml_value(v)}" for k, v in data["container"].items()]
-    for key in ("fluid_blocks", "obstacles", "bodies", "probes"):
-        for item in data.get(key, []):
-            lines += ["", f"[[{key}]]"] + [f"{k} = {_toml_value(v)}" for k, v in item.items()]
-    if data.get("params"):
-        lines += ["", "[params]"] + [f"{k} = {_toml_value(v)}" for k, v in data["params"].items()]
-    return "\n".join(lines) + "\n"
+    """TOML text of a scene description (tomli-w: scalars first, then [container], the [[...]]
+    lists and [params]; arrays are written one item a line)."""
+    return tomli_w.dumps(data)
 
 
 def read_scene(path: str | os.PathLike, **kw) -> tuple[Scene, float]:
@@ -298,8 +284,6 @@ def read_scene(path: str | os.PathLike, **kw) -> tuple[Scene, float]:
 
 def write_scene(path: str | os.PathLike, scene: Scene, fps: float = 30.0) -> None:
     """Write a scene file (.toml or .json) that read_scene reads back to the same scene."""
-    from .output import _atomic_write
-
     path = Path(path)
     data = scene_to_dict(scene, fps)
     if path.suffix == ".json":
@@ -308,7 +292,7 @@ def write_scene(path: str | os.PathLike, scene: Scene, fps: float = 30.0) -> Non
         text = to_toml(data)
     else:
         raise ValueError(f"scene file {str(path)!r}: must end in .toml or .json")
-    _atomic_write(path, lambda tmp: Path(tmp).write_text(text))
+    atomic_write(path, lambda tmp: Path(tmp).write_text(text))
 
 
 def _available_memory() -> int | None:
