@@ -1,23 +1,14 @@
 """Dam break, column twice as high as wide: surge front against Martin & Moyce (1952).
 
-Data: tests/data/martin_moyce_n2_2.csv, copied from ../shared/validation (provenance in
+Data: itsph/data/martin_moyce_n2_2.csv (package data, read by itsph.validation; provenance in
 its header: three digitisations of M&M's n^2 = 2 curve). T = t sqrt(2 g / a), Z = z / a.
 """
-from pathlib import Path
-
 import numpy as np
 
 import itsph
+from itsph.validation import MARTIN_MOYCE_SHIFTS, front_error
 
-DATA = Path(__file__).parent / "data" / "martin_moyce_n2_2.csv"
 G = 9.81
-
-
-def martin_moyce():
-    rows = [line.split(",") for line in DATA.read_text().splitlines() if line and not line.startswith("#")][1:]
-    T = np.array([float(r[4]) for r in rows])
-    Z = np.array([float(r[5]) for r in rows])
-    return T, Z
 
 
 def surge_front(particles=5000, until_T=3.6, **settings):
@@ -35,18 +26,9 @@ def surge_front(particles=5000, until_T=3.6, **settings):
     return np.array(T), np.array(Z), sim
 
 
-def front_error(T, Z, shift):
-    """RMS relative error of Z against the data with Z <= 4, the data time-shifted by `shift`
-    (the experiment's gate took time to open: its front lags)."""
-    Te, Ze = martin_moyce()
-    sel = (Ze <= 4) & (Te - shift >= 0)
-    Zs = np.interp(Te[sel] - shift, T, Z)
-    return np.sqrt(np.mean(((Zs - Ze[sel]) / Ze[sel]) ** 2))
-
-
 def test_surge_front_matches_martin_moyce():
     T, Z, sim = surge_front()
-    errors = {s: front_error(T, Z, s) for s in np.round(np.arange(0.0, 0.21, 0.05), 2)}
+    errors = {s: front_error(T, Z, s) for s in MARTIN_MOYCE_SHIFTS}
     best = min(errors, key=errors.get)
     print(f"dam break, {sim.world.fluid_count} particles: RMS relative front error {errors[0.0]:.3f} unshifted, "
           f"{errors[best]:.3f} with the data shifted by T = {best} (gate release); all: "

@@ -7,7 +7,8 @@ import pytest
 import itsph
 import reference as ref
 from itsph import Box, _core, make_params
-from test_dam_break import front_error, surge_front
+from itsph.validation import front_error
+from test_dam_break import surge_front
 
 
 def run_steps(scheme, steps, force_all_active=False):

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import itsph
-from itsph import metrics
+from itsph import metrics, validation
 import reference as ref
 
 G = 9.81
@@ -120,15 +120,6 @@ def test_eq12_to_14_match_reference_and_newtons_third_law(extrapolated):
     assert np.allclose(b["fluid_torque"], torque_ref, rtol=1e-10, atol=1e-12 * scale)
 
 
-def floating_box(density, scheme):
-    width, depth, side = 0.2, 0.1, 0.08  # the box spans 8 spacings (d = 0.01 m); bench/rigid/archimedes.py's tank
-    scene = itsph.Scene.box_tank((0, 0, 0), (width, 0.4, width), particle_radius=0.005, scheme=scheme)
-    scene.add_fluid_block((0, 0, 0), (width, depth, width))
-    scene.auto_speed_of_sound()
-    scene.add_body((side, side, side), density, (width / 2, depth + side / 2, width / 2))  # released at the surface
-    return scene, width * width, side
-
-
 @pytest.mark.parametrize("scheme", ["global", "individual"])
 @pytest.mark.parametrize("density", [500.0, 800.0])
 def test_archimedes_draft(density, scheme):
@@ -136,11 +127,9 @@ def test_archimedes_draft(density, scheme):
     averaged over 1.5-2 s, the water level that of 8 height probes (Shepard sum >= 1/2, the
     SPHERIC gauges' rule) half way between the box and the walls. The highest-particle level is
     printed too: a single jittering particle lifts it (bench/rigid/REPORT.md)."""
-    scene, area, side = floating_box(density, scheme)
-    r, width = scene.params.particle_radius, 0.2
-    a = (width / 2 + side / 2) / 2
-    for k, (u, v) in enumerate([(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)]):
-        scene.add_probe("height", f"L{k}", position=(width / 2 + u * a, 0.0, width / 2 + v * a))
+    # the box spans 8 spacings (d = 0.01 m) in a 0.2 m wide tank of water 0.1 m deep (bench/rigid/archimedes.py's)
+    scene, width, _ = validation.floating_box(8, density, scheme, 2.5, 1.25, top=0.4)
+    r, side = scene.params.particle_radius, validation.FLOATING_BOX_SIDE
     sim = itsph.Simulation(scene)
     fractions, probe_fractions = [], []
     while sim.time < 2.0 - 1e-9:
@@ -163,7 +152,8 @@ def test_archimedes_draft(density, scheme):
 def test_heavy_box_sinks_and_keeps_fluid_out():
     """Landing on the floor, the box squeezes fluid out from under it; what a step carries
     inside its layer the guard puts back (without the guard 3 particles end inside)."""
-    scene, area, side = floating_box(2000.0, "global")
+    scene, _, _ = validation.floating_box(8, 2000.0, "global", 2.5, 1.25, top=0.4)
+    side = validation.FLOATING_BOX_SIDE
     sim = itsph.Simulation(scene)
     sim.advance(1.2)
     b = sim.bodies[0]

@@ -1,32 +1,24 @@
 """SPHERIC Test 2 (breaking dam with obstacle): the built-in scene's probes against the experiment.
 
 CI-sized: ~5.5K fluid particles (11 over the 0.55 m depth) to 1.2 s. Data:
-tests/data/spheric_test2_exp.csv (provenance, column fix and sensor positions in its header;
-its coordinates are z-up, the scene's probes are mapped to itsph's y-up frame). Arrival =
+itsph/data/spheric_test2_exp.csv, read by itsph.validation (provenance, column fix and sensor
+positions in its header; its coordinates are z-up, the scene's probes are mapped to itsph's
+y-up frame). Arrival =
 first sample above 0.01 m, as in spheric_test2_features.csv. The full comparison at two
 resolutions is bench/validation/spheric.py (results in bench/validation/REPORT.md).
 """
-from pathlib import Path
+import math
 
 import numpy as np
 import pytest
 
 import itsph
-
-DATA = Path(__file__).parent / "data" / "spheric_test2_exp.csv"
-ARRIVAL_M = 0.01
-
-
-def experiment():
-    lines = [l for l in DATA.read_text().splitlines() if l and not l.startswith("#")]
-    names = [n.split("_")[0] for n in lines[0].split(",")]
-    table = np.array([[float(x) for x in l.split(",")] for l in lines[1:]])
-    return {n: table[:, i] for i, n in enumerate(names)}
+from itsph import validation
 
 
 def arrival(t, h):
-    wet = np.nonzero(h > ARRIVAL_M)[0]
-    return float(t[wet[0]]) if len(wet) else float("inf")
+    """First time above validation.ARRIVAL_M; inf when never (so "H2 before H1" holds when H1 stays dry)."""
+    return validation.arrival(t, h, validation.ARRIVAL_M, never=math.inf)
 
 
 @pytest.fixture(scope="module")
@@ -42,7 +34,7 @@ def run():
     sim.advance(1.2, sample, every=0.005)
     data = {k: np.array([r[k] for r in rows]) for k in rows[0]}
     data["time"] = np.array(times)
-    exp = experiment()
+    exp = validation.spheric_experiment()
     measured = {h: arrival(exp["time"], exp[h]) for h in ("H2", "H3")}
     simulated = {h: arrival(data["time"], data[h]) for h in ("H1", "H2", "H3")}
     print(f"SPHERIC, {sim.world.fluid_count} particles: arrival simulated {simulated}, measured {measured}")

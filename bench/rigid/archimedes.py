@@ -33,24 +33,9 @@ from pathlib import Path
 
 import numpy as np
 
-SIDE = 0.08
-
-
-def floating_box(spacings: int, density: float, scheme: str, width: float, depth: float, sound_factor: float = 1.0,
-                 settings: dict | None = None):
-    import itsph
-    d = SIDE / spacings
-    w, h = width * SIDE, depth * SIDE
-    w, h = round(w / d) * d, round(h / d) * d  # whole lattice cells
-    scene = itsph.Scene.box_tank((0, 0, 0), (w, h + 2.5 * SIDE, w), particle_radius=d / 2, scheme=scheme)
-    scene.add_fluid_block((0, 0, 0), (w, h, w))
-    scene.set(speed_of_sound=sound_factor * scene.auto_speed_of_sound(), **(settings or {}))
-    scene.add_body((SIDE, SIDE, SIDE), density, (w / 2, h + SIDE / 2, w / 2))
-    # height probes (Shepard sum >= 1/2) on 8 vertical lines half way between the cube and the walls
-    a = (w / 2 + SIDE / 2) / 2  # distance of the ring of lines from the tank's centre line
-    for k, (u, v) in enumerate([(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)]):
-        scene.add_probe("height", f"L{k}", position=(w / 2 + u * a, 0.0, w / 2 + v * a))
-    return scene, w, h
+import itsph
+from itsph import metrics
+from itsph.validation import FLOATING_BOX_SIDE as SIDE, floating_box  # the scene, shared with tests/test_rigid.py
 
 
 def pressure_level(x, p, centre, side, width, r):
@@ -66,8 +51,6 @@ def pressure_level(x, p, centre, side, width, r):
 
 
 def run_case(spacings, density, scheme, width, depth, until, sample=0.05, sound_factor=1.0, settings=None):
-    import itsph
-    from itsph import metrics
     scene, w, h = floating_box(spacings, density, scheme, width, depth, sound_factor, settings)
     sim = itsph.Simulation(scene)
     r = scene.params.particle_radius

@@ -4,14 +4,11 @@ face by face, averaged over every step of 1.5-2 s (bench/rigid/REPORT.md).
     python bench/rigid/faces.py RHO_B N     # e.g. 500 8; tank 2.5 x 1.25 sides, global stepping
 """
 import sys
-from pathlib import Path
 
 import numpy as np
 
 import itsph
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from archimedes import SIDE, floating_box  # noqa: E402
+from itsph.validation import FLOATING_BOX_SIDE as SIDE, floating_box
 rho_b = float(sys.argv[1]); N = int(sys.argv[2])
 scene, w, h = floating_box(N, rho_b, "global", 2.5, 1.25)
 sim = itsph.Simulation(scene)

@@ -6,17 +6,11 @@ this distance (README, physics choices; bench/rigid/REPORT.md).
     python bench/rigid/wall_offset.py [N]     # N spacings per cube edge, default 8
 """
 import sys
-from pathlib import Path
 
 import numpy as np
 
 import itsph
-
-HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE))
-sys.path.insert(0, str(HERE.parents[1] / "tests"))
-from archimedes import SIDE, floating_box  # noqa: E402
-from reference import shepard_sum  # noqa: E402  (the NumPy reference of the probes)
+from itsph.validation import FLOATING_BOX_SIDE as SIDE, floating_box, shepard_sum  # shepard_sum: the probes' rule
 
 
 def crossing(sim, start, direction, r, span=5.0):

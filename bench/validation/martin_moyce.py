@@ -5,8 +5,8 @@
 
 Each run is the built-in scene `dam-break` with its predefined `front` probe (largest x of
 the particles with >= 5 fluid neighbours within h, plus r), sampled every dT = 0.02 to
-T = 3.6 (T = t sqrt(2 g / a), Z = front / a). As in tests/test_dam_break.py the error is
-the RMS relative error of Z against the digitised data with Z <= 4, unshifted and with
+T = 3.6 (T = t sqrt(2 g / a), Z = front / a). As in tests/test_dam_break.py (both use
+itsph.validation.front_error) the error is the RMS relative error of Z against the digitised data with Z <= 4, unshifted and with
 the data shifted by the best T in {0, 0.05, ..., 0.2} (the experiment's gate release);
 convergence is read from the error against resolution and from the differences between
 successive resolutions (observed order p from three of them).
@@ -21,22 +21,10 @@ from pathlib import Path
 
 import numpy as np
 
-REPO = Path(__file__).resolve().parents[2]
-DATA = REPO / "tests" / "data" / "martin_moyce_n2_2.csv"
+from itsph.validation import MARTIN_MOYCE_SHIFTS, front_error, martin_moyce  # the data, shared with the test
+
 G = 9.81
-SHIFTS = np.round(np.arange(0.0, 0.21, 0.05), 2)
-
-
-def martin_moyce():
-    rows = [l.split(",") for l in DATA.read_text().splitlines() if l and not l.startswith("#")][1:]
-    return np.array([float(r[4]) for r in rows]), np.array([float(r[5]) for r in rows])
-
-
-def front_error(T, Z, shift):
-    Te, Ze = martin_moyce()
-    sel = (Ze <= 4) & (Te - shift >= 0)
-    Zs = np.interp(Te[sel] - shift, T, Z)
-    return float(np.sqrt(np.mean(((Zs - Ze[sel]) / Ze[sel]) ** 2)))
+SHIFTS = MARTIN_MOYCE_SHIFTS
 
 
 def run(particles: int, scheme: str, until_T: float = 3.6) -> dict:

@@ -11,7 +11,7 @@ to show how much the sensor offset matters) and writes RUN_DIR = runs/spheric-N-
 with probes.csv (sampled RATE times per simulated second, whole lines, valid after an
 interrupt) and summary.json (particles, wall time, machine; rewritten every 0.1 s).
 
-`compare` reads tests/data/spheric_test2_exp.csv (see its header for provenance, the column
+`compare` reads itsph/data/spheric_test2_exp.csv (itsph.validation; see its header for provenance, the column
 fix and the sensor positions; its coordinates are z-up, itsph's y-up) and prints, per
 run: H1-H4 normalised mean absolute error over 0-6 s, P1-P4 arrival time and peak after
 a low-pass filter, the H4 minimum and its time, and H3/H2 arrival times.
@@ -27,25 +27,14 @@ from pathlib import Path
 
 import numpy as np
 
+# the data and the arrival rule (first sample above ARRIVAL_PA / ARRIVAL_M), shared with tests/test_spheric.py
+from itsph.validation import ARRIVAL_M, ARRIVAL_PA, arrival, spheric_experiment
+
 HERE = Path(__file__).resolve().parent
-DATA = HERE.parents[1] / "tests" / "data" / "spheric_test2_exp.csv"
 HEIGHTS = ("H1", "H2", "H3", "H4")
 PRESSURES = ("P1", "P2", "P3", "P4", "P5", "P6", "P7", "P8")
 #: low-pass filter of every pressure signal before arrival and peak: centred moving average [s]
 FILTER_WIDTH = 0.010
-#: a pressure sensor has "arrived" when the filtered signal first exceeds this [Pa]
-ARRIVAL_PA = 500.0
-#: a wave gauge has "arrived" when the height first exceeds this [m]
-ARRIVAL_M = 0.01
-
-
-def read_experiment(path: Path = DATA) -> dict[str, np.ndarray]:
-    lines = [l for l in path.read_text().splitlines() if l and not l.startswith("#")]
-    names = lines[0].split(",")
-    table = np.array([[float(x) for x in l.split(",")] for l in lines[1:]])
-    out = {n.split("_")[0]: table[:, i] for i, n in enumerate(names)}
-    out["time"] = out.pop("time")
-    return out
 
 
 def smooth(t: np.ndarray, y: np.ndarray, width: float = FILTER_WIDTH) -> np.ndarray:
@@ -57,11 +46,6 @@ def smooth(t: np.ndarray, y: np.ndarray, width: float = FILTER_WIDTH) -> np.ndar
     kernel = np.ones(k) / k
     pad = np.pad(y, (k // 2, k - 1 - k // 2), mode="edge")
     return np.convolve(pad, kernel, mode="valid")
-
-
-def arrival(t, y, threshold, t_min=0.0):
-    idx = np.nonzero((y > threshold) & (t >= t_min))[0]
-    return float(t[idx[0]]) if len(idx) else float("nan")
 
 
 def nmae(t_sim, y_sim, t_exp, y_exp, t0=0.0, t1=6.0):
@@ -108,7 +92,7 @@ def best_shift(ts, ys, te, ye, window=(0.0, 0.4), shifts=np.arange(-0.05, 0.2, 0
 def compare(run_dirs: list[str], plots: str | None = None) -> dict:
     from itsph.output import read_probes
 
-    exp = read_experiment()
+    exp = spheric_experiment()
     te = exp["time"]
     base = {p: float(np.mean(exp[p][te < 0.15])) for p in PRESSURES}  # sensor offsets before any water
     result = {"experiment": features(te, exp, base), "runs": {}}

@@ -1,0 +1,113 @@
+"""What the validation tests (tests/) and studies (bench/) share: experimental data, how an
+arrival is read off a signal, the floating-box scene, and Shepard sums along arbitrary points.
+
+The data files ship with the package in ``itsph/data/`` (provenance in its README.md and in
+each CSV's header)::
+
+    from itsph import validation
+    T, Z = validation.martin_moyce()              # dam-break surge front, column 2:1
+    exp = validation.spheric_experiment()         # SPHERIC Test 2: time, P1-P8 [Pa], H1-H4 [m]
+    validation.arrival(exp["time"], exp["H3"], validation.ARRIVAL_M)
+
+The oracles of the engine's own terms (NumPy reference kernels) are not here: they stay in
+tests/reference.py, written independently of the engine. What is here uses the engine
+(:func:`shepard_sum` its kernel, :func:`floating_box` its scenes): it is for measuring, not
+for checking the engine against.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from . import _core
+from .scene import Scene
+
+#: The package's data folder (README.md there gives each file's provenance).
+DATA = Path(__file__).resolve().parent / "data"
+MARTIN_MOYCE_CSV = DATA / "martin_moyce_n2_2.csv"
+SPHERIC_CSV = DATA / "spheric_test2_exp.csv"
+
+#: Time shifts T of the Martin & Moyce data tried by :func:`front_error` (their gate took time to open).
+MARTIN_MOYCE_SHIFTS = np.round(np.arange(0.0, 0.21, 0.05), 2)
+#: A wave gauge has "arrived" when the height first exceeds this [m] (as spheric_test2_features.csv).
+ARRIVAL_M = 0.01
+#: A pressure sensor has "arrived" when its (filtered) signal first exceeds this [Pa] (same file).
+ARRIVAL_PA = 500.0
+#: Edge of the floating cube of :func:`floating_box` [m].
+FLOATING_BOX_SIDE = 0.08
+
+
+def _data_lines(path: Path) -> list[str]:
+    """The lines of a data CSV without its '#' provenance header and blank lines."""
+    return [line for line in path.read_text().splitlines() if line and not line.startswith("#")]
+
+
+def martin_moyce() -> tuple[np.ndarray, np.ndarray]:
+    """Martin & Moyce (1952), column twice as high as wide: (T, Z) of three digitisations,
+    T = t sqrt(2 g / a), Z = front distance from the back wall / a (a the column's width)."""
+    rows = [line.split(",") for line in _data_lines(MARTIN_MOYCE_CSV)][1:]
+    return np.array([float(r[4]) for r in rows]), np.array([float(r[5]) for r in rows])
+
+
+def front_error(T, Z, shift: float) -> float:
+    """RMS relative error of a simulated front (T, Z) against the Martin & Moyce data with Z <= 4,
+    the data time-shifted by `shift` (the experiment's gate took time to open: its front lags)."""
+    Te, Ze = martin_moyce()
+    sel = (Ze <= 4) & (Te - shift >= 0)
+    Zs = np.interp(Te[sel] - shift, T, Z)
+    return float(np.sqrt(np.mean(((Zs - Ze[sel]) / Ze[sel]) ** 2)))
+
+
+def spheric_experiment() -> dict[str, np.ndarray]:
+    """SPHERIC Test 2 (MARIN, Kleefsman et al. 2005) as {"time" [s], "P1".."P8" [Pa], "H1".."H4" [m]};
+    columns in the true H1-H4 order (see the file's header: COLUMN FIX), coordinates z-up."""
+    lines = _data_lines(SPHERIC_CSV)
+    names = [n.split("_")[0] for n in lines[0].split(",")]
+    table = np.array([[float(x) for x in line.split(",")] for line in lines[1:]])
+    return {n: table[:, i] for i, n in enumerate(names)}
+
+
+def arrival(t, y, threshold: float, t_min: float = 0.0, never: float = math.nan) -> float:
+    """The first time t >= t_min at which y > threshold; `never` when it does not happen."""
+    t, y = np.asarray(t), np.asarray(y)
+    idx = np.nonzero((y > threshold) & (t >= t_min))[0]
+    return float(t[idx[0]]) if len(idx) else float(never)
+
+
+def floating_box(spacings: int, density: float, scheme: str, width: float = 2.5, depth: float = 1.25,
+                 sound_factor: float = 1.0, settings: dict | None = None, *,
+                 top: float | None = None) -> tuple[Scene, float, float]:
+    """A cube of edge FLOATING_BOX_SIDE spanning `spacings` particle spacings, of `density` [kg/m^3],
+    released with its bottom at the surface of a square tank `width` sides wide with water `depth`
+    sides deep (both rounded to whole spacings), under `scheme`; the container's top at `top` [m]
+    (default 2.5 sides above the water). Speed of sound: `sound_factor` x the automatic one; further
+    `settings` applied last. Eight height probes L0-L7 (Shepard sum >= 1/2, the SPHERIC gauges' rule)
+    stand on vertical lines half way between the cube and the walls.
+
+    Returns (scene, w, h): the tank's width and the water depth [m]. tests/test_rigid.py and
+    bench/rigid/ (archimedes.py, faces.py, wall_offset.py) use it."""
+    side = FLOATING_BOX_SIDE
+    d = side / spacings
+    w, h = round(width * side / d) * d, round(depth * side / d) * d  # whole lattice cells
+    scene = Scene.box_tank((0, 0, 0), (w, h + 2.5 * side if top is None else top, w), particle_radius=d / 2,
+                           scheme=scheme)
+    scene.add_fluid_block((0, 0, 0), (w, h, w))
+    scene.set(speed_of_sound=sound_factor * scene.auto_speed_of_sound(), **(settings or {}))
+    scene.add_body((side, side, side), density, (w / 2, h + side / 2, w / 2))
+    a = (w / 2 + side / 2) / 2  # distance of the ring of lines from the tank's centre line
+    for k, (u, v) in enumerate([(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)]):
+        scene.add_probe("height", f"L{k}", position=(w / 2 + u * a, 0.0, w / 2 + v * a))
+    return scene, w, h
+
+
+def shepard_sum(q, x, rho, mass: float, h: float) -> np.ndarray:
+    """S(q) = sum_j (m / rho_j) W(|q - x_j|) at the points q (M, 3), over all particles x (N, 3)
+    with densities rho (N,), W the engine's kernel of support h; the rule of the engine's height
+    probes (S >= 1/2 is wet) along any line. Brute force: O(M N) memory and time."""
+    q = np.asarray(q, dtype=np.float64).reshape(-1, 3)
+    x = np.asarray(x, dtype=np.float64).reshape(-1, 3)
+    r = np.linalg.norm(q[:, None, :] - x[None, :, :], axis=2)
+    w = np.asarray(_core.kernel_w(r.ravel(), h)).reshape(r.shape)
+    return (w * (mass / np.asarray(rho, dtype=np.float64))[None, :]).sum(axis=1)
