@@ -1,4 +1,3 @@
-# Generated with pybind11-stubgen from the built itsph._core; regenerate after changing the bindings.
 """
 itsph engine (C++): WCSPH with Akinci boundaries and individual time stepping
 """
@@ -7,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BlowUpError', 'Box', 'BuiltinScene', 'SceneSetup', 'SimParams', 'World', 'akinci_volumes', 'builtin_scene', 'builtin_scene_names', 'default_speed_of_sound', 'find_neighbors', 'kernel_grad_w', 'kernel_w', 'lattice_kernel_sum', 'sample_box_surface']
+__all__: list[str] = ['BlowUpError', 'Box', 'BuiltinScene', 'ProbeSet', 'ProbeSettings', 'RigidBodySettings', 'SceneSetup', 'SimParams', 'World', 'akinci_volumes', 'builtin_scene', 'builtin_scene_names', 'default_speed_of_sound', 'find_neighbors', 'kernel_grad_w', 'kernel_w', 'lattice_kernel_sum', 'sample_box_surface']
 class SimParams:
     """
     Simulation settings; SI units. See itsph.SimParams for the documented defaults.
@@ -30,6 +29,14 @@ class SimParams:
     def adhesion(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def body_layer_depth(self) -> float:
+        """
+        depth of a rigid body's boundary-particle layer behind its surface, in particle radii [-]
+        """
+    @body_layer_depth.setter
+    def body_layer_depth(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def boundary_friction(self) -> float:
         """
         boundary friction sigma, Eq. 11 [-]
@@ -46,22 +53,6 @@ class SimParams:
     def boundary_volume_factor(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
-    def body_layer_depth(self) -> float:
-        """
-        depth of a rigid body's boundary-particle layer behind its surface, in particle radii [-]
-        """
-    @body_layer_depth.setter
-    def body_layer_depth(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def extrapolate_body_pressure(self) -> bool:
-        """
-        body particles carry the pressure extrapolated from the fluid (Adami et al. 2012), not the mirrored p_i
-        """
-    @extrapolate_body_pressure.setter
-    def extrapolate_body_pressure(self, arg0: bool) -> None:
-        ...
-    @property
     def dt_fixed(self) -> float:
         """
         constant scheme step [s]
@@ -76,6 +67,14 @@ class SimParams:
         """
     @dt_max.setter
     def dt_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def extrapolate_body_pressure(self) -> bool:
+        """
+        body particles carry the pressure extrapolated from the fluid (Adami et al. 2012), not the mirrored p_i
+        """
+    @extrapolate_body_pressure.setter
+    def extrapolate_body_pressure(self, arg0: bool) -> None:
         ...
     @property
     def force_all_active(self) -> bool:
@@ -146,7 +145,7 @@ class SimParams:
     @property
     def scheme(self) -> str:
         """
-        'constant', 'global' or 'individual'
+        'constant', 'global', 'individual' or 'individual-binned'
         """
     @scheme.setter
     def scheme(self, arg1: str) -> None:
@@ -187,13 +186,90 @@ class Box:
     @property
     def lo(self) -> tuple:
         ...
+class RigidBodySettings:
+    """
+    A dynamic box coupled to the fluid through Bullet; SI units
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def angular_velocity(self) -> tuple:
+        """
+        [rad/s]
+        """
+    @angular_velocity.setter
+    def angular_velocity(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def density(self) -> float:
+        """
+        [kg/m^3]
+        """
+    @density.setter
+    def density(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def friction(self) -> float:
+        ...
+    @friction.setter
+    def friction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def mass(self) -> float:
+        """
+        [kg]
+        """
+    @property
+    def orientation(self) -> tuple[float, float, float, float]:
+        """
+        unit quaternion (w, x, y, z), body to world
+        """
+    @orientation.setter
+    def orientation(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def position(self) -> tuple:
+        """
+        centre of mass [m]
+        """
+    @position.setter
+    def position(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def restitution(self) -> float:
+        ...
+    @restitution.setter
+    def restitution(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def size(self) -> tuple:
+        """
+        edge lengths [m]
+        """
+    @size.setter
+    def size(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def velocity(self) -> tuple:
+        """
+        [m/s]
+        """
+    @velocity.setter
+    def velocity(self, arg1: typing.Any) -> None:
+        ...
 class SceneSetup:
     """
-    Scene geometry: container, fluid blocks, obstacles
+    Scene geometry: container, fluid blocks, obstacles, rigid bodies
     """
     container: Box
     open_top: bool
     def __init__(self) -> None:
+        ...
+    @property
+    def bodies(self) -> list[RigidBodySettings]:
+        ...
+    @bodies.setter
+    def bodies(self, arg0: collections.abc.Sequence[RigidBodySettings]) -> None:
         ...
     @property
     def fluid_blocks(self) -> list[Box]:
@@ -221,44 +297,10 @@ class BuiltinScene:
     def params(self) -> SimParams:
         ...
     @property
-    def probes(self) -> list[ProbeSettings]:
+    def probes(self) -> list[...]:
         ...
     @property
     def setup(self) -> SceneSetup:
-        ...
-class ProbeSettings:
-    """One probe: kind (height, pressure, front), name and where (SI units)"""
-    name: str
-    kind: str
-    position: tuple[float, float, float]
-    y_lo: float
-    y_hi: float
-    normal: tuple[float, float, float]
-    offset: float
-    axis: int
-    direction: int
-    min_neighbors: int
-    def __init__(self) -> None:
-        ...
-class ProbeSet:
-    """Probes validated against a world's domain; sample() reads its fluid state"""
-    @typing.overload
-    def __init__(self, probes: collections.abc.Sequence[ProbeSettings], world: World) -> None:
-        ...
-    @typing.overload
-    def __init__(self, probes: collections.abc.Sequence[ProbeSettings], domain: Box, particle_radius: typing.SupportsFloat) -> None:
-        ...
-    @property
-    def probes(self) -> list[ProbeSettings]:
-        ...
-    @property
-    def names(self) -> list[str]:
-        ...
-    def line_samples(self, probe: typing.SupportsInt) -> numpy.typing.NDArray[numpy.float64]:
-        ...
-    def sample(self, world: World) -> numpy.typing.NDArray[numpy.float64]:
-        ...
-    def sample_state(self, positions: typing.Any, densities: typing.Any, pressures: typing.Any, mass: typing.SupportsFloat) -> numpy.typing.NDArray[numpy.float64]:
         ...
 class BlowUpError(RuntimeError):
     pass
@@ -266,6 +308,7 @@ class World:
     """
     A running simulation: fluid, solids, neighbour search and clock
     """
+    body_log_columns: typing.ClassVar[list] = ['step', 'time', 'body', 'x', 'y', 'z', 'qw', 'qx', 'qy', 'qz', 'vx', 'vy', 'vz', 'wx', 'wy', 'wz', 'fx', 'fy', 'fz', 'tx', 'ty', 'tz']
     @typing.overload
     def __init__(self, params: SimParams, setup: SceneSetup) -> None:
         ...
@@ -276,25 +319,6 @@ class World:
         """
         step to time `until` [s]; Python signal handlers run every `check_signals_every` steps, and an exception they raise stops the run after the last completed step
         """
-    def take_body_log(self) -> numpy.typing.NDArray[numpy.float64]:
-        """
-        (rows, 22) per-body rows recorded since the last take, one per body per step (columns: body_log_columns); empty without bodies
-        """
-    def save_checkpoint(self) -> dict[str, numpy.ndarray]:
-        """
-        the complete dynamic state as a dict of NumPy arrays (copies), for np.savez
-        """
-    def restore_checkpoint(self, state: dict[str, numpy.ndarray]) -> None:
-        """
-        restore a state from save_checkpoint (of a World built from the same params and scene); ValueError naming the first bad field, leaving the World unchanged
-        """
-    body_log_columns: typing.ClassVar[list[str]]
-    recording_body_log: bool
-    @property
-    def contact_points(self) -> int:
-        """
-        contact points in Bullet's persistent manifolds now (0 without bodies)
-        """
     def boundary_neighbors(self) -> tuple:
         """
         CSR (offsets, indices) of the boundary neighbours of every fluid particle
@@ -303,6 +327,12 @@ class World:
         ...
     def compute_accelerations(self) -> None:
         ...
+    def compute_body_forces(self) -> None:
+        ...
+    def compute_body_pressures(self) -> None:
+        """
+        body-fluid neighbours and, with extrapolate_body_pressure, p_k of every body particle (before the accelerations)
+        """
     def compute_density_pressure(self) -> None:
         ...
     def find_neighbors(self) -> None:
@@ -313,8 +343,20 @@ class World:
         """
     def reorder(self) -> None:
         ...
+    def restore_checkpoint(self, state: dict) -> None:
+        """
+        restore a state from save_checkpoint (of a World built from the same params and scene); ValueError naming the first bad field, leaving the World unchanged
+        """
+    def save_checkpoint(self) -> dict:
+        """
+        the complete dynamic state as a dict of NumPy arrays (copies), for np.savez
+        """
     def step(self, max_dt: typing.SupportsFloat | typing.SupportsIndex = ...) -> None:
         ...
+    def take_body_log(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (rows, 22) per-body rows recorded since the last take, one per body per step (columns: body_log_columns); empty without bodies
+        """
     @property
     def accelerations(self) -> numpy.ndarray:
         ...
@@ -324,28 +366,56 @@ class World:
         (N,) 1 where the particle was updated in the last step (individual scheme; empty otherwise)
         """
     @property
-    def boundary_count(self) -> int:
-        ...
-    @property
-    def boundary_positions(self) -> numpy.ndarray:
-        ...
-    @property
-    def boundary_volumes(self) -> numpy.ndarray:
-        ...
-    @property
     def bins(self) -> numpy.ndarray:
         """
         (N,) step level b: Δt_i = dt_max / 2^b (individual-binned scheme; empty otherwise)
         """
     @property
-    def due_ticks(self) -> numpy.ndarray:
+    def bodies(self) -> list:
         """
-        (N,) tick of the next update, in ticks of dt_max / 2^40 (individual-binned scheme; empty otherwise)
+        state of each rigid body after the last step: pose, velocities, fluid force and torque (SI)
         """
+    @property
+    def boundary_body(self) -> numpy.typing.NDArray[numpy.int64]:
+        """
+        (B,) body index of each boundary particle, -1 for static solids (a copy)
+        """
+    @property
+    def boundary_count(self) -> int:
+        ...
+    @property
+    def boundary_forces(self) -> numpy.ndarray:
+        """
+        (dynamic particles, 3) force of the fluid on each particle of a body, Eq. 12 [N]
+        """
+    @property
+    def boundary_positions(self) -> numpy.ndarray:
+        ...
+    @property
+    def boundary_pressures(self) -> numpy.ndarray:
+        """
+        (dynamic particles,) p_k of each particle of a body, extrapolated from the fluid around it [Pa]
+        """
+    @property
+    def boundary_psi(self) -> numpy.ndarray:
+        """
+        (B,) Psi_b = gamma_b rho0 V_b [kg]
+        """
+    @property
+    def boundary_velocities(self) -> numpy.ndarray:
+        ...
+    @property
+    def boundary_volumes(self) -> numpy.ndarray:
+        ...
     @property
     def condition_dt(self) -> numpy.ndarray:
         """
         (N,) Δt'_i [s] (individual scheme; empty otherwise)
+        """
+    @property
+    def contact_points(self) -> int:
+        """
+        contact points in Bullet's persistent manifolds now (0 without bodies)
         """
     @property
     def densities(self) -> numpy.ndarray:
@@ -359,7 +429,15 @@ class World:
     def domain(self) -> Box:
         ...
     @property
+    def due_ticks(self) -> numpy.ndarray:
+        """
+        (N,) tick of the next update, in ticks of dt_max / 2^40 (individual-binned scheme; empty otherwise)
+        """
+    @property
     def fluid_count(self) -> int:
+        ...
+    @property
+    def has_bullet_world(self) -> bool:
         ...
     @property
     def ids(self) -> numpy.ndarray:
@@ -387,6 +465,14 @@ class World:
     def pressures(self) -> numpy.ndarray:
         ...
     @property
+    def recording_body_log(self) -> bool:
+        """
+        record one row per body per step for take_body_log (default on; only with bodies)
+        """
+    @recording_body_log.setter
+    def recording_body_log(self, arg1: bool) -> None:
+        ...
+    @property
     def stats(self) -> dict:
         ...
     @property
@@ -406,6 +492,122 @@ class World:
     @property
     def velocities(self) -> numpy.ndarray:
         ...
+class ProbeSettings:
+    """
+    One probe: kind (height, pressure, front), name and where (SI units)
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def axis(self) -> int:
+        """
+        front: 0 (x), 1 (y), 2 (z)
+        """
+    @axis.setter
+    def axis(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def direction(self) -> int:
+        """
+        front: +1 largest coordinate, -1 smallest
+        """
+    @direction.setter
+    def direction(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def kind(self) -> str:
+        """
+        'height', 'pressure' or 'front'
+        """
+    @kind.setter
+    def kind(self, arg1: str) -> None:
+        ...
+    @property
+    def min_neighbors(self) -> int:
+        """
+        front: fluid neighbours within h to count
+        """
+    @min_neighbors.setter
+    def min_neighbors(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def name(self) -> str:
+        """
+        column name in probes.csv
+        """
+    @name.setter
+    def name(self, arg0: str) -> None:
+        ...
+    @property
+    def normal(self) -> tuple:
+        """
+        pressure: outward normal of the surface, into the fluid
+        """
+    @normal.setter
+    def normal(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def offset(self) -> float:
+        """
+        pressure: distance into the fluid [m] (NaN: r)
+        """
+    @offset.setter
+    def offset(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def position(self) -> tuple:
+        """
+        height: (x, ., z) of the vertical line; pressure: sensor point on the surface [m]
+        """
+    @position.setter
+    def position(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def y_hi(self) -> float:
+        """
+        height: upper end of the line [m] (NaN: the domain's)
+        """
+    @y_hi.setter
+    def y_hi(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def y_lo(self) -> float:
+        """
+        height: lower end of the line [m] (NaN: the domain's)
+        """
+    @y_lo.setter
+    def y_lo(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class ProbeSet:
+    """
+    Probes validated against a world's domain; sample() reads its fluid state
+    """
+    @typing.overload
+    def __init__(self, probes: collections.abc.Sequence[ProbeSettings], world: World) -> None:
+        ...
+    @typing.overload
+    def __init__(self, probes: collections.abc.Sequence[ProbeSettings], domain: Box, particle_radius: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    def line_samples(self, probe: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        sample heights of height probe k [m]
+        """
+    def sample(self, world: World) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        one reading per probe of the world's current state
+        """
+    def sample_state(self, positions: typing.Any, densities: typing.Any, pressures: typing.Any, mass: typing.SupportsFloat | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        one reading per probe of a given state (N, 3), (N,), (N,) and particle mass [kg]
+        """
+    @property
+    def names(self) -> list[str]:
+        ...
+    @property
+    def probes(self) -> list[ProbeSettings]:
+        """
+        the probes with their defaults filled in (copies)
+        """
 def akinci_volumes(x: typing.Any, h: typing.SupportsFloat | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
     ...
 def builtin_scene(name: str, particles: typing.SupportsInt | typing.SupportsIndex = 0) -> BuiltinScene:
