@@ -126,3 +126,18 @@ def test_low_level_modules_import_no_simulation(module):
     """checkpoint only packs and unpacks the file; atomic and version depend on nothing of itsph."""
     allowed = {"checkpoint": {"atomic", "version"}, "atomic": set(), "version": set()}[module]
     assert import_graph(SOURCE)[module] <= allowed
+
+
+def test_version_is_the_one_in_pyproject():
+    """itsph.__version__ is pyproject.toml's [project] version, installed (package metadata) or run
+    from the source tree; catches a version written a second time somewhere in the package."""
+    try:
+        import tomllib
+    except ModuleNotFoundError:  # Python 3.10
+        import tomli as tomllib
+
+    import itsph
+    pyproject = tomllib.loads((SOURCE.parents[1] / "pyproject.toml").read_text())
+    assert itsph.__version__ == pyproject["project"]["version"]
+    written = [p.name for p in SOURCE.glob("*.py") if pyproject["project"]["version"] in p.read_text()]
+    assert written == [], f"the version number is written in {written}; read it from the metadata"
