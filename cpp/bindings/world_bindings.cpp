@@ -1,6 +1,8 @@
 // Bindings of the World: stepping, state views, reports.
 #include <pybind11/stl.h>
 
+#include <type_traits>
+
 #include "world/world.hpp"
 #include "arrays.hpp"
 
@@ -49,6 +51,20 @@ py::array bin_view(py::object self, std::vector<T> BinState::*field) {
     const BinState* s = self.cast<World&>().bin_state();
     static std::vector<T> none;
     return scalar_view(s ? const_cast<std::vector<T>&>(s->*field) : none, self, false);
+}
+
+/// The arrays of state `s` that the fluid frames write, as read-only views kept alive by `self`.
+template <class State>
+void add_frame_fields(py::dict& out, const State* s, py::object self) {
+    if (!s) return;
+    State::for_each_field(*s, [&](const FieldInfo& info, const auto& array) {
+        if (!info.output) return;
+        auto& data = const_cast<std::decay_t<decltype(array)>&>(array);
+        if constexpr (std::is_same_v<typename std::decay_t<decltype(array)>::value_type, Vec3>)
+            out[info.output] = vec3_view(data, self, false);
+        else
+            out[info.output] = scalar_view(data, self, false);
+    });
 }
 
 }  // namespace
@@ -148,6 +164,16 @@ void register_world(py::module_& m) {
                                "(N,) time of each particle's last update [s] (individual scheme; empty otherwise)")
         .def_property_readonly("rho_last", [](py::object self) { return individual_view(self, &IndividualState::rho_last); },
                                "(N,) density at each particle's last update [kg/m^3] (individual scheme; empty otherwise)")
+        .def("frame_fields", [](py::object self) {
+                 const World& w = self.cast<const World&>();
+                 py::dict out;
+                 add_frame_fields(out, &w.fluid(), self);
+                 add_frame_fields(out, w.individual_state(), self);
+                 add_frame_fields(out, w.bin_state(), self);
+                 return out;
+             },
+             "the per-particle arrays the fluid frames write, by point-data name (read-only views, in the "
+             "engine's field order: the fluid's, then the scheme's)")
         .def_property_readonly("ids", [](py::object self) { return scalar_view(self.cast<World&>().fluid().id, self, false); })
         .def_property_readonly("boundary_positions", [](py::object self) {
             return vec3_view(const_cast<std::vector<Vec3>&>(self.cast<World&>().boundary().x), self, false);

@@ -1,10 +1,11 @@
 // itsph — named per-particle arrays: the one list of fields each state declares.
 //
 // A state struct (FluidState, IndividualState, BinState) lists its arrays once, in a
-// static for_each_field(self, f) calling f(name, array). Reordering iterates that list;
-// so do checkpoints, through the helpers below: save_fields copies the arrays into a
-// FieldSet, check_fields validates a FieldSet against the state (presence, type, rows,
-// finiteness) without changing anything, restore_fields copies them back in place.
+// static for_each_field(self, f) calling f(FieldInfo, array). Reordering iterates that
+// list; so do the frames written for ParaView (the fields with an output name, through
+// World::frame_fields) and checkpoints, through the helpers below: save_fields copies the
+// arrays into a FieldSet, check_fields validates a FieldSet against the state (presence,
+// type, rows, finiteness) without changing anything, restore_fields copies them back.
 #pragma once
 
 #include <algorithm>
@@ -14,6 +15,12 @@
 #include "core/types.hpp"
 
 namespace itsph {
+
+/// What a state says of one of its arrays.
+struct FieldInfo {
+    const char* name;    ///< the checkpoint's key, and the name in the engine
+    const char* output;  ///< the point-data name in the fluid frames (VTU), or nullptr when not written
+};
 
 /// One named array of a checkpoint.
 using FieldData = std::variant<std::vector<Real>, std::vector<Vec3>, std::vector<Index>, std::vector<std::uint8_t>,
@@ -59,17 +66,17 @@ void check_finite(const std::vector<T>&, const std::string&) {}  // integers are
 /// Append a copy of every field of `state` to `out`.
 template <class State>
 void save_fields(const State& state, FieldSet& out) {
-    State::for_each_field(state, [&](const char* name, const auto& array) { out.push_back(NamedField{name, array}); });
+    State::for_each_field(state, [&](const FieldInfo& info, const auto& array) { out.push_back(NamedField{info.name, array}); });
 }
 
 /// Every field of `state` is in `in`, with its type, `rows` rows and finite values.
 template <class State>
 void check_fields(const State& state, const FieldSet& in, std::size_t rows) {
-    State::for_each_field(state, [&](const char* name, const auto& array) {
+    State::for_each_field(state, [&](const FieldInfo& info, const auto& array) {
         using T = typename std::decay_t<decltype(array)>::value_type;
-        const std::vector<T>& a = field_of<T>(in, name);
-        check_rows(a, rows, name);
-        check_finite(a, name);
+        const std::vector<T>& a = field_of<T>(in, info.name);
+        check_rows(a, rows, info.name);
+        check_finite(a, info.name);
     });
 }
 
@@ -77,9 +84,9 @@ void check_fields(const State& state, const FieldSet& in, std::size_t rows) {
 /// addresses (NumPy views stay valid) when their size does not change.
 template <class State>
 void restore_fields(State& state, const FieldSet& in) {
-    State::for_each_field(state, [&](const char* name, auto& array) {
+    State::for_each_field(state, [&](const FieldInfo& info, auto& array) {
         using T = typename std::decay_t<decltype(array)>::value_type;
-        const std::vector<T>& a = field_of<T>(in, name);
+        const std::vector<T>& a = field_of<T>(in, info.name);
         array.resize(a.size());
         std::copy(a.begin(), a.end(), array.begin());
     });

@@ -12,7 +12,7 @@ void FluidState::resize(std::size_t n) {
 }
 
 void FluidState::permute(const std::vector<Index>& order) {
-    for_each_field(*this, [&](const char*, auto& array) { permute_array(array, order); });
+    for_each_field(*this, [&](const FieldInfo&, auto& array) { permute_array(array, order); });
 }
 
 }  // namespace itsph

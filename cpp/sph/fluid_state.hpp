@@ -5,7 +5,7 @@
 // its own per-particle state (stepping/individual_state.hpp) with a list of its own.
 #pragma once
 
-#include "core/types.hpp"
+#include "core/fields.hpp"
 
 namespace itsph {
 
@@ -17,11 +17,12 @@ struct FluidState {
     std::vector<Real> p;    ///< pressure [Pa], (N,)
     std::vector<Index> id;  ///< stable particle id, unchanged by reordering, (N,)
 
-    /// f(name, array) for every per-particle field, in a fixed order (the checkpoint's names).
+    /// f(FieldInfo, array) for every per-particle field, in a fixed order (the checkpoint's
+    /// names, and the point-data names of the fluid frames; x is the frames' points).
     template <class Self, class F>
     static void for_each_field(Self& s, F&& f) {
-        f("x", s.x), f("v", s.v), f("a", s.a);
-        f("rho", s.rho), f("p", s.p), f("id", s.id);
+        f(FieldInfo{"x", nullptr}, s.x), f(FieldInfo{"v", "velocity"}, s.v), f(FieldInfo{"a", nullptr}, s.a);
+        f(FieldInfo{"rho", "density"}, s.rho), f(FieldInfo{"p", "pressure"}, s.p), f(FieldInfo{"id", "id"}, s.id);
     }
 
     std::size_t size() const { return x.size(); }

@@ -42,7 +42,7 @@ void IndividualBinnedScheme::restart(std::size_t i, Real t_next) {
 
 void IndividualBinnedScheme::permute(const std::vector<Index>& order) {
     IndividualScheme::permute(order);
-    BinState::for_each_field(m_bins, [&](const char*, auto& array) { permute_array(array, order); });
+    BinState::for_each_field(m_bins, [&](const FieldInfo&, auto& array) { permute_array(array, order); });
 }
 
 void IndividualBinnedScheme::save(FieldSet& out) const {

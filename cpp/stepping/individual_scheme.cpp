@@ -84,7 +84,7 @@ void IndividualScheme::restart(std::size_t i, Real t_next) {
 }
 
 void IndividualScheme::permute(const std::vector<Index>& order) {
-    IndividualState::for_each_field(m_state, [&](const char*, auto& array) { permute_array(array, order); });
+    IndividualState::for_each_field(m_state, [&](const FieldInfo&, auto& array) { permute_array(array, order); });
     m_all_lists_valid = false;  // the lists hold the old indices
 }
 

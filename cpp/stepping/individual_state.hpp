@@ -5,7 +5,7 @@
 // once, in for_each_field (reordering and checkpoints iterate it).
 #pragma once
 
-#include "core/types.hpp"
+#include "core/fields.hpp"
 
 namespace itsph {
 
@@ -22,9 +22,11 @@ struct IndividualState {
 
     template <class Self, class F>
     static void for_each_field(Self& s, F&& f) {
-        f("x_last", s.x_last), f("v_last", s.v_last), f("a_last", s.a_last);
-        f("rho_last", s.rho_last), f("drho_last", s.drho_last), f("t_last", s.t_last);
-        f("condition_dt", s.condition_dt), f("individual_dt", s.individual_dt), f("active", s.active);
+        f(FieldInfo{"x_last", nullptr}, s.x_last), f(FieldInfo{"v_last", nullptr}, s.v_last);
+        f(FieldInfo{"a_last", nullptr}, s.a_last), f(FieldInfo{"rho_last", nullptr}, s.rho_last);
+        f(FieldInfo{"drho_last", nullptr}, s.drho_last), f(FieldInfo{"t_last", nullptr}, s.t_last);
+        f(FieldInfo{"condition_dt", nullptr}, s.condition_dt);
+        f(FieldInfo{"individual_dt", "individual_dt"}, s.individual_dt), f(FieldInfo{"active", "active"}, s.active);
     }
 
     std::size_t size() const { return t_last.size(); }
@@ -50,7 +52,7 @@ struct BinState {
 
     template <class Self, class F>
     static void for_each_field(Self& s, F&& f) {
-        f("bin", s.bin), f("due_tick", s.due_tick);
+        f(FieldInfo{"bin", nullptr}, s.bin), f(FieldInfo{"due_tick", nullptr}, s.due_tick);
     }
     void reset(std::size_t n) {
         bin.assign(n, 0);

@@ -301,16 +301,12 @@ class FrameWriter:
             sim.keep_body_history = False  # the rows go to bodies.csv instead of memory
 
     def point_data(self) -> dict[str, np.ndarray]:
-        """The arrays of one fluid frame (copies; see the class docstring)."""
-        sim = self.sim
-        n = len(sim.ids)
-        data = {"velocity": np.array(sim.velocities), "density": np.array(sim.densities),
-                "pressure": np.array(sim.pressures), "id": np.asarray(sim.ids).astype(np.int64)}
-        active = np.asarray(sim.world.active)
-        if sim.params.scheme.startswith("individual") and len(active) == n:
-            data["active"] = active.astype(np.uint8)
-            data["individual_dt"] = np.asarray(sim.world.individual_dt, dtype=np.float64).copy()
-        else:
+        """The arrays of one fluid frame (copies; see the class docstring), in the order the
+        engine declares its fields (``World.frame_fields``)."""
+        fields = self.sim.world.frame_fields()
+        n = len(fields["id"])
+        data = {name: np.array(a, dtype=np.int64 if name == "id" else None) for name, a in fields.items()}
+        if "active" not in data:  # the global schemes update every particle every step
             data["active"] = np.ones(n, dtype=np.uint8)
         return data
 
