@@ -63,19 +63,39 @@ def test_custom_scene_removes_fluid_inside_obstacles():
 
 
 def test_views_alias_engine_memory_and_keep_it_alive():
-    sim = itsph.Simulation(itsph.Scene.builtin("dam-break", particles=800))
-    x = sim.positions
+    """The views are the engine's arrays: a step shows through them, and a position and a
+    velocity written through them are what the next step integrates (semi-implicit Euler,
+    bit for bit). After the Simulation is deleted and the freed memory handed out again, the
+    views still read the last state. Catches views that are copies (the write would be lost),
+    and views without an owner (they would read freed, reused memory, here refilled with NaN)."""
+    sim = itsph.Simulation(itsph.Scene.builtin("dam-break", particles=800), scheme="global", reorder_every=0)
+    x, v = sim.positions, sim.velocities
     rho = sim.densities
-    assert x.shape == (sim.world.fluid_count, 3) and x.flags.writeable and not rho.flags.writeable
+    assert x.shape == (sim.world.fluid_count, 3) and x.flags.writeable and v.flags.writeable
+    assert not rho.flags.writeable
+    with pytest.raises(ValueError):
+        rho[0] = 1.0
     before = x.copy()
     sim.step()
     assert not np.array_equal(before, x)  # the view sees the engine's update
-    x[0] += 0.0  # writable
-    with pytest.raises(ValueError):
-        rho[0] = 1.0
+    k = int(np.argmin(np.linalg.norm(x - x.mean(axis=0), axis=1)))  # inside the column: no wall, no guard
+    v_old = v[k].copy()
+    x[k] += (0.002, -0.001, 0.0005)
+    v[k] = (0.5, 0.25, -0.125)
+    x_w, v_w = x[k].copy(), v[k].copy()
+    rep = sim.step()
+    assert rep["boundary_corrections"] == 0
+    a, dt = np.array(sim.world.accelerations)[k], rep["dt"]
+    assert np.array_equal(v[k], v_w + dt * a)  # Eq. 23 from the written velocity
+    assert np.array_equal(x[k], x_w + dt * v[k])  # Eq. 24 from the written position
+    assert np.abs(v_w - v_old).min() > 0.1  # a lost write would have integrated from v_old instead
+    kept = {"x": x.copy(), "v": v.copy(), "rho": rho.copy()}
+    assert np.isfinite(kept["rho"]).all()
     del sim
     gc.collect()
-    assert np.isfinite(x).all()  # the world is alive as long as the view is
+    refill = [np.full(x.shape, np.nan) for _ in range(64)] + [np.full(rho.shape, np.nan) for _ in range(64)]
+    assert np.array_equal(x, kept["x"]) and np.array_equal(v, kept["v"]) and np.array_equal(rho, kept["rho"])
+    del refill
 
 
 def test_blow_up_names_step_time_and_particle():
