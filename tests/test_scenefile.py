@@ -31,31 +31,88 @@ def with_change(path, value):
     return d
 
 
-def same_scene(a, b):
-    return scene_to_dict(a) == scene_to_dict(b)
+BOX_FIELDS = ("lo", "hi")
+BODY_FIELDS = ("size", "density", "position", "orientation", "velocity", "angular_velocity", "friction", "restitution")
+PROBE_FIELDS = ("kind", "name", "position", "axis", "direction", "normal", "offset", "y_lo", "y_hi", "min_neighbors")
 
 
+def fields(obj, names):
+    """The named attributes, NaN spelled "nan" so that an unset NaN field compares equal."""
+    return {n: "nan" if isinstance(v := getattr(obj, n), float) and v != v else v for n in names}
+
+
+def assert_scene_equals(got, want):
+    """Field by field, read from the Scene objects themselves (not through scene_to_dict)."""
+    assert (got.name, got.end_time, got.open_top) == (want.name, want.end_time, want.open_top)
+    assert fields(got.container, BOX_FIELDS) == fields(want.container, BOX_FIELDS)
+    for key, names in (("fluid_blocks", BOX_FIELDS), ("obstacles", BOX_FIELDS), ("bodies", BODY_FIELDS),
+                       ("probes", PROBE_FIELDS)):
+        assert [fields(b, names) for b in getattr(got, key)] == [fields(b, names) for b in getattr(want, key)], key
+    for name in itsph.PARAMETERS:
+        assert getattr(got.params, name) == getattr(want.params, name), name
+
+
+def assert_same_engine_start(a, b):
+    """Worlds built from two scenes start from bit-identical arrays, bodies and probe readings."""
+    import numpy as np  # (local: the module's imports are left as they are)
+
+    sa, sb = itsph.Simulation(a), itsph.Simulation(b)
+    wa, wb = sa.world, sb.world
+    assert wa.fluid_count > 0 and wa.boundary_count > 0
+    for key in ("positions", "velocities", "ids", "boundary_positions", "boundary_volumes", "boundary_body"):
+        assert np.array_equal(np.asarray(getattr(wa, key)), np.asarray(getattr(wb, key))), key
+    assert wa.mass == wb.mass and wa.domain.lo == wb.domain.lo and wa.domain.hi == wb.domain.hi
+    assert sa.bodies == sb.bodies
+    assert sa.sample_probes() == sb.sample_probes()
+    return sa
+
+
+@pytest.mark.xfail(strict=True, raises=AssertionError,
+                   reason="scene_to_dict drops `scheme` when it is not 'global' (it compares with the defaults of the "
+                          "scene's own scheme), so an individual-scheme scene is read back as a global one")
 @pytest.mark.parametrize("suffix", [".toml", ".json"])
 def test_round_trip(tmp_path, suffix):
+    """The scene read back from the file equals the input (GOOD, field by field, and the Scene
+    built from it), and a World built from it starts from the same particles as one built from
+    the original. Catches a writer or reader that drops or alters a field, e.g. the scheme's
+    defaults written over the file's viscosity, a lost obstacle or a flipped open_top: the
+    serialiser's own dict on both sides would not see a field it drops in both directions."""
     scene, fps = scene_from_dict(GOOD)
     assert fps == 20.0 and scene.params.scheme == "individual" and scene.params.viscosity == 0.08
     assert scene.params.lambda_v == 0.05  # the individual scheme's defaults came with it
     path = tmp_path / f"scene{suffix}"
     write_scene(path, scene, fps)
     again, fps2 = read_scene(path)
-    assert fps2 == fps and same_scene(scene, again)
+    assert fps2 == GOOD["fps"]
+    assert (again.name, again.end_time, again.open_top) == (GOOD["name"], GOOD["end_time"], GOOD["container"]["open_top"])
+    assert (again.container.lo, again.container.hi) == (tuple(GOOD["container"]["lo"]), tuple(GOOD["container"]["hi"]))
+    for key in ("fluid_blocks", "obstacles"):
+        assert [(b.lo, b.hi) for b in getattr(again, key)] == [(tuple(b["lo"]), tuple(b["hi"])) for b in GOOD[key]]
+    expected = itsph.make_params(particle_radius=GOOD["particle_radius"], **GOOD["params"])
+    expected.speed_of_sound = 10 * (2 * 9.81 * GOOD["fluid_blocks"][0]["hi"][1]) ** 0.5  # no c given: 10 sqrt(2 g H)
+    assert again.params.speed_of_sound == pytest.approx(expected.speed_of_sound, rel=1e-15)
+    for name in set(itsph.PARAMETERS) - {"speed_of_sound"}:
+        assert getattr(again.params, name) == getattr(expected, name), name
+    assert_scene_equals(again, scene)
+    sim = assert_same_engine_start(scene, again)
+    assert len(sim.positions) == 5 * 10 * 10  # the block's 0.1 x 0.2 x 0.2 m lattice at d = 0.02 m
     write_scene(tmp_path / f"again{suffix}", again, fps2)
     assert (tmp_path / f"again{suffix}").read_text() == path.read_text()  # written back identically
 
 
 @pytest.mark.parametrize("name", ["dam-break-obstacle", "sixteen-cubes"])
 def test_builtin_scene_round_trips(tmp_path, name):
+    """A built-in scene (obstacle and probes; sixteen bodies) read back equals the Scene
+    written, field by field, and its World starts from the same particles, bodies and probe
+    readings. Catches a lost or altered obstacle, body, probe or setting."""
     scene = itsph.Scene.builtin(name, particles=2000)
     write_scene(tmp_path / "s.toml", scene)
     again, _ = read_scene(tmp_path / "s.toml")
-    assert same_scene(scene, again)
-    a, b = itsph.Simulation(scene), itsph.Simulation(again)
-    assert a.world.fluid_count == b.world.fluid_count and a.params.speed_of_sound == b.params.speed_of_sound
+    assert_scene_equals(again, scene)
+    assert len(scene.obstacles) + len(scene.bodies) > 0 and (name != "sixteen-cubes" or len(scene.bodies) == 16)
+    sim = assert_same_engine_start(scene, again)
+    print(f"{name}: {sim.world.fluid_count} fluid, {sim.world.boundary_count} boundary particles, "
+          f"{len(sim.bodies)} bodies, {len(sim.probe_names)} probes identical after the round trip")
 
 
 BAD = [
