@@ -26,46 +26,64 @@ def run(sim, until):
     return None
 
 
-def inside(sim, scene):
-    x = np.array(sim.positions)
-    lo, hi = np.array(scene.container.lo), np.array(scene.container.hi)
-    return bool(np.all(x >= lo) and np.all(x[:, [0, 2]] <= hi[[0, 2]]))
+def blow_up_is_reported(sim, err):
+    """The BlowUpError names the step that failed, its time and a fluid particle whose state
+    is indeed broken (non-finite, or outside the domain): the state after the failed step is
+    what the views show."""
+    m = re.search(r"blew up at step (\d+), t = ([0-9.e+-]+) s: fluid particle id (\d+) has x = ", str(err))
+    assert m, str(err)
+    assert "try a smaller time step" in str(err)
+    step, t, pid = int(m[1]), float(m[2]), int(m[3])
+    assert step == sim.stats["steps"]  # the step that failed is not counted
+    assert sim.time < t <= sim.time + sim.params.dt_max * (1 + 1e-9)
+    row = int(np.flatnonzero(np.array(sim.ids) == pid)[0])
+    x, v = np.array(sim.positions)[row], np.array(sim.velocities)[row]
+    lo, hi = np.array(sim.world.domain.lo), np.array(sim.world.domain.hi)
+    assert not (np.isfinite(x).all() and np.isfinite(v).all() and np.all((x >= lo) & (x <= hi))), (x, v)
+    return step, t, pid
 
 
 # --- step factors ------------------------------------------------------------------------
-
-#: What a dam break of 500 particles does over 0.15 s with lambda_v and lambda_f at k x the
-#: scheme's defaults, with the acoustic cap lambda_c = 0.2 or without it (lambda_c = 0).
-#: Measured: the cap binds at every step (dt = lambda_c h / c), so the capped runs are the
-#: default runs; without it dt_max = 5 ms is the only bound left and the column explodes.
-LAMBDA_OUTCOME = {("global", 10, True): "stable", ("global", 100, True): "stable",
-                  ("global", 10, False): "blow-up", ("global", 100, False): "blow-up",
-                  ("individual", 10, True): "stable", ("individual", 100, True): "stable",
-                  ("individual", 10, False): "blow-up", ("individual", 100, False): "blow-up"}
-
 
 @pytest.mark.parametrize("cap", [True, False], ids=["capped", "uncapped"])
 @pytest.mark.parametrize("factor", [10, 100])
 @pytest.mark.parametrize("scheme", SCHEMES)
 def test_step_factors_far_above_defaults(scheme, factor, cap):
+    """A dam break of 500 particles over 0.15 s with lambda_v and lambda_f at k x the scheme's
+    defaults. With the acoustic cap lambda_c = 0.2 the cap binds at every step (dt = lambda_c h / c),
+    so the factors do not matter: the run must be stable, with its mechanical energy never above
+    its start by more than 2% of the initial potential energy range, density error < 3% and the
+    front run out. Without the cap dt_max = 5 ms is the only bound left: the run must either stop
+    with a BlowUpError naming the failed step, its time and a particle that is indeed broken, or
+    keep the same energy bound (no silent explosion inside the tank). Catches a cap that does
+    not bind, an explosion the blow-up check misses (NaN or energy from nowhere) and a blow-up
+    report naming the wrong step, time or particle."""
     scene = itsph.Scene.builtin("dam-break", particles=500, scheme=scheme)
     p = scene.params
     sim = itsph.Simulation(scene, lambda_v=factor * p.lambda_v, lambda_f=factor * p.lambda_f,
                            lambda_c=0.2 if cap else 0.0)
-    err = run(sim, 0.15)
-    outcome = "stable" if err is None else "blow-up"
-    print(f"{scheme}, lambda x{factor}, {'capped' if cap else 'uncapped'}: {outcome} after {sim.stats['steps']} "
-          f"steps, t = {sim.time:.4f} s, max density error {sim.stats['max_density_error']:.4f}"
+    m, g = sim.world.mass, np.array(p.gravity)
+    e0 = metrics.energy(sim.positions, sim.velocities, m, g)["total"]
+    scale = metrics.potential_range(sim.positions, m, g)
+    gain, err = 0.0, None
+    while err is None and sim.time < 0.15 - 1e-12:
+        err = run(sim, min(0.15, sim.time + 0.01))
+        if err is None:
+            gain = max(gain, (metrics.energy(sim.positions, sim.velocities, m, g)["total"] - e0) / scale)
+    print(f"{scheme}, lambda x{factor}, {'capped' if cap else 'uncapped'}: {'stable' if err is None else 'blow-up'} "
+          f"after {sim.stats['steps']} steps, t = {sim.time:.4f} s, max energy gain {gain:.4f} of the potential range, "
+          f"max density error {sim.stats['max_density_error']:.4f}, corrections {sim.stats['boundary_corrections']}"
           + (f": {err}" if err else ""))
-    assert outcome == LAMBDA_OUTCOME[scheme, factor, cap]
-    if err is None:
-        cap_dt = 0.2 * p.support / p.speed_of_sound
-        assert sim.stats["avg_dt"] == pytest.approx(cap_dt, rel=1.0 / sim.stats["steps"])  # the cap did bind
-        assert inside(sim, scene) and sim.stats["max_density_error"] < 0.03
+    if cap:
+        assert err is None
+        cap_dt = 0.2 * p.support / p.speed_of_sound  # the cap binds: each 0.01 s sample takes ceil(0.01 / cap_dt) steps
+        assert sim.stats["steps"] == 15 * int(np.ceil(0.01 / cap_dt - 1e-9))
+        assert sim.stats["max_density_error"] < 0.03
         assert np.max(sim.positions[:, 0]) > 0.15  # the front ran out
+    if err is None:
+        assert gain < 0.02
     else:
-        assert BLOW_UP.search(str(err)), str(err)
-        assert "try a smaller time step" in str(err)
+        blow_up_is_reported(sim, err)
 
 
 # --- bodies ----------------------------------------------------------------------------------
@@ -85,33 +103,47 @@ def body_in_pool(density, scheme, bottom=DEPTH, velocity=(0, 0, 0), **settings):
 
 @pytest.mark.parametrize("scheme", SCHEMES)
 def test_very_light_body_floats_high(scheme):
-    """0.05 rho0: Archimedes puts 5% of it (2 mm) under water."""
+    """0.05 rho0: Archimedes puts 5% of it (2 mm) under water; the boundary particles alone
+    keep the fluid out of the box and the tank: the guard never acts. Catches a body that
+    sinks or flies, and a body or wall layer the fluid passes through (the guard would count
+    every particle it puts back)."""
     sim = itsph.Simulation(body_in_pool(50.0, scheme))
     surface = sim.world.total_mass / 1000.0 / WIDTH**2  # flat surface height, body not counted
     bottoms = []
     while sim.time < 0.5 - 1e-9:
         assert run(sim, sim.time + 0.05) is None
         bottoms.append(sim.bodies[0]["position"][1] - SIDE / 2)
-    b = sim.bodies[0]
     print(f"light body, {scheme}: bottom {np.round(bottoms, 4)} m, surface {surface:.4f} m, "
-          f"max density error {sim.stats['max_density_error']:.4f}, {sim.stats['steps']} steps")
+          f"max density error {sim.stats['max_density_error']:.4f}, {sim.stats['steps']} steps, "
+          f"corrections {sim.stats['boundary_corrections']}")
     assert all(surface - 0.2 * SIDE < y < surface + 0.01 for y in bottoms)  # afloat: draft < 20%, not flying
-    assert ref.fluid_inside_body(sim, b) == 0
+    assert sim.stats["boundary_corrections"] == 0
 
 
 @pytest.mark.parametrize("scheme", SCHEMES)
 def test_very_heavy_body_sinks_to_the_floor(scheme):
-    """20 rho0 released at the surface: on the floor at t = 0.3 s, no fluid inside."""
+    """20 rho0 released at the surface: on the floor at t = 0.3 s, at rest. While it sinks
+    through the water, no fluid particle crosses its layer or a wall: the guard never acts
+    until the box's bottom is within one spacing of the floor. There it squeezes out the
+    last film, thinner than the two layers, and the guard puts back what a step carries
+    through (measured: global 12 corrections in 2 steps at the landing; individual 448 over
+    310 steps to t = 0.24 s, the trapped particles being put back again as they wake): at
+    most 25 and 600. Catches a body that does not sink or bounces, and fluid pushed through
+    the body or the floor during the descent."""
     sim = itsph.Simulation(body_in_pool(20000.0, scheme))
-    assert run(sim, 0.3) is None
+    gap = 2 * sim.params.particle_radius
+    early = 0  # corrections while the box was more than one spacing above the floor
+    while sim.time < 0.3 - 1e-12:
+        n = sim.step()["boundary_corrections"]
+        early += n if sim.bodies[0]["position"][1] - SIDE / 2 > gap else 0
     b = sim.bodies[0]
     print(f"heavy body, {scheme}: centre {b['position'][1]:.4f} m, max density error "
           f"{sim.stats['max_density_error']:.4f}, {sim.stats['steps']} steps, "
-          f"wall corrections {sim.stats['boundary_corrections']}")
+          f"corrections {sim.stats['boundary_corrections']} ({early} before the landing)")
     assert b["position"][1] == pytest.approx(SIDE / 2, abs=0.005)
     assert np.linalg.norm(b["velocity"]) < 0.1
-    assert ref.fluid_inside_body(sim, b) == 0
-    assert inside(sim, sim.scene)
+    assert early == 0
+    assert sim.stats["boundary_corrections"] <= (25 if scheme == "global" else 600)
 
 
 @pytest.mark.parametrize("scheme", SCHEMES)
@@ -137,40 +169,49 @@ def test_body_hits_water_at_20_m_per_s(scheme):
     assert run(sim, 0.0025) is None
     b = sim.bodies[0]
     print(f"20 m/s impact, {scheme}: body bottom {b['position'][1] - SIDE / 2:.4f} m, v {b['velocity'][1]:.2f} m/s, "
-          f"max density error {sim.stats['max_density_error']:.4f}, {sim.stats['steps']} steps")
+          f"max density error {sim.stats['max_density_error']:.4f}, {sim.stats['steps']} steps, "
+          f"corrections {sim.stats['boundary_corrections']}")
     assert -20 < b["velocity"][1] < -1  # braked by the water, still going down
     assert b["position"][1] - SIDE / 2 < DEPTH - 0.01  # it is in the water
     assert sim.stats["max_density_error"] < 0.10
-    assert ref.fluid_inside_body(sim, b) == 0
+    assert sim.stats["boundary_corrections"] == 0
 
 
 # --- fluid -----------------------------------------------------------------------------------
 
 @pytest.mark.parametrize("scheme", SCHEMES)
 def test_zero_viscosity_dam_break(scheme):
+    """No viscosity: the dam break runs to 0.15 s with density error < 5%, its front out past
+    0.15 m, and the wall particles alone hold the fluid (the guard never acts). Catches an
+    inviscid run that explodes, stalls, or splashes through the walls."""
     scene = itsph.Scene.builtin("dam-break", particles=500, scheme=scheme, viscosity=0.0)
     sim = itsph.Simulation(scene)
     assert run(sim, 0.15) is None
     print(f"inviscid dam break, {scheme}: {sim.stats['steps']} steps, max density error "
           f"{sim.stats['max_density_error']:.4f}, corrections {sim.stats['boundary_corrections']}")
-    assert inside(sim, scene) and sim.stats["max_density_error"] < 0.05
+    assert sim.stats["boundary_corrections"] == 0 and sim.stats["max_density_error"] < 0.05
     assert np.max(sim.positions[:, 0]) > 0.15
 
 
 @pytest.mark.parametrize("scheme", SCHEMES)
 def test_stiff_equation_of_state(scheme):
-    """c x 10: density error at least 10x smaller (Tait: ~ (v/c)^2)."""
+    """c x 10 in a dam break of 300 particles over 0.05 s. Tait: the compression goes as
+    (v/c)^2, 100x smaller. The global scheme's step follows c (lambda_c h / c), so there the
+    density error must be at least 50x smaller (measured 158x). The individual scheme has no
+    acoustic bound (lambda_c = 0: its step count only doubled, 101 -> 204, while c grew 10x;
+    the faster waves are not resolved), so there only at least 5x (measured 7x). Catches an
+    equation of state whose stiffness does not scale as c^2 (B ~ c gives 10x), or ignores c."""
     scene = itsph.Scene.builtin("dam-break", particles=300, scheme=scheme)
     c = scene.params.speed_of_sound
     errors = {}
     for k in (1, 10):
         sim = itsph.Simulation(scene, speed_of_sound=k * c)
         assert run(sim, 0.05) is None
-        assert inside(sim, scene)
+        assert sim.stats["boundary_corrections"] == 0, k
         errors[k] = sim.stats["max_density_error"]
     print(f"stiff EOS, {scheme}: max density error {errors[1]:.5f} at c = {c:.1f} m/s, "
           f"{errors[10]:.5f} at 10c")
-    assert 0 < errors[10] < errors[1] / 5
+    assert 0 < errors[10] < errors[1] / (50 if scheme == "global" else 5)
 
 
 # --- degenerate scenes -----------------------------------------------------------------------
@@ -269,4 +310,4 @@ def test_tank_at_rest_for_20_seconds():
     assert drift["max_gain"] < 0.02
     assert last <= first + 0.005
     assert rec.kinetic[-1] < 0.02 * rec.potential_range
-    assert inside(sim, scene) and sim.stats["boundary_corrections"] == 0
+    assert sim.stats["boundary_corrections"] == 0  # the wall particles alone held the fluid, for 20 s
