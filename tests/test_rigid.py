@@ -135,7 +135,9 @@ def test_archimedes_draft(density, scheme):
     """Submerged fraction (water level - bottom of the box) / side against rho_b / rho0 within 5%,
     averaged over 1.5-2 s, the water level that of 8 height probes (Shepard sum >= 1/2, the
     SPHERIC gauges' rule) half way between the box and the walls. The highest-particle level is
-    printed too: a single jittering particle lifts it (bench/rigid/REPORT.md)."""
+    printed too: a single jittering particle lifts it (bench/rigid/REPORT.md). The boundary
+    particles alone keep the fluid out of the box and in the tank: the non-penetration guard
+    never acts. Catches a wrong buoyancy (Eqs. 12-14) and a layer the fluid passes through."""
     scene, area, side = floating_box(density, scheme)
     r, width = scene.params.particle_radius, 0.2
     a = (width / 2 + side / 2) / 2
@@ -150,32 +152,56 @@ def test_archimedes_draft(density, scheme):
             level = metrics.water_level(sim.positions, r, tank=((0, 0), (width, width)), around=(c, (side,) * 3))
             fractions.append((level - (c[1] - side / 2)) / side)
             probe_fractions.append((np.mean(list(sim.sample_probes().values())) - (c[1] - side / 2)) / side)
-    x = np.array(sim.positions)
     frac, frac_probe, expected = float(np.mean(fractions)), float(np.mean(probe_fractions)), density / 1000
     print(f"Archimedes, {scheme}, rho_b = {density:g}: submerged fraction {frac_probe:.4f} "
           f"(expected {expected:.3f}, {100 * (frac_probe / expected - 1):+.1f}%), against the highest particles "
           f"{frac:.4f} ({100 * (frac / expected - 1):+.1f}%), "
-          f"{sim.world.fluid_count} fluid particles, active {sim.stats['avg_active_fraction']:.2f}")
+          f"{sim.world.fluid_count} fluid particles, active {sim.stats['avg_active_fraction']:.2f}, "
+          f"corrections {sim.stats['boundary_corrections']}")
     assert abs(frac_probe / expected - 1) < 0.05
-    assert np.all(x >= 0) and np.all(x[:, [0, 2]] <= width)  # nobody left the tank
+    assert sim.stats["boundary_corrections"] == 0  # the wall and body layers alone held the fluid
+
+
+def advance_counting_corrections(sim, until, side):
+    """sim.advance(until), step by step (the same steps): returns the guard's corrections made
+    while the (first) box's bottom was more than one spacing above the floor, and the most
+    made in one step."""
+    early = most = 0
+    while until - sim.time > 1e-9 * sim.params.dt_fixed:
+        sim.world.step(until - sim.time)
+        n = sim.report["boundary_corrections"]
+        most = max(most, n)
+        if sim.bodies[0]["position"][1] - side / 2 > 2 * sim.params.particle_radius:
+            early += n
+    return early, most
 
 
 def test_heavy_box_sinks_and_keeps_fluid_out():
-    """Landing on the floor, the box squeezes fluid out from under it; what a step carries
-    inside its layer the guard puts back (without the guard 3 particles end inside)."""
+    """2 rho0, released at the surface: on the floor at 1.2 s. While it sinks through the
+    water the guard never acts (the body's layer pushes the fluid aside). Once its bottom is
+    within one spacing of the floor it traps a film thinner than the two layers, which the
+    guard puts back at every step it rests there (measured: 15041 corrections in 3434 steps
+    from t = 0.2 s, at most 10 in a step): at most 12 in a step. Catches a box that does not
+    sink, and fluid passing through the box's layer (or the floor's)."""
     scene, area, side = floating_box(2000.0, "global")
     sim = itsph.Simulation(scene)
-    sim.advance(1.2)
+    early, most = advance_counting_corrections(sim, 1.2, side)
     b = sim.bodies[0]
-    print(f"heavy box: centre at {b['position'][1]:.4f} m, {sim.stats['boundary_corrections']} guard corrections")
+    print(f"heavy box: centre at {b['position'][1]:.4f} m, {sim.stats['boundary_corrections']} guard corrections, "
+          f"{early} before the landing, at most {most} in a step")
     assert b["position"][1] == pytest.approx(side / 2, abs=0.01)  # resting on the floor
-    assert ref.fluid_inside_body(sim, b) == 0
+    assert early == 0
+    assert most <= 12
 
 
 @pytest.mark.parametrize("scheme", ["global", "individual"])
 def test_box_dropped_from_one_metre_splashes_and_fluid_stays_in_the_tank(scheme):
     """A box falls 1 m through air (Bullet alone), hits a pool at 4.4 m/s, splashes, and
-    floats; no fluid particle leaves the tank, none ends up inside the box."""
+    floats. The wall and body layers alone hold the splash: the guard acts only where the box
+    plunges to within one spacing of the floor and squeezes the fluid under it (individual:
+    measured 219 corrections at t = 0.57-0.73 s, at most 2 a step; global: none), at most 4
+    a step. Catches a free fall that is not free, an impact that does not throw water, a box
+    that sinks or flies off, and fluid splashed through a wall or into the box."""
     width, depth, side, r = 0.4, 0.12, 0.12, 0.01
     scene = itsph.Scene.box_tank((0, 0, 0), (width, 1.6, width), particle_radius=r, scheme=scheme,
                                  speed_of_sound=45.0)  # c = 10 x the impact speed
@@ -183,34 +209,38 @@ def test_box_dropped_from_one_metre_splashes_and_fluid_stays_in_the_tank(scheme)
     scene.add_body((side, side, side), 600, (width / 2, depth + 1.0 + side / 2, width / 2))
     sim = itsph.Simulation(scene)
     v_impact, splash_height = 0.0, 0.0
+    early = most = 0
     while sim.time < 1.0 - 1e-9:
-        sim.advance(sim.time + 0.01)
+        e, m = advance_counting_corrections(sim, sim.time + 0.01, side)
+        early, most = early + e, max(most, m)
         b = sim.bodies[0]
         v_impact = min(v_impact, b["velocity"][1])
-        x = np.array(sim.positions)
-        splash_height = max(splash_height, float(x[:, 1].max()))
-        assert np.all(x[:, [0, 2]] >= 0) and np.all(x[:, [0, 2]] <= width) and np.all(x[:, 1] >= 0)
+        splash_height = max(splash_height, float(np.max(sim.positions[:, 1])))
     assert v_impact == pytest.approx(-np.sqrt(2 * G * 1.0), rel=0.03)  # it fell the whole metre freely
     assert splash_height > depth + 0.1  # the impact threw water up
     b = sim.bodies[0]
-    assert 0.01 < b["position"][1] - side / 2 < depth + 0.05  # not on the floor (still bobbing; afloat its draft is 0.07 m)
-    assert ref.fluid_inside_body(sim, b) == 0
     print(f"1 m drop, {scheme}: impact {v_impact:.2f} m/s, splash up to {splash_height:.2f} m, "
-          f"box at {b['position'][1]:.3f} m after 1 s, {sim.world.fluid_count} fluid particles")
+          f"box at {b['position'][1]:.3f} m after 1 s, {sim.world.fluid_count} fluid particles, "
+          f"corrections {sim.stats['boundary_corrections']} ({early} with the box above one spacing, at most {most} "
+          f"a step)")
+    assert 0.01 < b["position"][1] - side / 2 < depth + 0.05  # not on the floor (still bobbing; afloat its draft is 0.07 m)
+    assert early == 0 and most <= 4
 
 
 @pytest.mark.parametrize("scheme", ["constant", "global", "individual"])
 def test_sixteen_cubes_scene_runs(scheme):
-    """The paper's Fig. 2 scene at a coarse resolution, into the splash: no blow-up, no leak."""
+    """The paper's Fig. 2 scene at a coarse resolution, into the splash: no blow-up, every cube
+    fallen, and the wall and cube layers alone hold the fluid: the guard never acts (measured:
+    0 in all three schemes). Catches a blow-up, cubes held up, and fluid splashed through a
+    wall or a cube."""
     settings = {"dt_fixed": 2e-4} if scheme == "constant" else {}
     scene = itsph.Scene.builtin("sixteen-cubes", particles=6000, scheme=scheme, **settings)
     sim = itsph.Simulation(scene)
     assert len(sim.bodies) == 16 and sim.world.has_bullet_world
     sim.advance(0.3)
-    x = np.array(sim.positions)
-    lo, hi = np.array(scene.container.lo), np.array(scene.container.hi)
-    assert np.all(x >= lo) and np.all(x[:, [0, 2]] <= hi[[0, 2]])
     ys = [b["position"][1] for b in sim.bodies]
-    assert max(ys) < 0.25  # every cube has fallen
     print(f"sixteen cubes, {scheme}: {sim.world.fluid_count} fluid particles, cube heights "
-          f"{min(ys):.3f}-{max(ys):.3f} m at t = 0.3 s, active {sim.stats['avg_active_fraction']:.2f}")
+          f"{min(ys):.3f}-{max(ys):.3f} m at t = 0.3 s, active {sim.stats['avg_active_fraction']:.2f}, "
+          f"corrections {sim.stats['boundary_corrections']}")
+    assert max(ys) < 0.25  # every cube has fallen
+    assert sim.stats["boundary_corrections"] == 0
