@@ -139,14 +139,63 @@ def test_binned_steps_grow_slowly_and_only_at_synchronisation_points():
 
 
 def test_inactive_particles_are_skipped_for_real():
+    """Sleeping rows are extrapolated, not evaluated (Algorithm 1, lines 3-11). After every
+    step, each inactive particle has: rho = rho_last + (t - t_last) drho/dt exactly (line 9),
+    with rho_last, drho/dt and t_last recorded here from the step where it was last active;
+    t_last and drho/dt unchanged; its acceleration bit-identical to that step's although it
+    has moved since (a recomputation at the moved positions would change it); and the step's
+    neighbour lists have rows for the active particles only. The rows the guard put back
+    restart at t + dt (their count is the step's boundary_corrections). Catches an engine that
+    re-evaluates sleeping particles, freezes their density at rho_last, extrapolates it from
+    the wrong time, or counts skipped work as evaluations."""
     sim = itsph.Simulation(itsph.Scene.builtin("dam-break", particles=3000), scheme="individual")
-    active_sum = 0
+    w = sim.world
+    n = w.fluid_count
+    known = np.zeros(n, dtype=bool)  # by id: recorded at its last update
+    t_rec, rho_rec, drho_rec, a_rec, x_rec = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros((n, 3)), np.zeros((n, 3))
+    rows_sum = checked = moved = 0
     for _ in range(300):
         rep = sim.step()
-        assert rep["active"] == int(np.sum(sim.world.active))
-        active_sum += rep["active"]
-    assert sim.stats["evaluations"] == active_sum
-    assert active_sum < 0.9 * 300 * sim.world.fluid_count  # most steps update only a part
+        t = rep["t"]  # the time of the step's evaluations (its start)
+        ids, act = np.array(w.ids), np.array(w.active).astype(bool)
+        rho, drho, t_last = np.array(w.densities), np.array(w.density_rate), np.array(w.t_last)
+        a, x = np.array(w.accelerations), np.array(w.positions)
+        offsets, _ = w.fluid_neighbors()
+        b_offsets, _ = w.boundary_neighbors()
+        assert len(offsets) - 1 == len(b_offsets) - 1 == act.sum() == rep["active"]  # lists for the active rows only
+        rows_sum += len(offsets) - 1
+        put_back = t_last == w.time  # the guard restarts a corrected particle at t + dt
+        assert put_back.sum() == rep["boundary_corrections"]
+        assert np.all(t_last[act & ~put_back] == t)
+        sleep = ~act & ~put_back & known[ids]
+        k = ids[sleep]
+        assert np.array_equal(t_last[sleep], t_rec[k])
+        assert np.array_equal(drho[sleep], drho_rec[k])
+        assert np.array_equal(rho[sleep], rho_rec[k] + (t - t_rec[k]) * drho_rec[k])  # line 9, bit for bit
+        assert np.array_equal(a[sleep], a_rec[k])  # no force evaluation
+        checked += sleep.sum()
+        moved += np.any(x[sleep] != x_rec[k], axis=1).sum()
+        k = ids[act]
+        t_rec[k], rho_rec[k], drho_rec[k], a_rec[k], x_rec[k] = t, rho[act], drho[act], a[act], x[act]
+        known[k] = True
+        known[ids[put_back]] = False  # restarted from the wall: its last state is no longer the recorded one
+    # the sensitivity of the acceleration check: the forces at the moved positions (all rows, global stages)
+    k = ids[sleep]  # the rows asleep in the last step
+    w.build_grid()
+    w.find_neighbors()
+    w.compute_density_pressure()
+    w.compute_accelerations()
+    fresh = np.array(w.accelerations)[np.argsort(w.ids)]
+    diff = np.linalg.norm(fresh[k] - a_rec[k], axis=1) / np.linalg.norm(a_rec[k], axis=1)
+    print(f"skipped evaluations: {checked} sleeping rows checked over 300 steps, {moved} of them moved since "
+          f"their update, {rows_sum} rows evaluated of {300 * n}, corrections {sim.stats['boundary_corrections']}; "
+          f"re-evaluated after the last step, the {len(k)} sleeping rows' accelerations change by "
+          f"{np.median(diff):.2e} (median, relative), {np.mean(diff > 0):.3f} of them at all")
+    assert checked > 0.3 * 300 * n  # the check was exercised on most rows
+    assert moved > 0.9 * checked  # they did move: re-evaluated, their accelerations would differ
+    assert np.mean(diff > 0) > 0.9  # the bit-identity check above would see a re-evaluation
+    assert sim.stats["evaluations"] == rows_sum  # evaluations counts the rows evaluated
+    assert rows_sum < 0.9 * 300 * n  # most steps update only a part
 
 
 def test_dam_break_front_close_to_global():
@@ -178,16 +227,17 @@ def jet_into_pool(scheme):
 @pytest.mark.parametrize("scheme", ["individual", "individual-binned"])
 @pytest.mark.parametrize("make,until", [(pool_with_block, 0.5), (jet_into_pool, 0.3)])
 def test_sleeping_particles_wake_in_time(make, until, scheme):
+    """A falling block or a jet reaches sleeping water: the non-penetration guard must never
+    act (zero corrections), i.e. the boundary particles stopped every particle before a wall.
+    Catches an engine that wakes sleepers too late: they keep extrapolating their old velocity
+    into the boundary layer, until the guard puts them back on the wall."""
     scene, jet_velocity = make(scheme)
     sim = itsph.Simulation(scene)
     if jet_velocity is not None:  # before the first step every particle is active, so this is the state
         jet = np.array(sim.positions)[:, 1] > 0.14
         sim.velocities[jet] = jet_velocity
     sim.advance(until)  # a blow-up raises
-    x = np.array(sim.positions)
-    lo, hi = np.array(scene.container.lo), np.array(scene.container.hi)
     print(f"{make.__name__}, {scheme}: {sim.world.fluid_count} particles, average active fraction "
           f"{sim.stats['avg_active_fraction']:.3f}, wall corrections {sim.stats['boundary_corrections']}")
-    assert np.all((x >= lo) & (x <= hi))
     assert sim.stats["boundary_corrections"] == 0  # nobody reached a wall: the boundary particles stopped them
     assert sim.stats["avg_active_fraction"] < 0.9
