@@ -228,12 +228,16 @@ def scene_from_dict(data: dict, *, memory_bytes: int | None = None) -> tuple[Sce
 def scene_to_dict(scene: Scene, fps: float = 30.0) -> dict:
     """The description scene_from_dict reads back to the same scene."""
     box = lambda b: {"lo": list(b.lo), "hi": list(b.hi)}  # noqa: E731
+    # Settings that differ from the defaults of the scene's scheme; the scheme itself whenever it
+    # is not the default one (it brings its own step factors, so comparing it with the defaults
+    # of its own scheme would always drop it), and first: reading it resets the step factors.
     defaults = _core.SimParams()
+    default_scheme = defaults.scheme
     defaults.apply_scheme_defaults(scene.params.scheme)
     params = {k: getattr(scene.params, k) for k in PARAMETERS
-              if k != "particle_radius" and getattr(scene.params, k) != getattr(defaults, k)}
-    if "scheme" in params:  # the scheme first: it resets the step factors
-        params = {"scheme": params.pop("scheme"), **params}
+              if k not in ("particle_radius", "scheme") and getattr(scene.params, k) != getattr(defaults, k)}
+    if scene.params.scheme != default_scheme:
+        params = {"scheme": scene.params.scheme, **params}
     if isinstance(params.get("gravity"), tuple):
         params["gravity"] = list(params["gravity"])
     return {"name": scene.name, "particle_radius": scene.params.particle_radius, "end_time": scene.end_time,
