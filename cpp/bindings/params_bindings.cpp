@@ -10,40 +10,101 @@ using namespace itsph;
 using itsph::bindings::to_vec3;
 using itsph::bindings::vec3_tuple;
 
+namespace {
+
+/// The Python value of field `member` of `p`: float, int, bool, (x, y, z) or the scheme's name.
+py::object field_value(const SimParams& p, const ParamMember& member) {
+    return std::visit(Overloaded{[&](Real SimParams::*m) -> py::object { return py::float_(p.*m); },
+                                 [&](int SimParams::*m) -> py::object { return py::int_(p.*m); },
+                                 [&](bool SimParams::*m) -> py::object { return py::bool_(p.*m); },
+                                 [&](Vec3 SimParams::*m) -> py::object { return vec3_tuple(p.*m); },
+                                 [&](Scheme SimParams::*m) -> py::object { return py::str(scheme_name(p.*m)); }},
+                      member);
+}
+
+/// One property per row of parameter_table(), typed by its member.
+void def_parameter(py::class_<SimParams>& cls, const ParamInfo& info) {
+    std::string doc = info.doc;
+    if (*info.unit) doc += std::string(" [") + info.unit + "]";
+    std::visit(Overloaded{[&](Real SimParams::*m) {
+                              cls.def_property(
+                                  info.name, [m](const SimParams& p) { return p.*m; },
+                                  [m](SimParams& p, Real v) { p.*m = v; }, doc.c_str());
+                          },
+                          [&](int SimParams::*m) {
+                              cls.def_property(
+                                  info.name, [m](const SimParams& p) { return p.*m; },
+                                  [m](SimParams& p, int v) { p.*m = v; }, doc.c_str());
+                          },
+                          [&](bool SimParams::*m) {
+                              cls.def_property(
+                                  info.name, [m](const SimParams& p) { return p.*m; },
+                                  [m](SimParams& p, bool v) { p.*m = v; }, doc.c_str());
+                          },
+                          [&](Vec3 SimParams::*m) {
+                              const char* name = info.name;
+                              cls.def_property(
+                                  info.name, [m](const SimParams& p) { return vec3_tuple(p.*m); },
+                                  [m, name](SimParams& p, py::handle v) { p.*m = to_vec3(v, name); }, doc.c_str());
+                          },
+                          [&](Scheme SimParams::*m) {
+                              cls.def_property(
+                                  info.name, [m](const SimParams& p) { return scheme_name(p.*m); },
+                                  [m](SimParams& p, const std::string& s) { p.*m = parse_scheme(s); }, doc.c_str());
+                          }},
+               info.member);
+}
+
+/// parameter_table() as Python dicts; `default` from a default-constructed SimParams.
+py::list parameter_dicts() {
+    const SimParams defaults;
+    py::list rows;
+    for (const ParamInfo& info : parameter_table()) {
+        py::dict row;
+        row["name"] = info.name;
+        row["type"] = info.type();
+        row["default"] = field_value(defaults, info.member);
+        row["unit"] = info.unit;
+        row["rule"] = info.rule_text();
+        row["doc"] = info.doc;
+        const bool numeric = std::holds_alternative<Real SimParams::*>(info.member) ||
+                             std::holds_alternative<int SimParams::*>(info.member) ||
+                             std::holds_alternative<Vec3 SimParams::*>(info.member);
+        auto bound = [&](Real b) -> py::object { return numeric && std::isfinite(b) ? py::object(py::float_(b)) : py::none(); };
+        row["min"] = bound(info.rule.min);
+        row["max"] = bound(info.rule.max);
+        row["min_inclusive"] = info.rule.min_inclusive;
+        row["max_inclusive"] = info.rule.max_inclusive;
+        row["finite"] = numeric && info.rule.finite;
+        py::list choices;
+        if (std::holds_alternative<Scheme SimParams::*>(info.member))
+            for (Scheme s : all_schemes()) choices.append(scheme_name(s));
+        row["choices"] = choices.empty() ? py::object(py::none()) : py::object(choices);
+        rows.append(row);
+    }
+    return rows;
+}
+
+}  // namespace
+
 void register_params(py::module_& m) {
-    py::class_<SimParams>(m, "SimParams", "Simulation settings; SI units. See itsph.SimParams for the documented defaults.")
-        .def(py::init<>())
-        .def_readwrite("particle_radius", &SimParams::particle_radius, "r [m]; spacing d = 2r, support h = 4r")
-        .def_readwrite("rest_density", &SimParams::rest_density, "rho0 [kg/m^3]")
-        .def_readwrite("speed_of_sound", &SimParams::speed_of_sound, "c [m/s]")
-        .def_readwrite("gamma", &SimParams::gamma, "Tait exponent [-]")
-        .def_readwrite("viscosity", &SimParams::viscosity, "artificial viscosity alpha [-]")
-        .def_readwrite("boundary_friction", &SimParams::boundary_friction, "boundary friction sigma, Eq. 11 [-]")
-        .def_readwrite("boundary_volume_factor", &SimParams::boundary_volume_factor, "gamma_b in Psi_b = gamma_b rho0 V_b [-]")
-        .def_readwrite("body_layer_depth", &SimParams::body_layer_depth,
-                       "depth of a rigid body's boundary-particle layer behind its surface, in particle radii [-]")
-        .def_readwrite("extrapolate_body_pressure", &SimParams::extrapolate_body_pressure,
-                       "body particles carry the pressure extrapolated from the fluid (Adami et al. 2012), not the mirrored p_i")
-        .def_readwrite("clamp_negative_pressure", &SimParams::clamp_negative_pressure)
-        .def_readwrite("adhesion", &SimParams::adhesion, "k of Eq. 10 for p < 0, in [0, 2]")
-        .def_property(
-            "gravity", [](const SimParams& p) { return vec3_tuple(p.gravity); },
-            [](SimParams& p, py::handle g) { p.gravity = to_vec3(g, "gravity"); }, "g [m/s^2]")
-        .def_property(
-            "scheme", [](const SimParams& p) { return scheme_name(p.scheme); },
-            [](SimParams& p, const std::string& s) { p.scheme = parse_scheme(s); }, "'constant', 'global', 'individual' or 'individual-binned'")
-        .def_readwrite("dt_fixed", &SimParams::dt_fixed, "constant scheme step [s]")
-        .def_readwrite("dt_max", &SimParams::dt_max, "largest adaptive step [s]")
-        .def_readwrite("lambda_v", &SimParams::lambda_v)
-        .def_readwrite("lambda_f", &SimParams::lambda_f)
-        .def_readwrite("lambda_c", &SimParams::lambda_c, "acoustic factor; 0 switches the term off")
-        .def_readwrite("reorder_every", &SimParams::reorder_every)
-        .def_readwrite("force_all_active", &SimParams::force_all_active, "individual scheme: every particle active (tests)")
+    py::class_<SimParams> params(m, "SimParams",
+                                 "Simulation settings; SI units. Each property's doc, unit and valid range: "
+                                 "itsph.PARAMETERS, _core.parameter_table().");
+    params.def(py::init<>());
+    for (const ParamInfo& info : parameter_table()) def_parameter(params, info);
+    params
         .def("apply_scheme_defaults", [](SimParams& p, const std::string& s) { apply_scheme_defaults(p, parse_scheme(s)); },
              py::arg("scheme"), "set the scheme and its step-size defaults (lambda_v, lambda_f, lambda_c)")
-        .def_property_readonly("spacing", &SimParams::spacing)
-        .def_property_readonly("support", &SimParams::support)
-        .def("validate", [](const SimParams& p) { validate(p); });
+        .def_property_readonly("spacing", &SimParams::spacing, "d = 2r [m]")
+        .def_property_readonly("support", &SimParams::support, "h = 4r [m]")
+        .def("validate", [](const SimParams& p) { validate(p); },
+             "raise ValueError naming the first field out of its rule, its value and the rule");
+
+    m.def("parameter_table", &parameter_dicts,
+          "every SimParams field once, in declaration order: dicts with name, type ('float', 'int', 'bool', 'vec3', "
+          "'scheme'), default (of SimParams(); lambda_v/f/c: the global scheme's), unit, rule (text), doc, and the "
+          "rule as data: min, max (None: unbounded), min_inclusive, max_inclusive, finite, choices (scheme names)");
 
     py::class_<Box>(m, "Box", "Axis-aligned box [lo, hi] in metres")
         .def(py::init([](py::handle lo, py::handle hi) { return Box{to_vec3(lo, "lo"), to_vec3(hi, "hi")}; }),

@@ -23,17 +23,132 @@ std::string scheme_name(Scheme s) {
     return "?";
 }
 
+const std::vector<Scheme>& all_schemes() {
+    static const std::vector<Scheme> schemes = {Scheme::Constant, Scheme::Global, Scheme::Individual,
+                                                Scheme::IndividualBinned};
+    return schemes;
+}
+
+bool ParamRule::admits(Real v) const {
+    if (finite && !std::isfinite(v)) return false;
+    const bool above = min_inclusive ? v >= min : v > min;  // false for NaN
+    const bool below = max_inclusive ? v <= max : v < max;
+    return above && below;
+}
+
+std::string ParamRule::text(const char* unit) const {
+    std::ostringstream t;
+    const bool has_min = std::isfinite(min), has_max = std::isfinite(max);
+    if (has_min && has_max) {
+        t << "in " << (min_inclusive ? "[" : "(") << min << ", " << max << (max_inclusive ? "]" : ")");
+    } else if (has_min || has_max) {
+        if (finite) t << "finite and ";
+        if (has_min) t << (min_inclusive ? ">= " : "> ") << min;
+        else t << (max_inclusive ? "<= " : "< ") << max;
+    } else {
+        t << (finite ? "finite" : "any value");
+    }
+    if (unit && *unit && std::string(unit) != "-") t << " [" << unit << "]";
+    if (note) t << " (" << note << ")";
+    return t.str();
+}
+
+const char* ParamInfo::type() const {
+    return std::visit(Overloaded{[](Real SimParams::*) { return "float"; }, [](int SimParams::*) { return "int"; },
+                                 [](bool SimParams::*) { return "bool"; }, [](Vec3 SimParams::*) { return "vec3"; },
+                                 [](Scheme SimParams::*) { return "scheme"; }},
+                      member);
+}
+
+std::string ParamInfo::rule_text() const {
+    return std::visit(Overloaded{[&](Real SimParams::*) { return rule.text(); },
+                                 [&](int SimParams::*) { return rule.text(); },
+                                 [](bool SimParams::*) { return std::string("true or false"); },
+                                 [&](Vec3 SimParams::*) { return "3 numbers, each " + rule.text(); },
+                                 [](Scheme SimParams::*) {
+                                     std::string t = "one of ";
+                                     for (Scheme s : all_schemes())
+                                         t += (s == all_schemes().front() ? "'" : ", '") + scheme_name(s) + "'";
+                                     return t;
+                                 }},
+                      member);
+}
+
 namespace {
 
-void require(bool ok, const char* field, Real value, const char* rule) {
-    if (ok) return;
+constexpr Real k_inf = std::numeric_limits<Real>::infinity();
+
+/// finite and > lo
+ParamRule above(Real lo, const char* note = nullptr) { return ParamRule{lo, k_inf, false, true, true, note}; }
+/// finite and >= lo
+ParamRule at_least(Real lo, const char* note = nullptr) { return ParamRule{lo, k_inf, true, true, true, note}; }
+/// in [lo, hi]
+ParamRule within(Real lo, Real hi) { return ParamRule{lo, hi, true, true, true, nullptr}; }
+/// >= lo, for an int (always finite)
+ParamRule count_from(Real lo, const char* note) { return ParamRule{lo, k_inf, true, true, false, note}; }
+/// no bound but finiteness (Vec3 components), or none at all (bool, scheme)
+ParamRule finite_only() { return ParamRule{}; }
+ParamRule none() { return ParamRule{-k_inf, k_inf, true, true, false, nullptr}; }
+
+[[noreturn]] void reject(const ParamInfo& info, const char* suffix, const std::string& value) {
     std::ostringstream msg;
-    msg.precision(17);
-    msg << field << " must be " << rule << ", got " << value;
+    msg << info.name << suffix << " must be " << info.rule.text(info.unit) << ", got " << value;
     throw std::invalid_argument(msg.str());
 }
 
+std::string shown(Real v) {
+    std::ostringstream t;
+    t.precision(17);
+    t << v;
+    return t.str();
+}
+
 }  // namespace
+
+const std::vector<ParamInfo>& parameter_table() {
+    using P = SimParams;
+    static const std::vector<ParamInfo> table = {
+        {"particle_radius", &P::particle_radius, "m", above(0),
+         "particle radius r; spacing d = 2r, kernel support h = 4r (a scene sets it from its particle count)"},
+        {"rest_density", &P::rest_density, "kg/m^3", above(0), "rest density ρ0"},
+        {"speed_of_sound", &P::speed_of_sound, "m/s", above(0),
+         "c of the Tait equation p = B((ρ/ρ0)^γ − 1), B = ρ0 c²/γ; a scene with fluid sets it to 10 √(2gH), "
+         "H the fluid's height"},
+        {"gamma", &P::gamma, "-", at_least(1), "Tait exponent γ"},
+        {"viscosity", &P::viscosity, "-", at_least(0), "artificial viscosity α between fluid particles"},
+        {"boundary_friction", &P::boundary_friction, "-", at_least(0),
+         "friction σ at solid boundaries (paper Eq. 11); below about 0.1 a tank at rest never settles"},
+        {"boundary_volume_factor", &P::boundary_volume_factor, "-", above(0),
+         "γ_b in Ψ_b = γ_b ρ0 V_b (paper Eq. 8); 0.7 puts the density at a wall within 1.5% of ρ0"},
+        {"body_layer_depth", &P::body_layer_depth, "r", at_least(0),
+         "depth of a rigid body's boundary-particle layer behind its surface, in particle radii"},
+        {"extrapolate_body_pressure", &P::extrapolate_body_pressure, "", none(),
+         "a body's boundary particle carries the pressure extrapolated from the fluid around it (Adami et al. "
+         "2012); false: the fluid particle's own, mirrored (paper Eq. 10)"},
+        {"clamp_negative_pressure", &P::clamp_negative_pressure, "", none(), "set p < 0 to 0 (no tensile state)"},
+        {"adhesion", &P::adhesion, "-", within(0, 2),
+         "k of paper Eq. 10 for p < 0 at boundaries (with clamp_negative_pressure false)"},
+        {"gravity", &P::gravity, "m/s^2", finite_only(), "gravity g (y up)"},
+        {"scheme", &P::scheme, "", none(),
+         "time stepping: constant (Δt = dt_fixed), global (adaptive, Eqs. 15–19), individual (Algorithm 1) or "
+         "individual-binned (Algorithm 1 in power-of-two bins); setting it sets lambda_v, lambda_f and lambda_c "
+         "to the scheme's defaults"},
+        {"dt_fixed", &P::dt_fixed, "s", above(0), "Δt of the constant scheme"},
+        {"dt_max", &P::dt_max, "s", above(0), "upper bound of the adaptive steps"},
+        {"lambda_v", &P::lambda_v, "-", above(0),
+         "CFL factor λ_v: Δt ≤ λ_v h/v_max (Eq. 15); its default depends on the scheme"},
+        {"lambda_f", &P::lambda_f, "-", above(0),
+         "force factor λ_f: Δt ≤ λ_f √(h/a_max) (Eqs. 18, 20); its default depends on the scheme"},
+        {"lambda_c", &P::lambda_c, "-", at_least(0, "0: off"),
+         "acoustic factor λ_c: Δt ≤ λ_c h/c; its default depends on the scheme"},
+        {"reorder_every", &P::reorder_every, "steps", count_from(0, "0: never"),
+         "steps between Z-order reorderings of the particle arrays, for locality"},
+        {"force_all_active", &P::force_all_active, "", none(),
+         "individual schemes: update every particle every step (then equal to global bit for bit; a test of the "
+         "scheme)"},
+    };
+    return table;
+}
 
 void apply_scheme_defaults(SimParams& p, Scheme s) {
     p.scheme = s;
@@ -50,24 +165,21 @@ void apply_scheme_defaults(SimParams& p, Scheme s) {
 }
 
 void validate(const SimParams& p) {
-    require(std::isfinite(p.particle_radius) && p.particle_radius > 0, "particle_radius", p.particle_radius, "finite and > 0 [m]");
-    require(std::isfinite(p.rest_density) && p.rest_density > 0, "rest_density", p.rest_density, "finite and > 0 [kg/m^3]");
-    require(std::isfinite(p.speed_of_sound) && p.speed_of_sound > 0, "speed_of_sound", p.speed_of_sound, "finite and > 0 [m/s]");
-    require(std::isfinite(p.gamma) && p.gamma >= 1, "gamma", p.gamma, "finite and >= 1");
-    require(std::isfinite(p.viscosity) && p.viscosity >= 0, "viscosity", p.viscosity, "finite and >= 0");
-    require(std::isfinite(p.boundary_friction) && p.boundary_friction >= 0, "boundary_friction", p.boundary_friction, "finite and >= 0");
-    require(std::isfinite(p.boundary_volume_factor) && p.boundary_volume_factor > 0, "boundary_volume_factor",
-            p.boundary_volume_factor, "finite and > 0");
-    require(std::isfinite(p.body_layer_depth) && p.body_layer_depth >= 0, "body_layer_depth", p.body_layer_depth,
-            "finite and >= 0");
-    require(std::isfinite(p.adhesion) && p.adhesion >= 0 && p.adhesion <= 2, "adhesion", p.adhesion, "in [0, 2]");
-    for (int a = 0; a < 3; ++a) require(std::isfinite(p.gravity[a]), "gravity", p.gravity[a], "finite [m/s^2]");
-    require(std::isfinite(p.dt_fixed) && p.dt_fixed > 0, "dt_fixed", p.dt_fixed, "finite and > 0 [s]");
-    require(std::isfinite(p.dt_max) && p.dt_max > 0, "dt_max", p.dt_max, "finite and > 0 [s]");
-    require(std::isfinite(p.lambda_v) && p.lambda_v > 0, "lambda_v", p.lambda_v, "finite and > 0");
-    require(std::isfinite(p.lambda_f) && p.lambda_f > 0, "lambda_f", p.lambda_f, "finite and > 0");
-    require(std::isfinite(p.lambda_c) && p.lambda_c >= 0, "lambda_c", p.lambda_c, "finite and >= 0 (0: off)");
-    require(p.reorder_every >= 0, "reorder_every", p.reorder_every, ">= 0 (0: never)");
+    for (const ParamInfo& info : parameter_table()) {
+        std::visit(Overloaded{[&](Real SimParams::*m) {
+                                  if (!info.rule.admits(p.*m)) reject(info, "", shown(p.*m));
+                              },
+                              [&](int SimParams::*m) {
+                                  if (!info.rule.admits(p.*m)) reject(info, "", std::to_string(p.*m));
+                              },
+                              [&](Vec3 SimParams::*m) {
+                                  const char* suffix[] = {"[0]", "[1]", "[2]"};
+                                  for (int a = 0; a < 3; ++a)
+                                      if (!info.rule.admits((p.*m)[a])) reject(info, suffix[a], shown((p.*m)[a]));
+                              },
+                              [](bool SimParams::*) {}, [](Scheme SimParams::*) {}},
+                   info.member);
+    }
 }
 
 }  // namespace itsph

@@ -1,9 +1,15 @@
 // itsph — simulation settings (immutable while a World runs).
 //
 // Settings are kept apart from the mutable state: a World copies its SimParams
-// at construction. Every field has its unit and default here; validate() names
-// the field and the value of anything out of range.
+// at construction. The struct's initialisers are the defaults; parameter_table()
+// gives every field's unit, valid range and doc once, and validate() checks the
+// ranges, naming the field, the value and the rule of anything out of range.
 #pragma once
+
+#include <limits>
+#include <string>
+#include <variant>
+#include <vector>
 
 #include "core/types.hpp"
 
@@ -26,51 +32,110 @@ std::string scheme_name(Scheme s);
 /// True for the schemes that update only the active particles (Algorithm 1).
 inline bool is_individual(Scheme s) { return s == Scheme::Individual || s == Scheme::IndividualBinned; }
 
+/// The settings. The initialisers are the defaults (the only place they are written);
+/// each field's unit, valid range and one-line doc are its row of parameter_table()
+/// below, from which validate(), the Python properties, itsph.PARAMETERS, the command
+/// line and the README's settings table are all derived. The notes here say why a
+/// default is what it is.
 struct SimParams {
-    Real particle_radius = 0.01;       ///< r [m]; spacing d = 2r, kernel support h = 4r
-    Real rest_density = 1000;          ///< ρ0 [kg/m^3]
-    Real speed_of_sound = 20;          ///< c [m/s] of the Tait equation, B = ρ0 c²/γ
-    Real gamma = 7;                    ///< Tait exponent γ [-]
-    Real viscosity = 0.05;             ///< artificial viscosity α between fluid particles [-]
-    /// friction σ at solid boundaries, Eq. 11 [-]. It also damps the wall-normal motion
-    /// of the first fluid layer: with σ ≲ 0.1 a tank at rest never settles (measured).
+    Real particle_radius = 0.01;
+    Real rest_density = 1000;
+    Real speed_of_sound = 20;
+    Real gamma = 7;
+    Real viscosity = 0.05;
+    /// σ also damps the wall-normal motion of the first fluid layer: with σ ≲ 0.1 a
+    /// tank at rest never settles (measured).
     Real boundary_friction = 0.3;
-    /// γ_b in Ψ_b = γ_b ρ0 V_b (Eq. 8). A single layer of boundary particles one spacing
-    /// behind the first fluid layer, with γ_b = 1, overestimates the density there by 6%
-    /// (flat wall), 11% (edge) and 15% (corner), and Σ Ψ ∇W by 43% against the missing
-    /// half-lattice it stands for; γ_b = 0.7 brings the densities within 1.5% below ρ0
-    /// and the gradient sum within 0.1% (cf. γ = 0.7 of Gissler et al. 2019) [-]
+    /// A single layer of boundary particles one spacing behind the first fluid layer, with
+    /// γ_b = 1, overestimates the density there by 6% (flat wall), 11% (edge) and 15%
+    /// (corner), and Σ Ψ ∇W by 43% against the missing half-lattice it stands for;
+    /// γ_b = 0.7 brings the densities within 1.5% below ρ0 and the gradient sum within
+    /// 0.1% (cf. γ = 0.7 of Gissler et al. 2019).
     Real boundary_volume_factor = 0.7;
-    /// Depth of a rigid body's boundary-particle layer behind its surface, in particle
-    /// radii r. The settled fluid keeps its Shepard-1/2 surface r in front of a layer of
-    /// boundary particles (measured at tank walls and at floating cubes), so r behind the
-    /// surface, as for the static solids, makes a body displace its geometric volume [-]
+    /// The settled fluid keeps its Shepard-1/2 surface r in front of a layer of boundary
+    /// particles (measured at tank walls and at floating cubes), so r behind the surface,
+    /// as for the static solids, makes a body displace its geometric volume.
     Real body_layer_depth = 1.0;
-    /// The pressure a rigid body's boundary particle k carries into Eqs. 10 and 12. true:
-    /// its own, extrapolated from the fluid around it as for a wall at rest (Adami et al.
-    /// 2012), p_k = Σ_i (p_i + ρ_i g·(x_k − x_i)) W_ik / Σ_i W_ik; false: the fluid
-    /// particle's own p_i, mirrored (the paper's Eq. 10). With the mirror, fluid below a
-    /// particle of a vertical face pushes it up harder than fluid above pushes it down (p_i
-    /// grows with depth), so the side faces of a floating cube carry 11% of its weight and
-    /// the draft error grows with the draft; one p_k per boundary particle gives no such
-    /// lift (bench/rigid/REPORT.md) [bool]
+    /// true: p_k = Σ_i (p_i + ρ_i g·(x_k − x_i)) W_ik / Σ_i W_ik, as for a wall at rest
+    /// (Adami et al. 2012); false: the fluid particle's own p_i, mirrored (the paper's
+    /// Eq. 10). With the mirror, fluid below a particle of a vertical face pushes it up
+    /// harder than fluid above pushes it down (p_i grows with depth), so the side faces of
+    /// a floating cube carry 11% of its weight and the draft error grows with the draft;
+    /// one p_k per boundary particle gives no such lift (bench/rigid/REPORT.md).
     bool extrapolate_body_pressure = true;
-    bool clamp_negative_pressure = true;  ///< p < 0 set to 0 (no tensile state)
-    Real adhesion = 0;                 ///< k of Eq. 10 for p < 0 at boundaries, in [0, 2] [-]
-    Vec3 gravity = Vec3(0, -9.81, 0);  ///< g [m/s^2]
-    Scheme scheme = Scheme::Global;    ///< time-step rule
-    Real dt_fixed = 1e-4;              ///< Δt of the constant scheme [s]
-    Real dt_max = 5e-3;                ///< upper bound of adaptive steps [s]
-    Real lambda_v = 0.4;               ///< CFL factor λ_v, Eq. 15 [-]
-    Real lambda_f = 0.25;              ///< force factor λ_f, Eq. 18/20 [-]
-    Real lambda_c = 0.2;               ///< acoustic factor λ_c: Δt ≤ λ_c h/c (= 0.4 d/c); 0 switches it off [-]
-    int reorder_every = 32;            ///< steps between reorderings of the particle arrays (0: never)
-    bool force_all_active = false;     ///< individual scheme: every particle active every step (a test of the scheme)
+    bool clamp_negative_pressure = true;
+    Real adhesion = 0;
+    Vec3 gravity = Vec3(0, -9.81, 0);
+    Scheme scheme = Scheme::Global;
+    Real dt_fixed = 1e-4;
+    Real dt_max = 5e-3;
+    /// λ_v, λ_f, λ_c: the global scheme's defaults; apply_scheme_defaults() sets each
+    /// scheme's own.
+    Real lambda_v = 0.4;
+    Real lambda_f = 0.25;
+    Real lambda_c = 0.2;
+    int reorder_every = 32;
+    bool force_all_active = false;
 
     Real spacing() const { return 2 * particle_radius; }        ///< d [m]
     Real support() const { return 4 * particle_radius; }        ///< h [m]
     Real tait_stiffness() const { return rest_density * speed_of_sound * speed_of_sound / gamma; }  ///< B [Pa]
 };
+
+/// The values a numeric setting may take, as data: validate() checks them, and its
+/// message, the Python table and the README print text().
+struct ParamRule {
+    Real min = -std::numeric_limits<Real>::infinity();  ///< lower bound (-inf: none)
+    Real max = std::numeric_limits<Real>::infinity();   ///< upper bound (+inf: none)
+    bool min_inclusive = true;
+    bool max_inclusive = true;
+    bool finite = true;          ///< NaN and ±inf are rejected
+    const char* note = nullptr;  ///< what a special value means, e.g. "0: off"
+
+    bool admits(Real v) const;
+    /// "finite and > 0", "in [0, 2]", "finite", ">= 0 [steps] (0: never)" with `unit` ("-" and "" not shown)
+    std::string text(const char* unit = nullptr) const;
+};
+
+/// The field a table row describes; its type follows from the member, so a row can
+/// neither read nor write a field as the wrong type.
+using ParamMember = std::variant<Real SimParams::*, int SimParams::*, bool SimParams::*, Vec3 SimParams::*,
+                                 Scheme SimParams::*>;
+
+/// A visitor of one lambda per alternative: std::visit(Overloaded{f_real, f_int, ...}, member).
+template <class... F>
+struct Overloaded : F... {
+    using F::operator()...;
+};
+template <class... F>
+Overloaded(F...) -> Overloaded<F...>;
+
+/// One row of parameter_table().
+struct ParamInfo {
+    const char* name;    ///< the field's name, in C++ and Python
+    ParamMember member;  ///< the field
+    const char* unit;    ///< SI unit ("-": dimensionless, "r": particle radii, "": none)
+    ParamRule rule;      ///< valid range of a Real or int field (Vec3: per component)
+    const char* doc;     ///< one line
+
+    const char* type() const;  ///< "float", "int", "bool", "vec3" or "scheme"
+    std::string rule_text() const;  ///< the rule of any type, as validate() states it
+};
+
+/// Every SimParams field once, in declaration order, with its unit, rule and doc.
+///
+/// A table of records with pointers to members, rather than an X-macro that would
+/// declare the struct too: SimParams stays a plain struct that the engine, the
+/// debugger and an editor read as it is, its initialisers stay the defaults, and the
+/// table is ordinary data that validate(), the bindings and Python iterate at run time.
+/// C++17 cannot list a struct's fields, so nothing here catches a field missing from
+/// the table; tests/test_params.py compares the table with the fields declared above.
+/// The defaults of lambda_v, lambda_f and lambda_c depend on the scheme
+/// (apply_scheme_defaults); the table's default column is the global scheme's.
+const std::vector<ParamInfo>& parameter_table();
+
+/// Every scheme, in the order of the enum.
+const std::vector<Scheme>& all_schemes();
 
 /// The step-size defaults of a scheme. Global and constant: λ_v = 0.4, λ_f = 0.25 (Becker
 /// & Teschner) with the acoustic cap λ_c = 0.2. Individual: the paper's λ_v = 0.05,
@@ -78,7 +143,8 @@ struct SimParams {
 /// acoustic cap off, so that particles at rest may sleep up to dt_max.
 void apply_scheme_defaults(SimParams& p, Scheme s);
 
-/// Throws std::invalid_argument naming the first field out of range and its value.
+/// Throws std::invalid_argument naming the first field (in table order) out of its
+/// rule, its value and the rule: "dt_max must be finite and > 0 [s], got -1".
 void validate(const SimParams& p);
 
 }  // namespace itsph

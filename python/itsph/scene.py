@@ -23,30 +23,19 @@ from . import _core
 
 Vec3 = Sequence[float]
 
-#: The settings a user may give, with their unit and meaning (defaults live in C++).
-PARAMETERS = {
-    "particle_radius": "r [m]; spacing d = 2r, kernel support h = 4r",
-    "rest_density": "rest density rho0 [kg/m^3]",
-    "speed_of_sound": "c [m/s] of the Tait equation; default 10 sqrt(2 g H), H the fluid height",
-    "gamma": "Tait exponent [-]",
-    "viscosity": "artificial viscosity alpha between fluid particles [-]",
-    "boundary_friction": "friction sigma at solid walls, paper Eq. 11 [-]",
-    "boundary_volume_factor": "gamma_b in Psi_b = gamma_b rho0 V_b [-]",
-    "body_layer_depth": "depth of a body's boundary-particle layer behind its surface [r]",
-    "extrapolate_body_pressure": "a body particle's pressure is extrapolated from the fluid around it (Adami et al. "
-                                 "2012; True) or the fluid particle's own, mirrored, as in paper Eq. 10 (False) [bool]",
-    "clamp_negative_pressure": "set p < 0 to 0 [bool]",
-    "adhesion": "k of paper Eq. 10 for p < 0, in [0, 2] [-]",
-    "gravity": "g [m/s^2], 3 floats",
-    "scheme": "time stepping: 'constant', 'global', 'individual' or 'individual-binned' (setting it resets lambda_v/f/c to the scheme's defaults)",
-    "dt_fixed": "step of the constant scheme [s]",
-    "dt_max": "largest adaptive step [s]",
-    "lambda_v": "CFL factor lambda_v, Eq. 15 [-]",
-    "lambda_f": "force factor lambda_f, Eq. 18/20 [-]",
-    "lambda_c": "acoustic factor lambda_c, dt <= lambda_c h / c; 0 switches it off [-]",
-    "reorder_every": "steps between reorderings of the particle arrays for locality (0: never)",
-    "force_all_active": "individual scheme: update every particle every step (a check of the scheme) [bool]",
-}
+#: Every setting once, as declared in C++ (cpp/core/params.cpp, parameter_table()): a dict per
+#: setting with name, type, default, unit, rule, doc and the rule as data (min, max, ...).
+PARAMETER_TABLE: tuple[dict, ...] = tuple(_core.parameter_table())
+
+
+def _described(row: dict) -> str:
+    unit = row["unit"] or ("bool" if row["type"] == "bool" else "")
+    return f"{row['doc']} [{unit}]" if unit else row["doc"]
+
+
+#: The settings a user may give: name -> meaning and unit, in declaration order (defaults
+#: and valid ranges: PARAMETER_TABLE).
+PARAMETERS: dict[str, str] = {row["name"]: _described(row) for row in PARAMETER_TABLE}
 
 SimParams = _core.SimParams
 
