@@ -1,7 +1,9 @@
 """The `itsph` command: run built-in scenes headless, with progress, into a folder.
 
     itsph scenes
+    itsph params
     itsph run dam-break --until 1 --fps 30 --out runs/dam-break --checkpoint-every 0.5
+    itsph run dam-break --set viscosity=0.02 --set gravity=0,-9.81,0
     itsph resume runs/dam-break --until 2
     itsph render runs/dam-break --frames last --color speed
 """
@@ -17,7 +19,7 @@ from pathlib import Path
 from . import _core
 from .checkpoint import load_checkpoint
 from .output import FrameWriter, machine, write_json
-from .scene import Scene, Simulation, builtin_scene_names
+from .scene import PARAMETER_TABLE, PARAMETERS, Scene, Simulation, builtin_scene_names
 from .scenefile import read_scene
 
 
@@ -113,8 +115,56 @@ class _StopOnSignals:
         return _SIGNALS.get(self.requested, ("SIGINT", 130))[1]
 
 
+_SCHEMES = next(row["choices"] for row in PARAMETER_TABLE if row["type"] == "scheme")
+#: What --set may change: every setting but particle_radius (--particles or the scene file's).
+_SETTABLE = {row["name"]: row for row in PARAMETER_TABLE if row["name"] != "particle_radius"}
+
+
+def _setting(text: str) -> tuple[str, object]:
+    """NAME=VALUE of --set, VALUE read as the setting's type in the parameter table."""
+    name, sep, value = text.partition("=")
+    name, value = name.strip(), value.strip()
+    if name == "particle_radius":
+        raise ValueError(f"--set {text!r}: particle_radius comes from --particles or the scene file")
+    if not sep or name not in _SETTABLE:
+        raise ValueError(f"--set {text!r}: must be NAME=VALUE with NAME one of {', '.join(_SETTABLE)}")
+    row = _SETTABLE[name]
+    kind = row["type"]
+    try:
+        if kind == "float":
+            return name, float(value)
+        if kind == "int":
+            return name, int(value)
+        if kind == "bool":
+            flags = {"true": True, "1": True, "yes": True, "false": False, "0": False, "no": False}
+            return name, flags[value.lower()]
+        if kind == "vec3":
+            v = tuple(float(x) for x in value.strip("()[] ").split(","))
+            if len(v) != 3:
+                raise ValueError
+            return name, v
+        return name, value  # scheme: make_params checks the name
+    except (KeyError, ValueError):
+        shape = {"float": "a number", "int": "an integer", "bool": "true or false", "vec3": "3 numbers x,y,z"}[kind]
+        raise ValueError(f"--set {name}={value}: {name} must be {shape} ({row['rule']}), got {value!r}") from None
+
+
+def _print_params() -> int:
+    for row in PARAMETER_TABLE:
+        unit = f" [{row['unit']}]" if row["unit"] not in ("", "-") else ""
+        default = row["default"]
+        if row["type"] == "vec3":
+            default = ",".join(f"{x:g}" for x in default)
+        elif row["type"] == "bool":
+            default = str(default).lower()
+        elif row["type"] == "float":
+            default = f"{default:g}"
+        print(f"{row['name']} = {default}{unit}; {row['rule']}\n    {row['doc']}")
+    return 0
+
+
 def _load_scene(args):
-    settings = {}
+    settings = dict(_setting(text) for text in args.set or ())
     if args.scheme:
         settings["scheme"] = args.scheme
     if args.scene.endswith((".toml", ".json")) or Path(args.scene).is_file():
@@ -248,9 +298,7 @@ def _drive(sim, out: Path, run: dict, resume_frames: int | None) -> int:
             "stopped_at": stopped_at, "steps": sim.world.step_count,
             "fluid_particles": sim.world.fluid_count, "boundary_particles": sim.world.boundary_count,
             "bodies": len(sim.bodies),
-            "params": {name: getattr(p, name) for name in
-                       ("particle_radius", "rest_density", "speed_of_sound", "viscosity", "boundary_friction",
-                        "scheme", "dt_fixed", "dt_max", "lambda_v", "lambda_f", "lambda_c")},
+            "params": {name: getattr(p, name) for name in PARAMETERS},
             "stats": sim.stats, "frames": len(writer.frames), "checkpoint_every": ck_every,
             "resumed_from_frame": None if resume_frames is None else resume_frames - 1,
             "machine": machine(), "version": _version()})
@@ -302,13 +350,16 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="itsph", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
     sub.add_parser("scenes", help="list the built-in scenes")
+    sub.add_parser("params", help="list the settings: default, unit, valid range, meaning")
     run = sub.add_parser("run", help="run a built-in scene and write frames")
     run.add_argument("scene", help="built-in scene name (itsph scenes) or a .toml/.json scene file")
     run.add_argument("--until", type=float, help="simulated end time [s] (default: the scene's)")
     run.add_argument("--fps", type=float, help="frames per simulated second (default: the scene file's, or 30)")
     run.add_argument("--out", help="output folder (default runs/SCENE)")
-    run.add_argument("--scheme", choices=["constant", "global", "individual", "individual-binned"],
-                     help="time stepping (each with its own step-size defaults)")
+    run.add_argument("--scheme", choices=_SCHEMES, help="time stepping (each with its own step-size defaults)")
+    run.add_argument("--set", action="append", metavar="NAME=VALUE",
+                     help="change a setting, repeatable (after the scene's own; x,y,z for gravity): "
+                          + ", ".join(_SETTABLE) + "; itsph params describes them")
     run.add_argument("--particles", type=int, help="about this many fluid particles")
     run.add_argument("--checkpoint-every", type=float, metavar="T",
                      help="write OUT/checkpoint.npz at the first frame after every T simulated seconds "
@@ -334,6 +385,8 @@ def main(argv=None) -> int:
             return _render(args)
         if args.command == "resume":
             return _resume(args)
+        if args.command == "params":
+            return _print_params()
         if args.command == "scenes":
             for name in builtin_scene_names():
                 s = _core.builtin_scene(name)
