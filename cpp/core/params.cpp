@@ -64,7 +64,7 @@ std::string ParamInfo::rule_text() const {
     return std::visit(Overloaded{[&](Real SimParams::*) { return rule.text(); },
                                  [&](int SimParams::*) { return rule.text(); },
                                  [](bool SimParams::*) { return std::string("true or false"); },
-                                 [&](Vec3 SimParams::*) { return "3 numbers, each " + rule.text(); },
+                                 [&](Vec3 SimParams::*) { return rule.text(); },  // of each component
                                  [](Scheme SimParams::*) {
                                      std::string t = "one of ";
                                      for (Scheme s : all_schemes())

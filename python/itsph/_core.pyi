@@ -7,12 +7,11 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BlowUpError', 'Box', 'BuiltinScene', 'SceneSetup', 'SimParams', 'World', 'akinci_volumes', 'builtin_scene', 'builtin_scene_names', 'default_speed_of_sound', 'find_neighbors', 'kernel_grad_w', 'kernel_w', 'lattice_kernel_sum', 'sample_box_surface']
+__all__: list[str] = ['BlowUpError', 'Box', 'BuiltinScene', 'SceneSetup', 'SimParams', 'World', 'akinci_volumes', 'builtin_scene', 'builtin_scene_names', 'default_speed_of_sound', 'find_neighbors', 'kernel_grad_w', 'kernel_w', 'lattice_kernel_sum', 'parameter_table', 'sample_box_surface']
 class SimParams:
     """
-    Simulation settings; SI units. See itsph.SimParams for the documented defaults.
+    Simulation settings; SI units. Each property's doc, unit and valid range: itsph.PARAMETERS, _core.parameter_table().
     """
-    clamp_negative_pressure: bool
     def __init__(self) -> None:
         ...
     def apply_scheme_defaults(self, scheme: str) -> None:
@@ -20,83 +19,93 @@ class SimParams:
         set the scheme and its step-size defaults (lambda_v, lambda_f, lambda_c)
         """
     def validate(self) -> None:
-        ...
+        """
+        raise ValueError naming the first field out of its rule, its value and the rule
+        """
     @property
     def adhesion(self) -> float:
         """
-        k of Eq. 10 for p < 0, in [0, 2]
+        k of paper Eq. 10 for p < 0 at boundaries (with clamp_negative_pressure false) [-]
         """
     @adhesion.setter
-    def adhesion(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def boundary_friction(self) -> float:
-        """
-        boundary friction sigma, Eq. 11 [-]
-        """
-    @boundary_friction.setter
-    def boundary_friction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def boundary_volume_factor(self) -> float:
-        """
-        gamma_b in Psi_b = gamma_b rho0 V_b [-]
-        """
-    @boundary_volume_factor.setter
-    def boundary_volume_factor(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def adhesion(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def body_layer_depth(self) -> float:
         """
-        depth of a rigid body's boundary-particle layer behind its surface, in particle radii [-]
+        depth of a rigid body's boundary-particle layer behind its surface, in particle radii [r]
         """
     @body_layer_depth.setter
-    def body_layer_depth(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def body_layer_depth(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
-    def extrapolate_body_pressure(self) -> bool:
+    def boundary_friction(self) -> float:
         """
-        body particles carry the pressure extrapolated from the fluid (Adami et al. 2012), not the mirrored p_i
+        friction σ at solid boundaries (paper Eq. 11); below about 0.1 a tank at rest never settles [-]
         """
-    @extrapolate_body_pressure.setter
-    def extrapolate_body_pressure(self, arg0: bool) -> None:
+    @boundary_friction.setter
+    def boundary_friction(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def boundary_volume_factor(self) -> float:
+        """
+        γ_b in Ψ_b = γ_b ρ0 V_b (paper Eq. 8); 0.7 puts the density at a wall within 1.5% of ρ0 [-]
+        """
+    @boundary_volume_factor.setter
+    def boundary_volume_factor(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def clamp_negative_pressure(self) -> bool:
+        """
+        set p < 0 to 0 (no tensile state)
+        """
+    @clamp_negative_pressure.setter
+    def clamp_negative_pressure(self, arg1: bool) -> None:
         ...
     @property
     def dt_fixed(self) -> float:
         """
-        constant scheme step [s]
+        Δt of the constant scheme [s]
         """
     @dt_fixed.setter
-    def dt_fixed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def dt_fixed(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def dt_max(self) -> float:
         """
-        largest adaptive step [s]
+        upper bound of the adaptive steps [s]
         """
     @dt_max.setter
-    def dt_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def dt_max(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def extrapolate_body_pressure(self) -> bool:
+        """
+        a body's boundary particle carries the pressure extrapolated from the fluid around it (Adami et al. 2012); false: the fluid particle's own, mirrored (paper Eq. 10)
+        """
+    @extrapolate_body_pressure.setter
+    def extrapolate_body_pressure(self, arg1: bool) -> None:
         ...
     @property
     def force_all_active(self) -> bool:
         """
-        individual scheme: every particle active (tests)
+        individual schemes: update every particle every step (then equal to global bit for bit; a test of the scheme)
         """
     @force_all_active.setter
-    def force_all_active(self, arg0: bool) -> None:
+    def force_all_active(self, arg1: bool) -> None:
         ...
     @property
     def gamma(self) -> float:
         """
-        Tait exponent [-]
+        Tait exponent γ [-]
         """
     @gamma.setter
-    def gamma(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def gamma(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def gravity(self) -> tuple:
         """
-        g [m/s^2]
+        gravity g (y up) [m/s^2]
         """
     @gravity.setter
     def gravity(self, arg1: typing.Any) -> None:
@@ -104,74 +113,84 @@ class SimParams:
     @property
     def lambda_c(self) -> float:
         """
-        acoustic factor; 0 switches the term off
+        acoustic factor λ_c: Δt ≤ λ_c h/c; its default depends on the scheme [-]
         """
     @lambda_c.setter
-    def lambda_c(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def lambda_c(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def lambda_f(self) -> float:
-        ...
+        """
+        force factor λ_f: Δt ≤ λ_f √(h/a_max) (Eqs. 18, 20); its default depends on the scheme [-]
+        """
     @lambda_f.setter
-    def lambda_f(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def lambda_f(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def lambda_v(self) -> float:
-        ...
+        """
+        CFL factor λ_v: Δt ≤ λ_v h/v_max (Eq. 15); its default depends on the scheme [-]
+        """
     @lambda_v.setter
-    def lambda_v(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def lambda_v(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def particle_radius(self) -> float:
         """
-        r [m]; spacing d = 2r, support h = 4r
+        particle radius r; spacing d = 2r, kernel support h = 4r (a scene sets it from its particle count) [m]
         """
     @particle_radius.setter
-    def particle_radius(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def particle_radius(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def reorder_every(self) -> int:
-        ...
+        """
+        steps between Z-order reorderings of the particle arrays, for locality [steps]
+        """
     @reorder_every.setter
-    def reorder_every(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+    def reorder_every(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def rest_density(self) -> float:
         """
-        rho0 [kg/m^3]
+        rest density ρ0 [kg/m^3]
         """
     @rest_density.setter
-    def rest_density(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def rest_density(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def scheme(self) -> str:
         """
-        'constant', 'global' or 'individual'
+        time stepping: constant (Δt = dt_fixed), global (adaptive, Eqs. 15–19), individual (Algorithm 1) or individual-binned (Algorithm 1 in power-of-two bins); setting it sets lambda_v, lambda_f and lambda_c to the scheme's defaults
         """
     @scheme.setter
     def scheme(self, arg1: str) -> None:
         ...
     @property
     def spacing(self) -> float:
-        ...
+        """
+        d = 2r [m]
+        """
     @property
     def speed_of_sound(self) -> float:
         """
-        c [m/s]
+        c of the Tait equation p = B((ρ/ρ0)^γ − 1), B = ρ0 c²/γ; a scene with fluid sets it to 10 √(2gH), H the fluid's height [m/s]
         """
     @speed_of_sound.setter
-    def speed_of_sound(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def speed_of_sound(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def support(self) -> float:
-        ...
+        """
+        h = 4r [m]
+        """
     @property
     def viscosity(self) -> float:
         """
-        artificial viscosity alpha [-]
+        artificial viscosity α between fluid particles [-]
         """
     @viscosity.setter
-    def viscosity(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def viscosity(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
 class Box:
     """
@@ -428,5 +447,9 @@ def kernel_w(r: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], h: typi
     """
 def lattice_kernel_sum(h: typing.SupportsFloat | typing.SupportsIndex, spacing: typing.SupportsFloat | typing.SupportsIndex) -> float:
     ...
+def parameter_table() -> list:
+    """
+    every SimParams field once, in declaration order: dicts with name, type ('float', 'int', 'bool', 'vec3', 'scheme'), default (of SimParams(); lambda_v/f/c: the global scheme's), unit, rule (text), doc, and the rule as data: min, max (None: unbounded), min_inclusive, max_inclusive, finite, choices (scheme names)
+    """
 def sample_box_surface(box: Box, spacing: typing.SupportsFloat | typing.SupportsIndex, open_top: bool = False) -> numpy.typing.NDArray[numpy.float64]:
     ...

@@ -1,0 +1,109 @@
+"""Write the README's settings table from the engine's parameter table.
+
+The table lives once, in C++ (cpp/core/params.cpp, parameter_table()); this script
+renders it as Markdown between the marker comments in README.md:
+
+    python scripts/param_table.py           # rewrite the table in README.md
+    python scripts/param_table.py --check   # exit 1 if README.md is out of date
+
+It needs the built package (itsph._core) on the path. tests/test_params.py runs the
+check, so a changed parameter fails the tests until the README is regenerated.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+BEGIN = "<!-- parameters:begin -->"
+END = "<!-- parameters:end -->"
+README = Path(__file__).resolve().parent.parent / "README.md"
+
+
+def _number(v) -> str:
+    return f"{v:g}"
+
+
+def _value(row: dict, v) -> str:
+    kind = row["type"]
+    if kind == "bool":
+        return "true" if v else "false"
+    if kind == "vec3":
+        return "(" + ", ".join(_number(x) for x in v) + ")"
+    if kind == "scheme":
+        return f"`{v}`"
+    return _number(v)
+
+
+def _scheme_defaults(core) -> dict[str, dict[str, object]]:
+    """name -> {scheme: default} for the settings whose default depends on the scheme."""
+    fresh = core.SimParams()
+    out: dict[str, dict[str, object]] = {}
+    schemes = next(row["choices"] for row in core.parameter_table() if row["type"] == "scheme")
+    for scheme in schemes:
+        p = core.SimParams()
+        p.apply_scheme_defaults(scheme)
+        for row in core.parameter_table():
+            if row["name"] != "scheme" and getattr(p, row["name"]) != getattr(fresh, row["name"]):
+                out.setdefault(row["name"], {})[scheme] = getattr(p, row["name"])
+    return out
+
+
+def _cell(text: str) -> str:
+    return text.replace("|", "\\|")
+
+
+def render(core=None) -> str:
+    """The Markdown table, markers included."""
+    if core is None:
+        from itsph import _core as core
+    by_scheme = _scheme_defaults(core)
+    lines = [BEGIN,
+             "<!-- written by scripts/param_table.py from parameter_table() in cpp/core/params.cpp; do not edit -->",
+             "",
+             "| setting | default | unit | valid | meaning |",
+             "|---|---|---|---|---|"]
+    for row in core.parameter_table():
+        default = _value(row, row["default"])
+        others = by_scheme.get(row["name"])
+        if others:  # group the schemes that share a value
+            groups: dict[str, list[str]] = {}
+            for scheme, v in others.items():
+                groups.setdefault(_value(row, v), []).append(f"`{scheme}`")
+            default += "; " + "; ".join(f"{', '.join(s)}: {v}" for v, s in groups.items())
+        unit = row["unit"] if row["unit"] not in ("", "-") else ""
+        lines.append(f"| `{row['name']}` | {_cell(default)} | {_cell(unit)} | {_cell(row['rule'])} | {_cell(row['doc'])} |")
+    lines += ["", END]
+    return "\n".join(lines)
+
+
+def updated(readme: str, table: str) -> str:
+    """`readme` with the text between the markers replaced by `table`."""
+    if readme.count(BEGIN) != 1 or readme.count(END) != 1 or readme.index(BEGIN) > readme.index(END):
+        raise ValueError(f"README.md must hold {BEGIN} and then {END} exactly once each")
+    head, rest = readme.split(BEGIN, 1)
+    _, tail = rest.split(END, 1)
+    return head + table + tail
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--check", action="store_true", help="exit 1 if README.md differs from what would be written")
+    parser.add_argument("--readme", type=Path, default=README)
+    args = parser.parse_args(argv)
+    text = args.readme.read_text(encoding="utf-8")
+    new = updated(text, render())
+    if args.check:
+        if new != text:
+            print(f"{args.readme}: the settings table is out of date; run python scripts/param_table.py",
+                  file=sys.stderr)
+            return 1
+        return 0
+    if new != text:
+        args.readme.write_text(new, encoding="utf-8")
+        print(f"wrote the settings table into {args.readme}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
