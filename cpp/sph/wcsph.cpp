@@ -114,6 +114,22 @@ inline __m128d dot3(__m128d ax, __m128d ay, __m128d az, __m128d bx, __m128d by, 
     return _mm_add_pd(_mm_add_pd(_mm_mul_pd(ax, bx), _mm_mul_pd(ay, by)), _mm_mul_pd(az, bz));
 }
 
+#endif
+
+/// The terms of one pair (i, j) shared by the scalar loops: ∇W_ij, v_ij·x_ij, |x_ij|² and v_ij·∇W_ij.
+struct ScalarPair {
+    ScalarPair(const Vec3& xi, const Vec3& vi, const Vec3& xj, const Vec3& vj, const CubicSplineKernel& W) {
+        const Vec3 xij = xi - xj;
+        grad = W.grad_w(xij);
+        vdx = (vi - vj).dot(xij);
+        r2 = xij.squaredNorm();
+        rate = (vi - vj).dot(grad);
+    }
+    Vec3 grad;
+    Real vdx, r2, rate;
+};
+
+#ifdef __SSE2__
 /// sum += lane 0, then lane 1 of q: the order of the scalar loop.
 inline void add_lanes(__m128d q, Real& sum) {
     sum += lane0(q);
@@ -267,13 +283,11 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
 #endif
         for (; n < fe; ++n) {
             const Index j = fidx[n];
-            const Vec3 xij = xi - fluid.x[j];
-            const Vec3 grad = W.grad_w(xij);
+            const ScalarPair t(xi, vi, fluid.x[j], fluid.v[j], W);
             Real coeff = pi_rho2 + pr2(j);
-            const Real vx = (vi - fluid.v[j]).dot(xij);
-            if (vx < 0) coeff += -(visc / (rhoi + fluid.rho[j])) * vx / (xij.squaredNorm() + eps_h2);
-            a_fluid += coeff * grad;
-            if (drho) rate_fluid += (vi - fluid.v[j]).dot(grad);
+            if (t.vdx < 0) coeff += -(visc / (rhoi + fluid.rho[j])) * t.vdx / (t.r2 + eps_h2);
+            a_fluid += coeff * t.grad;
+            if (drho) rate_fluid += t.rate;
         }
         // Eqs. 10–11 with every boundary neighbour k: −Ψ_k c_ik ∇W_ik (sph/akinci_boundary.hpp)
         Vec3 a_boundary = Vec3::Zero();  // Σ_k Ψ_k c_ik ∇W_ik, times −1 below
@@ -302,13 +316,10 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
 #endif
         for (; n < be; ++n) {
             const Index b = bidx[n];
-            const Vec3 xib = xi - boundary.x[b];
-            const Vec3 grad = W.grad_w(xib);
-            const Real vx = (vi - boundary.v[b]).dot(xib);
-            const Real coeff = akinci_pair_coefficient(boundary_pressure.pr2(b, pi_rho2, rhoi), rhoi, vx,
-                                                       xib.squaredNorm(), akinci);
-            a_boundary += (boundary.psi[b] * coeff) * grad;
-            if (drho) rate_boundary += boundary.psi[b] * (vi - boundary.v[b]).dot(grad);
+            const ScalarPair t(xi, vi, boundary.x[b], boundary.v[b], W);
+            const Real coeff = akinci_pair_coefficient(boundary_pressure.pr2(b, pi_rho2, rhoi), rhoi, t.vdx, t.r2, akinci);
+            a_boundary += (boundary.psi[b] * coeff) * t.grad;
+            if (drho) rate_boundary += boundary.psi[b] * t.rate;
         }
         fluid.a[i] = k.gravity - k.mass * a_fluid - a_boundary;
         if (drho) drho[r] = k.mass * rate_fluid + rate_boundary;
