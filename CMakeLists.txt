@@ -58,6 +58,13 @@ pybind11_add_module(_core
 )
 target_link_libraries(_core PRIVATE itsph_engine)
 
+# The C++ unit tests, run by ctest (and by CI after the pip build: scripts/bootstrap.sh test).
+option(ITSPH_TESTS "Build the C++ unit tests (tests/cpp)" ON)
+if(ITSPH_TESTS)
+  enable_testing()
+  add_subdirectory(tests/cpp)
+endif()
+
 # The benchmark executable.
 add_executable(itsph-bench ${CMAKE_CURRENT_SOURCE_DIR}/bench/itsph_bench.cpp)
 target_link_libraries(itsph-bench PRIVATE itsph_engine)

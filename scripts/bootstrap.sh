@@ -2,7 +2,7 @@
 # itsph bootstrap: install what itsph needs on Debian 12 (or anything with apt),
 # build it into a virtual environment (.venv), then run one of:
 #   demo   the main job: a dam break written to runs/dam-break (default)
-#   test   the whole test suite (what CI runs)
+#   test   the whole test suite (what CI runs): the C++ unit tests (ctest), then pytest
 #   none   install only
 # Re-running is cheap: present packages are not reinstalled.
 set -euo pipefail
@@ -17,6 +17,8 @@ if [ "$(id -u)" != 0 ]; then sudo_cmd="sudo"; fi
 # --- system packages -------------------------------------------------------
 python="${PYTHON:-python3}"
 pkgs=(g++ pkg-config libeigen3-dev libbullet-dev)
+# ctest runs the C++ unit tests; the pip build brings its own CMake, but only for the build.
+if [ "$job" = test ] && ! command -v ctest >/dev/null 2>&1; then pkgs+=(cmake); fi
 if ! command -v "$python" >/dev/null 2>&1; then pkgs+=(python3); python=python3; fi
 missing=()
 for p in "${pkgs[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
@@ -49,6 +51,12 @@ say "building and installing itsph into .venv (C++ build, a minute or two)"
 # --- the job ----------------------------------------------------------------
 case "$job" in
   demo) exec .venv/bin/itsph run dam-break --until 1.0 --fps 30 --out runs/dam-break ;;
-  test) exec .venv/bin/python -m pytest -q tests ;;
+  test)
+    # The pip build above also built the C++ unit tests (tests/cpp, not installed), in
+    # build/<wheel tag> (pyproject.toml build-dir): the newest such directory with tests.
+    cpp_tests=$(ls -td build/*/CTestTestfile.cmake 2>/dev/null | head -n 1 || true)
+    [ -n "$cpp_tests" ] || { say "no C++ tests were built: no build/*/CTestTestfile.cmake"; exit 1; }
+    ctest --test-dir "$(dirname "$cpp_tests")" --output-on-failure
+    exec .venv/bin/python -m pytest -q tests ;;
   none) say "installed; activate with: source .venv/bin/activate" ;;
 esac
