@@ -33,7 +33,10 @@ struct SceneParticles {
 };
 
 /// Check `setup` and sample it at the spacing of `params`. Throws std::invalid_argument
-/// naming the first bad field.
+/// naming the first bad field, or both objects of the first overlap: solids (obstacles,
+/// bodies in their orientation) overlapping each other or poking out of the container
+/// (but above an open top), and fluid blocks overlapping each other. Solids may touch
+/// (to within 1e-9 of the container's largest edge); fluid blocks may overlap solids.
 SceneParticles build_scene(const SimParams& params, const SceneSetup& setup);
 
 /// Throws std::invalid_argument unless b has finite lo < hi on every axis.
