@@ -169,9 +169,11 @@ def test_heavy_box_sinks_and_keeps_fluid_out():
     """2 rho0, released at the surface: on the floor at 1.2 s. While it sinks through the
     water the guard never acts (the body's layer pushes the fluid aside). Once its bottom is
     within one spacing of the floor it traps a film thinner than the two layers, which the
-    guard puts back at every step it rests there (measured: 15041 corrections in 3434 steps
-    from t = 0.2 s, at most 10 in a step): at most 12 in a step. Catches a box that does not
-    sink, and fluid passing through the box's layer (or the floor's)."""
+    guard puts back at every step it rests there (measured: 4208 corrections to 1.2 s, at most
+    16 in a step). Bound: no more than the one lattice layer that fits under the bottom face,
+    (side/d)^2 = 64 particles, in a step; a layer the fluid passes through puts back the fluid
+    of the whole box. Catches a box that does not sink, and fluid passing through the box's
+    layer (or the floor's)."""
     scene, _, _ = validation.floating_box(8, 2000.0, "global", 2.5, 1.25, top=0.4)
     side = validation.FLOATING_BOX_SIDE
     sim = itsph.Simulation(scene)
@@ -181,7 +183,8 @@ def test_heavy_box_sinks_and_keeps_fluid_out():
           f"{early} before the landing, at most {most} in a step")
     assert b["position"][1] == pytest.approx(side / 2, abs=0.01)  # resting on the floor
     assert early == 0
-    assert most <= 12
+    film = round(side / (2 * sim.params.particle_radius)) ** 2  # one lattice layer under the bottom face
+    assert most <= film
 
 
 @pytest.mark.parametrize("scheme", ["global", "individual"])

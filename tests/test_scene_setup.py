@@ -221,3 +221,20 @@ def test_only_an_edge_edge_axis_separates():
     scene.bodies[0].position = closer
     with pytest.raises(ValueError, match=r"^bodies\[0\] overlaps obstacles\[0\]"):
         build(scene)
+
+
+def test_scene_file_bodies_are_judged_by_the_exact_check():
+    """Two cubes of 0.1 m stacked 0.11 m apart: their bounding spheres (radius 0.087 m) overlap,
+    their boxes do not. The scene-file reader used to refuse them on the spheres; now it runs
+    the engine's exact check (_core.check_scene), which refuses the same file with the cubes
+    0.09 m apart at read time, naming both. Catches a reader stricter than the engine, and
+    overlapping bodies let through."""
+    def data(gap):
+        body = lambda y: {"size": [0.1, 0.1, 0.1], "density": 500, "position": [0.5, y, 0.5]}  # noqa: E731
+        return {"particle_radius": 0.02, "container": {"lo": [0, 0, 0], "hi": [1, 1, 1]},
+                "fluid_blocks": [{"lo": [0, 0, 0], "hi": [1, 0.2, 1]}], "bodies": [body(0.5), body(0.5 + gap)]}
+
+    scene, _ = itsph.scenefile.scene_from_dict(data(0.11))
+    build(scene)  # accepted
+    with pytest.raises(ValueError, match=r"bodies\[1\] overlaps bodies\[0\] by 0\.01 m"):
+        itsph.scenefile.scene_from_dict(data(0.09))

@@ -155,7 +155,7 @@ BAD = [
     (("bodies",), [{"size": [0.1, 0.1, 0.1], "density": 500, "position": [0.2, 0.9, 0.1]}],
      r"bodies\[0\].position.*inside the container"),
     (("bodies",), [{"size": [0.05] * 3, "density": 500, "position": [0.2, 0.2, 0.1]},
-                   {"size": [0.05] * 3, "density": 500, "position": [0.22, 0.2, 0.1]}], r"bodies\[1\].*overlap bodies\[0\]"),
+                   {"size": [0.05] * 3, "density": 500, "position": [0.22, 0.2, 0.1]}], r"bodies\[1\] overlaps bodies\[0\]"),
     (("bodies",), [{"size": [0.05] * 3, "density": 500, "position": [0.2, 0.2, 0.1], "orientation": [2, 0, 0, 0]}],
      r"bodies\[0\].*orientation"),
     (("bodies",), [{"size": [0.05] * 3, "density": 500, "position": [0.2, 0.2, 0.1], "mass": 3}], r"bodies\[0\].mass"),
@@ -171,11 +171,11 @@ def test_bad_scene_field_is_named(path, value, pattern):
 def test_overlaps_are_rejected():
     d = copy.deepcopy(GOOD)
     d["obstacles"].append({"lo": [0.27, 0.0, 0.1], "hi": [0.35, 0.1, 0.18]})
-    with pytest.raises(ValueError, match=r"obstacles\[1\].*overlap obstacles\[0\]"):
+    with pytest.raises(ValueError, match=r"obstacles\[1\] overlaps obstacles\[0\]"):
         scene_from_dict(d)
     d = copy.deepcopy(GOOD)
     d["fluid_blocks"].append({"lo": [0.05, 0.1, 0.0], "hi": [0.2, 0.25, 0.2]})
-    with pytest.raises(ValueError, match=r"fluid_blocks\[1\].*overlap fluid_blocks\[0\]"):
+    with pytest.raises(ValueError, match=r"fluid_blocks\[1\] overlaps fluid_blocks\[0\]"):
         scene_from_dict(d)
 
 

@@ -166,6 +166,9 @@ void register_params(py::module_& m) {
         .def_readonly("end_time", &BuiltinScene::end_time)
         .def_readonly("probes", &BuiltinScene::probes);
 
+    m.def("check_scene", &check_scene, py::arg("setup"),
+          "ValueError naming the field, or both objects, when a field of the scene is bad or solids overlap "
+          "(what World's constructor checks, without sampling any particle)");
     m.def("builtin_scene_names", &builtin_scene_names);
     m.def("builtin_scene", &builtin_scene, py::arg("name"), py::arg("particles") = 0);
     m.def("default_speed_of_sound", [](const SceneSetup& s, py::handle g) { return default_speed_of_sound(s, to_vec3(g, "gravity")); },

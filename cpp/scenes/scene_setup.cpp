@@ -191,7 +191,7 @@ void check_overlaps(const SceneSetup& s) {
 
 }  // namespace
 
-SceneParticles build_scene(const SimParams& params, const SceneSetup& setup) {
+void check_scene(const SceneSetup& setup) {
     check_box(setup.container, "container");
     for (std::size_t b = 0; b < setup.fluid_blocks.size(); ++b)
         check_box(setup.fluid_blocks[b], "fluid_blocks[" + std::to_string(b) + "]");
@@ -199,6 +199,10 @@ SceneParticles build_scene(const SimParams& params, const SceneSetup& setup) {
         check_box(setup.obstacles[b], "obstacles[" + std::to_string(b) + "]");
     for (std::size_t b = 0; b < setup.bodies.size(); ++b) check_body(setup.bodies[b], b, setup.container);
     check_overlaps(setup);
+}
+
+SceneParticles build_scene(const SimParams& params, const SceneSetup& setup) {
+    check_scene(setup);
 
     SceneParticles out;
     const Real d = params.spacing();

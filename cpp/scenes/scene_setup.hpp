@@ -32,7 +32,11 @@ struct SceneParticles {
     std::vector<RigidBodySettings> bodies;  ///< as given, orientations normalised
 };
 
-/// Check `setup` and sample it at the spacing of `params`. Throws std::invalid_argument
+/// Check every field of `setup` and that no solids overlap (bodies in their orientation);
+/// std::invalid_argument naming the field, or both objects. Nothing is sampled.
+void check_scene(const SceneSetup& setup);
+
+/// Check `setup` (check_scene) and sample it at the spacing of `params`. Throws std::invalid_argument
 /// naming the first bad field, or both objects of the first overlap: solids (obstacles,
 /// bodies in their orientation) overlapping each other or poking out of the container
 /// (but above an open top), and fluid blocks overlapping each other. Solids may touch

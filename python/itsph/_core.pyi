@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BlowUpError', 'Box', 'BuiltinScene', 'ProbeSet', 'ProbeSettings', 'RigidBodySettings', 'SceneSetup', 'SimParams', 'World', 'akinci_volumes', 'builtin_scene', 'builtin_scene_names', 'default_speed_of_sound', 'find_neighbors', 'kernel_grad_w', 'kernel_w', 'lattice_kernel_sum', 'parameter_table', 'sample_box_surface']
+__all__: list[str] = ['BlowUpError', 'Box', 'BuiltinScene', 'ProbeSet', 'ProbeSettings', 'RigidBodySettings', 'SceneSetup', 'SimParams', 'World', 'akinci_volumes', 'builtin_scene', 'builtin_scene_names', 'check_scene', 'default_speed_of_sound', 'find_neighbors', 'kernel_grad_w', 'kernel_w', 'lattice_kernel_sum', 'parameter_table', 'sample_box_surface']
 class SimParams:
     """
     Simulation settings; SI units. Each property's doc, unit and valid range: itsph.PARAMETERS, _core.parameter_table().
@@ -642,6 +642,10 @@ def builtin_scene(name: str, particles: typing.SupportsInt | typing.SupportsInde
     ...
 def builtin_scene_names() -> list[str]:
     ...
+def check_scene(setup: SceneSetup) -> None:
+    """
+    ValueError naming the field, or both objects, when a field of the scene is bad or solids overlap (what World's constructor checks, without sampling any particle)
+    """
 def default_speed_of_sound(setup: SceneSetup, gravity: typing.Any) -> float:
     ...
 def find_neighbors(query: typing.Any, points: typing.Any, h: typing.SupportsFloat | typing.SupportsIndex, domain: Box, rows: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex] | None = None) -> tuple[numpy.typing.NDArray[numpy.uint32], numpy.typing.NDArray[numpy.uint32]]:

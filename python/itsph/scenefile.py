@@ -106,10 +106,6 @@ def _inside(inner, outer) -> bool:
     return all(o0 - 1e-12 <= i0 and i1 <= o1 + 1e-12 for i0, i1, o0, o1 in zip(inner[0], inner[1], outer[0], outer[1]))
 
 
-def _overlap(a, b) -> bool:
-    return all(a0 < b1 and b0 < a1 for a0, a1, b0, b1 in zip(a[0], a[1], b[0], b[1]))
-
-
 def scene_from_dict(data: dict, *, memory_bytes: int | None = None) -> tuple[Scene, float]:
     """A Scene and its frame rate from a scene description; ValueError naming any bad field."""
     if not isinstance(data, dict):
@@ -141,20 +137,9 @@ def scene_from_dict(data: dict, *, memory_bytes: int | None = None) -> tuple[Sce
             if not _inside(b, box):
                 _fail(f"{key}[{k}]", {"lo": list(b[0]), "hi": list(b[1])}, "must lie inside the container")
             out.append(b)
-    for i in range(len(obstacles)):
-        for j in range(i):
-            if _overlap(obstacles[i], obstacles[j]):
-                _fail(f"obstacles[{i}]", {"lo": list(obstacles[i][0]), "hi": list(obstacles[i][1])},
-                      f"must not overlap obstacles[{j}]")
-    for i in range(len(blocks)):
-        for j in range(i):
-            if _overlap(blocks[i], blocks[j]):
-                _fail(f"fluid_blocks[{i}]", {"lo": list(blocks[i][0]), "hi": list(blocks[i][1])},
-                      f"must not overlap fluid_blocks[{j}] (the particles would coincide)")
     bodies = data.get("bodies", [])
     if not isinstance(bodies, list):
         _fail("bodies", bodies, "must be a list of tables")
-    body_boxes = []
     for k, item in enumerate(bodies):
         field = f"bodies[{k}]"
         if not isinstance(item, dict):
@@ -167,13 +152,8 @@ def scene_from_dict(data: dict, *, memory_bytes: int | None = None) -> tuple[Sce
                 _fail(f"{field}.{key}", None, "is required")
         size = _vec3(item["size"], f"{field}.size")
         centre = _vec3(item["position"], f"{field}.position")
-        reach = 0.5 * math.sqrt(sum(s * s for s in size))  # bounding sphere: conservative for any orientation
         if not all(box[0][a] <= centre[a] <= box[1][a] for a in range(3)):
             _fail(f"{field}.position", list(centre), "must lie inside the container")
-        for j, other in enumerate(body_boxes):
-            if sum((a - b) ** 2 for a, b in zip(centre, other[0])) < (reach + other[1]) ** 2:
-                _fail(field, item, f"must not overlap bodies[{j}] (bounding spheres touch)")
-        body_boxes.append((centre, reach))
     params = data.get("params", {})
     if not isinstance(params, dict):
         _fail("params", params, "must be a table")
@@ -216,6 +196,9 @@ def scene_from_dict(data: dict, *, memory_bytes: int | None = None) -> tuple[Sce
             scene.add_probe(item["kind"], item["name"], **{key: item[key] for key in PROBE_KEYS[2:] if key in item})
         except TypeError as err:
             raise ValueError(f"probes[{k}]: {err}") from None
+    # Overlapping solids or fluid blocks, and solids through a wall: the engine's exact check
+    # (bodies in their orientation), the one World's constructor runs (cpp/scenes/scene_setup.cpp).
+    _core.check_scene(scene.setup())
     if blocks and "speed_of_sound" not in params:
         scene.auto_speed_of_sound()
     try:
