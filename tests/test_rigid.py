@@ -192,7 +192,7 @@ def test_box_dropped_from_one_metre_splashes_and_fluid_stays_in_the_tank(scheme)
     """A box falls 1 m through air (Bullet alone), hits a pool at 4.4 m/s, splashes, and
     floats. The wall and body layers alone hold the splash: the guard acts only where the box
     plunges to within one spacing of the floor and squeezes the fluid under it (individual:
-    measured 219 corrections at t = 0.57-0.73 s, at most 2 a step; global: none), at most 4
+    measured 216 corrections, at most 1 a step; global: none), at most 4
     a step. Catches a free fall that is not free, an impact that does not throw water, a box
     that sinks or flies off, and fluid splashed through a wall or into the box."""
     width, depth, side, r = 0.4, 0.12, 0.12, 0.01

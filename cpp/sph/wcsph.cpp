@@ -116,17 +116,13 @@ inline __m128d dot3(__m128d ax, __m128d ay, __m128d az, __m128d bx, __m128d by, 
 
 #endif
 
-/// The terms of one pair (i, j) shared by the scalar loops: ∇W_ij, v_ij·x_ij, |x_ij|² and v_ij·∇W_ij.
+/// The terms of one pair (i, j) shared by the scalar loops: ∇W_ij, v_ij, v_ij·x_ij and |x_ij|².
 struct ScalarPair {
-    ScalarPair(const Vec3& xi, const Vec3& vi, const Vec3& xj, const Vec3& vj, const CubicSplineKernel& W) {
-        const Vec3 xij = xi - xj;
-        grad = W.grad_w(xij);
-        vdx = (vi - vj).dot(xij);
-        r2 = xij.squaredNorm();
-        rate = (vi - vj).dot(grad);
-    }
-    Vec3 grad;
-    Real vdx, r2, rate;
+    ScalarPair(const Vec3& xi, const Vec3& vi, const Vec3& xj, const Vec3& vj, const CubicSplineKernel& W)
+        : xij(xi - xj), vij(vi - vj), grad(W.grad_w(xij)), vdx(vij.dot(xij)), r2(xij.squaredNorm()) {}
+    Real rate() const { return vij.dot(grad); }  ///< v_ij·∇W_ij, the pair's term of Eq. 1
+    Vec3 xij, vij, grad;
+    Real vdx, r2;
 };
 
 #ifdef __SSE2__
@@ -287,7 +283,7 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
             Real coeff = pi_rho2 + pr2(j);
             if (t.vdx < 0) coeff += -(visc / (rhoi + fluid.rho[j])) * t.vdx / (t.r2 + eps_h2);
             a_fluid += coeff * t.grad;
-            if (drho) rate_fluid += t.rate;
+            if (drho) rate_fluid += t.rate();
         }
         // Eqs. 10–11 with every boundary neighbour k: −Ψ_k c_ik ∇W_ik (sph/akinci_boundary.hpp)
         Vec3 a_boundary = Vec3::Zero();  // Σ_k Ψ_k c_ik ∇W_ik, times −1 below
@@ -319,7 +315,7 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
             const ScalarPair t(xi, vi, boundary.x[b], boundary.v[b], W);
             const Real coeff = akinci_pair_coefficient(boundary_pressure.pr2(b, pi_rho2, rhoi), rhoi, t.vdx, t.r2, akinci);
             a_boundary += (boundary.psi[b] * coeff) * t.grad;
-            if (drho) rate_boundary += boundary.psi[b] * t.rate;
+            if (drho) rate_boundary += boundary.psi[b] * t.rate();
         }
         fluid.a[i] = k.gravity - k.mass * a_fluid - a_boundary;
         if (drho) drho[r] = k.mass * rate_fluid + rate_boundary;
