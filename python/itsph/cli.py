@@ -6,6 +6,7 @@
     itsph run dam-break --set viscosity=0.02 --set gravity=0,-9.81,0
     itsph resume runs/dam-break --until 2
     itsph render runs/dam-break --frames last --color speed
+    itsph surface runs/dam-break --smoothing-length 2 --iso-level 0.6 --cube-size 1
 """
 from __future__ import annotations
 
@@ -324,6 +325,19 @@ def _render(args) -> int:
     return 0
 
 
+def _surface(args) -> int:
+    from . import surface
+    try:
+        written = surface.reconstruct_run(args.run_dir, smoothing_length=args.smoothing_length,
+                                          iso_level=args.iso_level, cube_size=args.cube_size)
+    except ImportError:
+        print(f"itsph: {surface.INSTALL_HINT}", file=sys.stderr)
+        return 2
+    run = Path(args.run_dir).resolve()
+    print(f"itsph: {len(written)} surface meshes reconstructed in {run} (open {run / 'surface.pvd'} in ParaView)")
+    return 0
+
+
 def _info(run_dir: str) -> int:
     path = Path(run_dir) / "summary.json"
     try:
@@ -372,12 +386,23 @@ def main(argv=None) -> int:
     ren.add_argument("--color", choices=["speed", "active"], default="speed",
                      help="colour particles by speed |v| (default) or by the active flag of the last step")
     ren.add_argument("--out", help="folder for the PNGs (default RUN_DIR/render)")
+    srf = sub.add_parser("surface", help="a triangle surface per frame (surface_NNNNN.vtu, surface.pvd; "
+                         "needs pysplashsurf: pip install itsph[surface])")
+    srf.add_argument("run_dir")
+    srf.add_argument("--smoothing-length", type=float, default=2.0,
+                     help="SPH smoothing length in multiples of the particle radius (default 2)")
+    srf.add_argument("--iso-level", type=float, default=0.6,
+                     help="colour-field level of the surface, between 0 and 1 (default 0.6)")
+    srf.add_argument("--cube-size", type=float, default=1.0,
+                     help="marching-cubes cell size in multiples of the particle radius (default 1)")
     args = parser.parse_args(argv)
     try:
         if args.command == "info":
             return _info(args.run_dir)
         if args.command == "render":
             return _render(args)
+        if args.command == "surface":
+            return _surface(args)
         if args.command == "resume":
             return _resume(args)
         if args.command == "params":

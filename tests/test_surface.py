@@ -1,0 +1,125 @@
+"""`itsph surface`: triangle surfaces of a run's frames (pysplashsurf), against mass conservation."""
+import json
+import os
+import subprocess
+import sys
+
+import meshio
+import numpy as np
+import pytest
+
+import itsph
+from itsph.output import read_pvd
+
+pytest.importorskip("pysplashsurf")
+from itsph import surface  # noqa: E402
+
+CLI = [sys.executable, "-m", "itsph.cli"]
+ENV = dict(os.environ, OMP_NUM_THREADS="1")
+
+FALLING_BLOCK = """
+name = "falling-block"
+particle_radius = 0.01
+end_time = 0.1
+fps = 50.0
+
+[container]
+lo = [0.0, 0.0, 0.0]
+hi = [0.4, 0.5, 0.4]
+
+[[fluid_blocks]]
+lo = [0.1, 0.2, 0.1]
+hi = [0.3, 0.36, 0.26]
+"""
+
+
+def edge_counts(triangles: np.ndarray) -> np.ndarray:
+    """How many triangles share each undirected edge."""
+    t = np.asarray(triangles, dtype=np.int64)
+    edges = np.sort(np.concatenate([t[:, [0, 1]], t[:, [1, 2]], t[:, [2, 0]]]), axis=1)
+    return np.unique(edges, axis=0, return_counts=True)[1]
+
+
+def enclosed_volume(points: np.ndarray, triangles: np.ndarray) -> float:
+    """The signed volume a closed, consistently oriented triangle mesh encloses (divergence theorem)."""
+    a, b, c = (points[triangles[:, k]] for k in range(3))
+    return float(np.einsum("ij,ij->i", a, np.cross(b, c)).sum() / 6.0)
+
+
+def run_cli(*args):
+    return subprocess.run(CLI + list(args), capture_output=True, text=True, env=ENV)
+
+
+@pytest.fixture(scope="module")
+def tank_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("tank") / "run"
+    subprocess.run(CLI + ["run", "hydrostatic-tank", "--particles", "1000", "--until", "1.5", "--fps", "2",
+                          "--out", str(out)], capture_output=True, text=True, check=True, env=ENV)
+    done = run_cli("surface", str(out))
+    assert done.returncode == 0, done.stderr
+    return out
+
+
+@pytest.fixture(scope="module")
+def block_run(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("block")
+    (folder / "falling-block.toml").write_text(FALLING_BLOCK)
+    out = folder / "run"
+    subprocess.run(CLI + ["run", str(folder / "falling-block.toml"), "--out", str(out)],
+                   capture_output=True, text=True, check=True, env=ENV)
+    done = run_cli("surface", str(out), "--cube-size", "0.75")
+    assert done.returncode == 0, done.stderr
+    return out
+
+
+def test_settled_tank_surface_is_flat_at_the_mass_level(tank_run):
+    """After 1.5 s at rest, the surface's top (its vertices above mid-depth, 4 r or more from
+    the walls) lies within r of the level the fluid's mass fills at ρ0 (mass conservation), at
+    frame 0 (the lattice) and at the last frame (measured: -0.04 r; -0.22 r to +0.59 r, the
+    surface still rocking). Catches lengths handed to splashsurf in the
+    wrong unit (metres instead of multiples of r: a blob or nothing), a wrong iso level, a
+    mesh built from the wrong frame or with its axes swapped, and a surface that is not flat."""
+    summary = json.loads((tank_run / "summary.json").read_text())
+    r = summary["params"]["particle_radius"]
+    scene = itsph.Scene.builtin("hydrostatic-tank", particles=1000)
+    mass = itsph.Simulation(scene).world.total_mass
+    lo, hi = np.array(scene.container.lo), np.array(scene.container.hi)
+    level = lo[1] + mass / (summary["params"]["rest_density"] * (hi[0] - lo[0]) * (hi[2] - lo[2]))
+    series = read_pvd(tank_run / "surface.pvd")
+    assert [t for t, _ in series] == [t for t, _ in read_pvd(tank_run / "fluid.pvd")]
+    for k in (0, len(series) - 1):
+        v = meshio.read(tank_run / series[k][1]).points
+        inner = np.all((v[:, [0, 2]] > lo[[0, 2]] + 4 * r) & (v[:, [0, 2]] < hi[[0, 2]] - 4 * r), axis=1)
+        top = v[inner & (v[:, 1] > lo[1] + 0.5 * (level - lo[1])), 1]
+        print(f"frame {k}: {len(top)} top vertices, (y - mass level) / r in "
+              f"[{(top.min() - level) / r:+.3f}, {(top.max() - level) / r:+.3f}]")
+        assert len(top) > 50
+        assert np.all(np.abs(top - level) < r)
+
+
+def test_falling_block_surface_is_closed_and_holds_its_volume(block_run):
+    """Every frame of a block falling freely (not yet at the floor): each edge is shared by
+    exactly two triangles (watertight), the triangles face outwards, and the enclosed volume
+    is within 5% of the fluid's mass over ρ0 (measured: -1.8% to -1.9% at cube size 0.75 r; the
+    faces lie about 0.15 r outside the outer particles' cells, the edges and corners are
+    rounded). Catches a writer that drops or scrambles
+    triangles, a mesh clipped by the domain, inverted faces, and a surface of the wrong size."""
+    summary = json.loads((block_run / "summary.json").read_text())
+    params = summary["params"]
+    assert summary["surface"]["status"] == "completed" and summary["surface"]["cube_size"] == 0.75
+    series = read_pvd(block_run / "surface.pvd")
+    assert len(series) == summary["frames"] == 6
+    for t, name in series:
+        mesh = meshio.read(block_run / name)
+        tri = mesh.cells_dict["triangle"]
+        counts = edge_counts(tri)
+        fluid = meshio.read(block_run / name.replace("surface", "fluid"))
+        volume = len(fluid.points) * (2 * params["particle_radius"]) ** 3  # lattice spacing 2r, mass ρ0 (2r)^3
+        rel = enclosed_volume(mesh.points, tri) / volume - 1
+        print(f"t = {t:.3f} s: {len(tri)} triangles, volume / (m / ρ0) - 1 = {rel:+.4f}")
+        assert np.all(counts == 2)
+        assert abs(rel) < 0.05
+        assert mesh.point_data["velocity"].shape == (len(mesh.points), 3)
+    # the last frame falls at g t (interpolated velocity of the vertices)
+    vy = meshio.read(block_run / series[-1][1]).point_data["velocity"][:, 1]
+    assert np.median(vy) == pytest.approx(-9.81 * series[-1][0], rel=0.05)
