@@ -123,3 +123,51 @@ def test_falling_block_surface_is_closed_and_holds_its_volume(block_run):
     # the last frame falls at g t (interpolated velocity of the vertices)
     vy = meshio.read(block_run / series[-1][1]).point_data["velocity"][:, 1]
     assert np.median(vy) == pytest.approx(-9.81 * series[-1][0], rel=0.05)
+
+
+def test_stopped_reconstruction_continues_and_new_parameters_redo_it(block_run, tmp_path, monkeypatch):
+    """A reconstruction stopped at frame 2 leaves frames 0-1 complete and no temporary file;
+    run again it reconstructs frames 2-5 only, giving the meshes an uninterrupted run gives;
+    another iso level reconstructs every frame. Catches a stop that leaves half a mesh, a
+    re-run that redoes finished frames or keeps meshes made with other parameters."""
+    import shutil
+    run = tmp_path / "run"
+    shutil.copytree(block_run, run, ignore=shutil.ignore_patterns("surface*"))
+    real, calls = surface.surface_mesh, []
+
+    def stop_at_third(*args, **kwargs):
+        calls.append(1)
+        if len(calls) == 3:
+            raise KeyboardInterrupt
+        return real(*args, **kwargs)
+    monkeypatch.setattr(surface, "surface_mesh", stop_at_third)
+    with pytest.raises(KeyboardInterrupt):
+        surface.reconstruct_run(run, cube_size=0.75, progress=False)
+    assert sorted(p.name for p in run.glob("*surface*")) == ["surface.pvd", "surface_00000.vtu", "surface_00001.vtu"]
+    record = json.loads((run / "summary.json").read_text())["surface"]
+    assert record["status"] == "interrupted" and record["frames"] == 2
+    monkeypatch.setattr(surface, "surface_mesh", real)
+    written = surface.reconstruct_run(run, cube_size=0.75, progress=False)
+    assert [p.name for p in written] == [f"surface_{k:05d}.vtu" for k in range(2, 6)]
+    for k in range(6):
+        a, b = (meshio.read(d / f"surface_{k:05d}.vtu") for d in (run, block_run))
+        assert np.array_equal(a.points, b.points) and np.array_equal(a.cells_dict["triangle"], b.cells_dict["triangle"])
+    assert json.loads((run / "summary.json").read_text())["surface"]["status"] == "completed"
+    assert len(surface.reconstruct_run(run, cube_size=0.75, progress=False)) == 0
+    assert len(surface.reconstruct_run(run, cube_size=0.75, iso_level=0.5, progress=False)) == 6
+
+
+def test_surface_errors(tmp_path, block_run, monkeypatch, capsys):
+    """A folder that is not a run, a parameter out of range and a missing pysplashsurf each
+    give one clear message (exit code 2) and change no file. Catches a traceback instead of
+    the message, or a reconstruction that starts before its inputs are checked."""
+    from itsph import cli
+    assert cli.main(["surface", str(tmp_path)]) == 2
+    assert "not a run folder (no fluid.pvd)" in capsys.readouterr().err
+    before = {p.name: p.read_bytes() for p in block_run.iterdir()}
+    assert cli.main(["surface", str(block_run), "--iso-level", "1.5"]) == 2
+    assert "iso_level must be a colour-field level, > 0 and < 1, got 1.5" in capsys.readouterr().err
+    monkeypatch.setitem(sys.modules, "pysplashsurf", None)  # import pysplashsurf raises ImportError
+    assert cli.main(["surface", str(block_run)]) == 2
+    assert "pip install itsph[surface]" in capsys.readouterr().err
+    assert {p.name: p.read_bytes() for p in block_run.iterdir()} == before

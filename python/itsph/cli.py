@@ -329,7 +329,8 @@ def _surface(args) -> int:
     from . import surface
     try:
         written = surface.reconstruct_run(args.run_dir, smoothing_length=args.smoothing_length,
-                                          iso_level=args.iso_level, cube_size=args.cube_size)
+                                          iso_level=args.iso_level, cube_size=args.cube_size,
+                                          parallel=args.parallel)
     except ImportError:
         print(f"itsph: {surface.INSTALL_HINT}", file=sys.stderr)
         return 2
@@ -395,6 +396,8 @@ def main(argv=None) -> int:
                      help="colour-field level of the surface, between 0 and 1 (default 0.6)")
     srf.add_argument("--cube-size", type=float, default=1.0,
                      help="marching-cubes cell size in multiples of the particle radius (default 1)")
+    srf.add_argument("--parallel", action="store_true",
+                     help="use splashsurf's threads (faster; without it every run gives the same meshes)")
     args = parser.parse_args(argv)
     try:
         if args.command == "info":

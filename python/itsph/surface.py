@@ -11,7 +11,9 @@ splashsurf; ``pip install itsph[surface]``), which interpolates the SPH "colour 
 (the particles' volume fraction) on a marching-cubes grid and extracts its iso-surface.
 Each frame becomes ``surface_NNNNN.vtu``: triangles, with the particles' velocity
 interpolated to the vertices as point data ``velocity``; ``surface.pvd`` lists them with
-the fluid frames' times. The parameters (smoothing length, iso level, cube size, in
+the fluid frames' times. splashsurf runs on one thread unless ``parallel`` is set: its
+threads change the vertex order and the last bits from run to run, one thread gives the
+same mesh every time. The parameters (smoothing length, iso level, cube size, in
 multiples of the particle radius where they are lengths) go into the run's
 ``summary.json`` under ``surface``.
 
@@ -63,9 +65,11 @@ def check_parameters(smoothing_length: float, iso_level: float, cube_size: float
 
 def surface_mesh(points: np.ndarray, velocity: np.ndarray | None, *, particle_radius: float,
                  rest_density: float = 1000.0, smoothing_length: float = DEFAULTS["smoothing_length"],
-                 iso_level: float = DEFAULTS["iso_level"], cube_size: float = DEFAULTS["cube_size"]) -> meshio.Mesh:
+                 iso_level: float = DEFAULTS["iso_level"], cube_size: float = DEFAULTS["cube_size"],
+                 parallel: bool = False) -> meshio.Mesh:
     """The surface of the particles at `points` [m], (N, 3), as a triangle mesh; with `velocity`
-    [m/s], (N, 3), interpolated to its vertices. No particles: an empty mesh."""
+    [m/s], (N, 3), interpolated to its vertices. No particles: an empty mesh. `parallel`:
+    splashsurf's threads (faster; the mesh then varies in vertex order and last bits)."""
     points = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 3)
     if not len(points):
         return meshio.Mesh(np.zeros((0, 3)), [])
@@ -73,7 +77,8 @@ def surface_mesh(points: np.ndarray, velocity: np.ndarray | None, *, particle_ra
     attrs = {} if velocity is None else {"velocity": np.ascontiguousarray(velocity, dtype=np.float64).reshape(-1, 3)}
     mesh, _ = pss.reconstruction_pipeline(points, attributes_to_interpolate=attrs, particle_radius=particle_radius,
                                           rest_density=rest_density, smoothing_length=smoothing_length,
-                                          cube_size=cube_size, iso_surface_threshold=iso_level)
+                                          cube_size=cube_size, iso_surface_threshold=iso_level,
+                                          multi_threading=parallel)
     vertices = np.array(mesh.mesh.vertices, dtype=np.float64).reshape(-1, 3)
     triangles = np.array(mesh.mesh.triangles, dtype=np.int64).reshape(-1, 3)
     point_data = {name: np.array(a, dtype=np.float64) for name, a in mesh.point_attributes.items()}
@@ -119,7 +124,7 @@ class _Progress:
 
 def reconstruct_run(run_dir: str | os.PathLike, *, smoothing_length: float = DEFAULTS["smoothing_length"],
                     iso_level: float = DEFAULTS["iso_level"], cube_size: float = DEFAULTS["cube_size"],
-                    progress: bool = True) -> list[Path]:
+                    parallel: bool = False, progress: bool = True) -> list[Path]:
     """Write surface_NNNNN.vtu for every frame fluid.pvd lists, and surface.pvd; return the
     paths of the meshes reconstructed now (kept ones are not listed). See the module docstring."""
     run = Path(run_dir)
@@ -145,7 +150,7 @@ def reconstruct_run(run_dir: str | os.PathLike, *, smoothing_length: float = DEF
             path.unlink()
     record = dict(params, units="smoothing_length and cube_size in multiples of particle_radius",
                   particle_radius=radius, tool=f"pysplashsurf {version('pysplashsurf')}",
-                  status="running", frames=0)
+                  parallel=bool(parallel), status="running", frames=0)
     write_json(run / "summary.json", dict(summary, surface=record))  # a stopped reconstruction continues with these
 
     frames, written = [], []
@@ -157,7 +162,7 @@ def reconstruct_run(run_dir: str | os.PathLike, *, smoothing_length: float = DEF
             if not _fresh(out, run / name):
                 fluid = meshio.read(run / name)
                 mesh = surface_mesh(fluid.points, fluid.point_data.get("velocity"), particle_radius=radius,
-                                    rest_density=density, **params)
+                                    rest_density=density, parallel=parallel, **params)
                 atomic_write(out, lambda tmp: meshio.write(tmp, mesh, file_format="vtu"))
                 written.append(out)
                 info = f"{len(mesh.points)} vertices"
