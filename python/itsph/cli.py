@@ -7,6 +7,7 @@
     itsph resume runs/dam-break --until 2
     itsph render runs/dam-break --frames last --color speed
     itsph surface runs/dam-break --smoothing-length 2 --iso-level 0.6 --cube-size 1
+    itsph sweep --scene dam-break --particles 2000 --until 0.5 --quick --dask-workers 2
 """
 from __future__ import annotations
 
@@ -357,10 +358,16 @@ def _info(run_dir: str) -> int:
 
 
 def main(argv=None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv[:1] == ["sweep"]:  # its own parser (itsph.sweep), shared with bench/trade/sweep.py
+        from . import sweep
+        return sweep.main(argv[1:])
     parser = argparse.ArgumentParser(prog="itsph", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
     sub.add_parser("scenes", help="list the built-in scenes")
     sub.add_parser("params", help="list the settings: default, unit, valid range, meaning")
+    sub.add_parser("sweep", help="the speed-accuracy sweep of the schemes on local processes or Dask "
+                   "(itsph sweep --help)", add_help=False)
     run = sub.add_parser("run", help="run a built-in scene and write frames")
     run.add_argument("scene", help="built-in scene name (itsph scenes) or a .toml/.json scene file")
     run.add_argument("--until", type=float, help="simulated end time [s] (default: the scene's)")

@@ -1,0 +1,93 @@
+"""itsph.sweep: the trade sweep's cases on a local pool and on Dask, and a stopped sweep continued."""
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+from itsph.sweep import Case, Results, local_pool, reference_case, run_sweep
+
+UNTIL = 0.04
+TINY = [reference_case("dam-break", 300, UNTIL, 1e-4), Case("dam-break", 300, UNTIL, "global"),
+        Case("dam-break", 300, UNTIL, "individual", 2.0, False),
+        Case("floating-box", 400, UNTIL, "individual")]
+
+
+def without_wall_time(results):
+    """The results with their one measured (machine-dependent) field removed."""
+    return [{k: v for k, v in r.items() if k != "wall_s"} for r in results]
+
+
+@pytest.fixture(scope="module")
+def local_results():
+    with local_pool(2) as pool:
+        return run_sweep(TINY, pool)
+
+
+def test_results_come_back_in_case_order_with_their_series(local_results):
+    """Each result belongs to the case at its position, with a time series to UNTIL and the
+    floating box's trajectory. Catches results paired with the wrong case (as_completed's
+    order leaking out) and a case that ran another scene or scheme."""
+    assert [r["case"] for r in local_results] == [json.loads(c.key()) for c in TINY]
+    for r, c in zip(local_results, TINY):
+        assert r["name"] == c.name and "blew_up" not in r
+        assert r["series"]["t"][-1] == pytest.approx(UNTIL)
+    ref, glob = local_results[0], local_results[1]
+    assert ref["steps"] == round(UNTIL / 1e-4) and glob["steps"] < ref["steps"]
+    assert len(local_results[3]["series"]["body_position"][0]) == 1  # one body
+
+
+def test_dask_local_cluster_gives_the_local_pool_results(local_results):
+    """The same cases on a dask.distributed LocalCluster of 2 worker processes give results
+    equal, field for field and bit for bit, to the local process pool's (all but wall time).
+    Catches a sweep that depends on where it runs: a case that does not travel (pickling),
+    a worker with another thread count or settings, results paired with the wrong case."""
+    distributed = pytest.importorskip("dask.distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, distributed.Client(cluster) as client:
+        assert len(client.scheduler_info()["workers"]) == 2
+        on_dask = run_sweep(TINY, client.get_executor())
+    assert without_wall_time(on_dask) == without_wall_time(local_results)
+
+
+def test_stopped_sweep_continues_where_it_stopped(local_results, tmp_path):
+    """A sweep stopped after its first finished case keeps that case in its results file
+    (complete JSON lines only); run again it runs only the other cases, and the file then
+    holds every case once, equal to an uninterrupted sweep's results. Catches a stop that
+    loses finished cases or leaves half a line, and a re-run that repeats finished cases."""
+    path = tmp_path / "trade.jsonl"
+
+    def stop(result):
+        raise KeyboardInterrupt
+    with pytest.raises(KeyboardInterrupt):
+        run_sweep(TINY, results=path, on_result=stop)
+    first = Results(path).read()
+    assert len(first) == 1 and path.read_text().endswith("\n")
+    ran = []
+    with local_pool(2) as pool:
+        again = run_sweep(TINY, pool, results=path, on_result=ran.append)
+    assert len(ran) == len(TINY) - 1 and first[0]["case"] not in [r["case"] for r in ran]
+    assert without_wall_time(again) == without_wall_time(local_results)
+    stored = Results(path).read()
+    assert sorted(json.dumps(r["case"], sort_keys=True) for r in stored) == sorted(c.key() for c in TINY)
+    assert run_sweep(TINY, results=path, on_result=ran.append) == again and len(ran) == len(TINY) - 1
+
+
+def test_sweep_command_writes_results_and_table(local_results, tmp_path):
+    """`itsph sweep --report-only` on a results file writes the table with the reference and
+    every case; a bad worker count is one clear error. Catches a command that lost its report
+    or its checks when the sweep moved into the package."""
+    path = tmp_path / "dam-break-300.jsonl"
+    for r in local_results[:3]:
+        Results(path).add(r)
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    done = subprocess.run([sys.executable, "-m", "itsph.cli", "sweep", "--scene", "dam-break", "--particles", "300",
+                           "--out", str(tmp_path), "--report-only"], capture_output=True, text=True, env=env)
+    assert done.returncode == 0, done.stderr
+    table = (tmp_path / "dam-break-300-table.md").read_text()
+    assert "reference: constant dt=0.0001" in table
+    assert all(r["name"] in table for r in local_results[1:3])
+    bad = subprocess.run([sys.executable, "-m", "itsph.cli", "sweep", "--workers", "0", "--out", str(tmp_path)],
+                         capture_output=True, text=True, env=env)
+    assert bad.returncode != 0 and "--workers must be >= 1, got 0" in bad.stderr
