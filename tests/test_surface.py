@@ -1,6 +1,7 @@
 """`itsph surface`: triangle surfaces of a run's frames (pysplashsurf), against mass conservation."""
 import json
 import os
+import shutil
 import subprocess
 import sys
 
@@ -130,7 +131,6 @@ def test_stopped_reconstruction_continues_and_new_parameters_redo_it(block_run, 
     run again it reconstructs frames 2-5 only, giving the meshes an uninterrupted run gives;
     another iso level reconstructs every frame. Catches a stop that leaves half a mesh, a
     re-run that redoes finished frames or keeps meshes made with other parameters."""
-    import shutil
     run = tmp_path / "run"
     shutil.copytree(block_run, run, ignore=shutil.ignore_patterns("surface*"))
     real, calls = surface.surface_mesh, []
@@ -171,3 +171,19 @@ def test_surface_errors(tmp_path, block_run, monkeypatch, capsys):
     assert cli.main(["surface", str(block_run)]) == 2
     assert "pip install itsph[surface]" in capsys.readouterr().err
     assert {p.name: p.read_bytes() for p in block_run.iterdir()} == before
+
+
+def test_render_draws_the_surface(block_run, tmp_path):
+    """`itsph render --surface` draws each chosen frame's surface mesh in place of the
+    particles (a picture other than the particles' one), and without surfaces says to run
+    `itsph surface` first. Catches a render that ignores the surface or draws a stale series."""
+    pytest.importorskip("matplotlib")
+    from itsph import cli, render
+    assert cli.main(["render", str(block_run), "--frames", "last", "--surface", "--out", str(tmp_path / "s")]) == 0
+    assert cli.main(["render", str(block_run), "--frames", "last", "--out", str(tmp_path / "p")]) == 0
+    drawn, particles = (tmp_path / d / "frame_00005.png" for d in ("s", "p"))
+    assert drawn.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and drawn.read_bytes() != particles.read_bytes()
+    bare = tmp_path / "bare"
+    shutil.copytree(block_run, bare, ignore=shutil.ignore_patterns("surface*"))
+    with pytest.raises(ValueError, match="run itsph surface"):
+        render.render_run(bare, surface=True)

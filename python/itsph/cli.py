@@ -315,7 +315,8 @@ def _drive(sim, out: Path, run: dict, resume_frames: int | None) -> int:
 
 def _render(args) -> int:
     try:
-        written = render.render_run(args.run_dir, frames=args.frames, color=args.color, out=args.out)
+        written = render.render_run(args.run_dir, frames=args.frames, color=args.color, out=args.out,
+                                    surface=args.surface)
     except ImportError:
         print(f"itsph: {render.INSTALL_HINT}", file=sys.stderr)
         return 2
@@ -394,6 +395,8 @@ def main(argv=None) -> int:
     ren.add_argument("--color", choices=["speed", "active"], default="speed",
                      help="colour particles by speed |v| (default) or by the active flag of the last step")
     ren.add_argument("--out", help="folder for the PNGs (default RUN_DIR/render)")
+    ren.add_argument("--surface", action="store_true",
+                     help="draw the fluid as its surface meshes (written by itsph surface) instead of particles")
     srf = sub.add_parser("surface", help="a triangle surface per frame (surface_NNNNN.vtu, surface.pvd; "
                          "needs pysplashsurf: pip install itsph[surface])")
     srf.add_argument("run_dir")

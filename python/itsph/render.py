@@ -84,13 +84,39 @@ def _outline(points: np.ndarray) -> np.ndarray:
     return np.array(lower[:-1] + upper[:-1])
 
 
+def _draw_surface(ax, surface: meshio.Mesh, vmax: float | None):
+    """The triangles of `surface` (surface_NNNNN.vtu) seen from +z: far ones first, each
+    coloured by the speed at its vertices and shaded by how much it faces the viewer."""
+    from matplotlib import colormaps
+    from matplotlib.collections import PolyCollection
+    from matplotlib.colors import Normalize
+    x = np.asarray(surface.points)
+    tri = surface.cells_dict.get("triangle", np.zeros((0, 3), dtype=np.int64))
+    corners = x[tri]                                      # (T, 3 corners, 3)
+    order = np.argsort(corners[:, :, 2].mean(axis=1), kind="stable")
+    corners = corners[order]
+    normal = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
+    facing = np.abs(normal[:, 2]) / np.maximum(np.linalg.norm(normal, axis=1), 1e-300)
+    v = surface.point_data.get("velocity")
+    speed = np.zeros(len(tri)) if v is None else np.linalg.norm(np.asarray(v)[tri[order]], axis=2).mean(axis=1)
+    norm = Normalize(0.0, vmax if vmax else max(float(speed.max(initial=0.0)), 1e-9))
+    rgba = colormaps["viridis"](norm(speed))
+    rgba[:, :3] *= (0.45 + 0.55 * facing)[:, None]
+    ax.add_collection(PolyCollection(corners[:, :, :2], facecolors=rgba, edgecolors="none"))
+    return norm
+
+
 def render_frame(path: Path, mesh: meshio.Mesh, boundary: np.ndarray, *, color: str = "speed",
                  time: float | None = None, vmax: float | None = None, title: str = "",
-                 bodies: meshio.Mesh | None = None) -> Path:
+                 bodies: meshio.Mesh | None = None, surface: meshio.Mesh | None = None) -> Path:
     """One PNG: fluid particles of `mesh` on the x–y plane over grey boundary particles, with
-    the rigid bodies of `bodies` (hexahedra, as in bodies_NNNNN.vtu) drawn as outlines on top."""
+    the rigid bodies of `bodies` (hexahedra, as in bodies_NNNNN.vtu) drawn as outlines on top.
+    With `surface` (a triangle mesh, as in surface_NNNNN.vtu) the fluid is drawn as that
+    surface, coloured by speed, instead of its particles."""
     if color not in COLORS:
         raise ValueError(f"--color must be one of {', '.join(COLORS)}, got {color!r}")
+    if surface is not None and color != "speed":
+        raise ValueError(f"--color {color} colours particles; a surface is coloured by speed")
     Figure, Canvas = _matplotlib()
     x = np.asarray(mesh.points)
     order = np.argsort(x[:, 2], kind="stable")  # viewed from +z: nearer particles drawn on top
@@ -102,7 +128,11 @@ def render_frame(path: Path, mesh: meshio.Mesh, boundary: np.ndarray, *, color: 
     if len(boundary):
         ax.scatter(boundary[:, 0], boundary[:, 1], s=float(np.clip(2000.0 / len(boundary), 0.3, 4.0)), c="0.7",
                    linewidths=0, label="boundary")
-    if color == "speed":
+    if surface is not None:
+        from matplotlib.cm import ScalarMappable
+        norm = _draw_surface(ax, surface, vmax)
+        fig.colorbar(ScalarMappable(norm, "viridis"), ax=ax, label="speed |v| [m/s]")
+    elif color == "speed":
         if "velocity" not in mesh.point_data:
             raise ValueError(f"{path.name}: the frame has no 'velocity' array")
         speed = np.linalg.norm(np.asarray(mesh.point_data["velocity"]).reshape(len(x), -1)[order], axis=1)
@@ -157,12 +187,13 @@ def render_timeline(path: Path, steps: dict[str, np.ndarray], title: str = "") -
 
 
 def render_run(run_dir: str | os.PathLike, frames: str = "last", color: str = "speed",
-               out: str | os.PathLike | None = None) -> list[Path]:
+               out: str | os.PathLike | None = None, surface: bool = False) -> list[Path]:
     """PNGs of the chosen frames of a run folder (frame_NNNNN.png) and timeline.png; returns their paths.
 
     Frames are those fluid.pvd lists (the complete ones). The speed colour scale is
     shared by all rendered frames. timeline.png needs steps.csv (written by
-    `itsph run`); without it the timeline is skipped.
+    `itsph run`); without it the timeline is skipped. With `surface`, the fluid is drawn
+    as the meshes surface.pvd lists (written by `itsph surface`).
     """
     run = Path(run_dir)
     pvd = run / "fluid.pvd"
@@ -173,6 +204,15 @@ def render_run(run_dir: str | os.PathLike, frames: str = "last", color: str = "s
     _matplotlib()  # fail before doing any work
     series = read_pvd(pvd)
     chosen = select_frames(frames, len(series))
+    surfaces = []
+    if surface:
+        spvd = run / "surface.pvd"
+        surfaces = read_pvd(spvd) if spvd.is_file() else []
+        if color != "speed":
+            raise ValueError(f"--color {color} colours particles; a surface is coloured by speed")
+        if len(surfaces) < len(series):
+            raise ValueError(f"{spvd}: lists {len(surfaces)} surfaces for {len(series)} frames; "
+                             f"run itsph surface {run} first")
     out_dir = Path(out) if out is not None else run / "render"
     out_dir.mkdir(parents=True, exist_ok=True)
     bpath = run / "boundary.vtu"
@@ -187,7 +227,8 @@ def render_run(run_dir: str | os.PathLike, frames: str = "last", color: str = "s
     def bodies_of(i):
         return meshio.read(run / body_series[i][1]) if i < len(body_series) else None
     written = [render_frame(out_dir / f"frame_{i:05d}.png", m, boundary, color=color, time=t, vmax=vmax,
-                            title=f"{run.name} frame {i}", bodies=bodies_of(i)) for i, t, m in meshes]
+                            title=f"{run.name} frame {i}", bodies=bodies_of(i),
+                            surface=meshio.read(run / surfaces[i][1]) if surface else None) for i, t, m in meshes]
     steps = run / "steps.csv"
     if steps.is_file():
         written.append(render_timeline(out_dir / "timeline.png", read_steps(steps), title=f"{run.name}: time steps"))
