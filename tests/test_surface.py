@@ -187,3 +187,33 @@ def test_render_draws_the_surface(block_run, tmp_path):
     shutil.copytree(block_run, bare, ignore=shutil.ignore_patterns("surface*"))
     with pytest.raises(ValueError, match="run itsph surface"):
         render.render_run(bare, surface=True)
+
+
+#: What blender-sequence-loader (0.4, bseq/importer.py) turns into Blender geometry: points
+#: from every cell block, edges from lines, faces from triangles and quads, the outer faces
+#: of tetrahedra and hexahedra; it copies point data of 1 to 3 components as attributes.
+BLENDER_CELLS = {"vertex", "line", "triangle", "quad", "tetra", "hexahedron"}
+
+
+def test_frames_are_sequences_blender_sequence_loader_reads(block_run, tmp_path):
+    """Every per-frame file of a run with a body and of a surfaced run forms a sequence
+    NAME_00000.vtu, NAME_00001.vtu, ... (what the loader's fileseq detects) as long as its
+    .pvd, holds only cell types the loader draws, and point data it can attach (1-3
+    components). Catches a writer switching to a cell type Blender would show as nothing
+    (polyhedra, poly-vertices), point data the loader drops, or a gap in a sequence."""
+    body_run = tmp_path / "body"
+    subprocess.run(CLI + ["run", "floating-box", "--particles", "400", "--until", "0.02", "--fps", "100",
+                          "--out", str(body_run)], capture_output=True, text=True, check=True, env=ENV)
+    checked = set()
+    for run in (block_run, body_run):
+        for pvd in run.glob("*.pvd"):
+            series = read_pvd(pvd)
+            assert [name for _, name in series] == [f"{pvd.stem}_{k:05d}.vtu" for k in range(len(series))]
+            for _, name in series:
+                mesh = meshio.read(run / name)
+                assert {c.type for c in mesh.cells} <= BLENDER_CELLS, name
+                for key, a in mesh.point_data.items():
+                    assert len(a) == len(mesh.points) and (a.ndim == 1 or a.shape[1] <= 3), (name, key)
+            checked.add(pvd.stem)
+    assert checked >= {"fluid", "surface", "bodies", "boundary"}
+    assert {c.type for c in meshio.read(block_run / "surface_00000.vtu").cells} == {"triangle"}
