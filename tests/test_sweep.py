@@ -21,18 +21,26 @@ def without_wall_time(results):
 
 @pytest.fixture(scope="module")
 def local_results():
-    with local_pool(2) as pool:
-        return run_sweep(TINY, pool)
+    old = os.environ.pop("OMP_NUM_THREADS", None)  # the pool's workers get 1 thread on their own
+    try:
+        with local_pool(2) as pool:
+            return run_sweep(TINY, pool)
+    finally:
+        if old is not None:
+            os.environ["OMP_NUM_THREADS"] = old
 
 
 def test_results_come_back_in_case_order_with_their_series(local_results):
     """Each result belongs to the case at its position, with a time series to UNTIL and the
-    floating box's trajectory. Catches results paired with the wrong case (as_completed's
-    order leaking out) and a case that ran another scene or scheme."""
+    floating box's trajectory, run on one OpenMP thread per worker though the parent's
+    OMP_NUM_THREADS is unset. Catches results paired with the wrong case (as_completed's
+    order leaking out), a case that ran another scene or scheme, and workers that each take
+    every core (measured before the fix: 26 tiny cases in 211 s instead of 9 s)."""
     assert [r["case"] for r in local_results] == [json.loads(c.key()) for c in TINY]
     for r, c in zip(local_results, TINY):
         assert r["name"] == c.name and "blew_up" not in r
         assert r["series"]["t"][-1] == pytest.approx(UNTIL)
+        assert r["threads"] == 1
     ref, glob = local_results[0], local_results[1]
     assert ref["steps"] == round(UNTIL / 1e-4) and glob["steps"] < ref["steps"]
     assert len(local_results[3]["series"]["body_position"][0]) == 1  # one body

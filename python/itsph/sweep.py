@@ -97,8 +97,7 @@ def settings(case: Case) -> dict:
 
 def run_case(case: Case) -> dict:
     """One run: wall time, steps, active fraction, and its time series (lists, JSON-ready)."""
-    os.environ.setdefault("OMP_NUM_THREADS", "1")
-    import itsph
+    import itsph  # (the worker's OpenMP thread count was fixed when it loaded itsph: see local_pool)
     from itsph import metrics
     scene = itsph.Scene.builtin(case.scene, particles=case.particles, **settings(case))
     sim = itsph.Simulation(scene)
@@ -112,7 +111,7 @@ def run_case(case: Case) -> dict:
         return out
     out.update(wall_s=time.perf_counter() - start, steps=sim.stats["steps"],
                avg_active_fraction=sim.stats["avg_active_fraction"], evaluations=sim.stats["evaluations"],
-               fluid_particles=sim.world.fluid_count, threads=int(os.environ["OMP_NUM_THREADS"]),
+               fluid_particles=sim.world.fluid_count, threads=_threads(),
                series={k: np.asarray(getattr(rec, k)).tolist() for k in
                        ("t", "front", "density_mean", "density_max_compression", "energy", "body_position",
                         "body_orientation")},
@@ -205,10 +204,48 @@ class Results:
         atomic_write(self.path, lambda tmp: Path(tmp).write_text(text))
 
 
-def local_pool(workers: int = 2) -> ProcessPoolExecutor:
-    """A pool of fresh ("spawn") processes: a forked child of a process that already ran
-    OpenMP threads can hang in them."""
-    return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
+def _threads() -> int | None:
+    """OMP_NUM_THREADS of this process (None: unset, OpenMP's default of one per core)."""
+    value = os.environ.get("OMP_NUM_THREADS")
+    return int(value) if value and value.isdigit() else None
+
+
+class _SpawnProcess(multiprocessing.context.SpawnProcess):
+    """A fresh process started with OMP_NUM_THREADS = `threads` (OpenMP reads it once, when
+    the worker loads itsph, before any case runs)."""
+    threads = 1
+
+    def start(self) -> None:
+        old = os.environ.get("OMP_NUM_THREADS")
+        os.environ["OMP_NUM_THREADS"] = str(self.threads)
+        try:
+            super().start()
+        finally:
+            if old is None:
+                del os.environ["OMP_NUM_THREADS"]
+            else:
+                os.environ["OMP_NUM_THREADS"] = old
+
+
+class _SpawnContext(multiprocessing.context.SpawnContext):
+    """The spawn context, its processes started with `threads` OpenMP threads."""
+
+    def __init__(self, threads: int) -> None:
+        super().__init__()
+        self.threads = int(threads)
+
+    def Process(self, *args, **kwargs) -> _SpawnProcess:  # noqa: N802 (multiprocessing's name)
+        process = _SpawnProcess(*args, **kwargs)
+        process.threads = self.threads
+        return process
+
+
+def local_pool(workers: int = 2, threads: int = 1) -> ProcessPoolExecutor:
+    """`workers` fresh ("spawn") processes of `threads` OpenMP threads each (one by default:
+    cases, not threads, share the cores). Spawned, not forked: a forked child of a process
+    that already ran OpenMP threads can hang in them. (Dask's workers also start with
+    OMP_NUM_THREADS=1: distributed.nanny.pre-spawn-environ.)"""
+    return ProcessPoolExecutor(max_workers=workers, mp_context=_SpawnContext(threads))
 
 
 def run_sweep(all_cases: Iterable[Case], executor: Executor | None = None, *,
