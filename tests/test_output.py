@@ -257,3 +257,16 @@ def test_body_time_series_has_one_row_per_body_per_step():
         assert tuple(row[16:19]) == state["fluid_force"] and tuple(row[19:22]) == state["fluid_torque"]
     free_fall = sim.body_history(body=0)
     assert np.allclose(free_fall[:, 11], -9.81 * free_fall[:, 1], rtol=1e-9)  # vy = -g t before it reaches the water
+
+
+def test_run_files_have_the_usual_permissions(tmp_path):
+    """Files written atomically get 0666 less the umask, as open() gives, so a run folder can
+    be read by others (a Blender user, a cluster's other account). Catches the owner-only
+    0600 of the temporary file they are written under."""
+    from itsph.atomic import atomic_write
+    old = os.umask(0o022)
+    try:
+        atomic_write(tmp_path / "a.txt", lambda tmp: open(tmp, "w").write("x"))
+    finally:
+        os.umask(old)
+    assert (tmp_path / "a.txt").stat().st_mode & 0o777 == 0o644
