@@ -217,3 +217,19 @@ def test_frames_are_sequences_blender_sequence_loader_reads(block_run, tmp_path)
             checked.add(pvd.stem)
     assert checked >= {"fluid", "surface", "bodies", "boundary"}
     assert {c.type for c in meshio.read(block_run / "surface_00000.vtu").cells} == {"triangle"}
+
+
+def test_blender_renders_the_surface(block_run, tmp_path):
+    """With the optional bpy package (Blender as a module; not in CI), `itsph blender`
+    renders the last frame with Cycles: the water's blue covers part of the picture, neither
+    nothing nor all of it. Catches a camera that looks away, a surface not loaded or put on
+    another axis, and a render that writes no PNG."""
+    pytest.importorskip("bpy")
+    from matplotlib.image import imread
+    from itsph import cli
+    out = tmp_path / "frame.png"
+    assert cli.main(["blender", str(block_run), "--out", str(out), "--samples", "2", "--resolution", "160", "100"]) == 0
+    rgb = imread(out)[:, :, :3]
+    blue = (rgb[:, :, 2] > rgb[:, :, 0] + 0.15).mean()
+    print(f"blue fraction {blue:.3f}")
+    assert rgb.shape[:2] == (100, 160) and 0.01 < blue < 0.6

@@ -7,6 +7,7 @@
     itsph resume runs/dam-break --until 2
     itsph render runs/dam-break --frames last --color speed
     itsph surface runs/dam-break --smoothing-length 2 --iso-level 0.6 --cube-size 1
+    itsph blender runs/dam-break --frame last
     itsph sweep --scene dam-break --particles 2000 --until 0.5 --quick --dask-workers 2
 """
 from __future__ import annotations
@@ -341,6 +342,18 @@ def _surface(args) -> int:
     return 0
 
 
+def _blender(args) -> int:
+    from . import blender
+    try:
+        path = blender.render_frame(args.run_dir, frame=args.frame, out=args.out, samples=args.samples,
+                                    resolution=tuple(args.resolution))
+    except ImportError:
+        print(f"itsph: {blender.INSTALL_HINT}", file=sys.stderr)
+        return 2
+    print(path)
+    return 0
+
+
 def _info(run_dir: str) -> int:
     path = Path(run_dir) / "summary.json"
     try:
@@ -408,6 +421,13 @@ def main(argv=None) -> int:
                      help="marching-cubes cell size in multiples of the particle radius (default 1)")
     srf.add_argument("--parallel", action="store_true",
                      help="use splashsurf's threads (faster; without it every run gives the same meshes)")
+    bl = sub.add_parser("blender", help="a Blender (Cycles) picture of one frame: its surface, bodies and walls "
+                        "(needs bpy: pip install itsph[blender])")
+    bl.add_argument("run_dir")
+    bl.add_argument("--frame", default="last", help="frame number or last (default)")
+    bl.add_argument("--out", help="PNG path (default RUN_DIR/render/blender_NNNNN.png)")
+    bl.add_argument("--samples", type=int, default=16, help="Cycles samples per pixel (default 16)")
+    bl.add_argument("--resolution", type=int, nargs=2, default=[640, 400], metavar=("W", "H"))
     args = parser.parse_args(argv)
     try:
         if args.command == "info":
@@ -416,6 +436,8 @@ def main(argv=None) -> int:
             return _render(args)
         if args.command == "surface":
             return _surface(args)
+        if args.command == "blender":
+            return _blender(args)
         if args.command == "resume":
             return _resume(args)
         if args.command == "params":
