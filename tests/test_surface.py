@@ -233,3 +233,25 @@ def test_blender_renders_the_surface(block_run, tmp_path):
     blue = (rgb[:, :, 2] > rgb[:, :, 0] + 0.15).mean()
     print(f"blue fraction {blue:.3f}")
     assert rgb.shape[:2] == (100, 160) and 0.01 < blue < 0.6
+
+
+def test_resumed_run_keeps_earlier_surfaces(tmp_path):
+    """`itsph resume` from a checkpoint at frame 2 of 0-3 drops the surfaces after it and keeps
+    the rest with their parameters; `itsph surface` then reconstructs the new frames only,
+    with surface.pvd listing the fluid's frames. Catches stale surfaces of dropped frames
+    shown with the new particles, and a re-run that redoes the whole run."""
+    (tmp_path / "falling-block.toml").write_text(FALLING_BLOCK)
+    run = tmp_path / "run"
+    subprocess.run(CLI + ["run", str(tmp_path / "falling-block.toml"), "--out", str(run), "--until", "0.05",
+                          "--checkpoint-every", "0.03"], capture_output=True, text=True, check=True, env=ENV)
+    assert run_cli("surface", str(run), "--cube-size", "0.75").returncode == 0
+    assert len(read_pvd(run / "surface.pvd")) == 4
+    subprocess.run(CLI + ["resume", str(run), "--until", "0.08"], capture_output=True, text=True, check=True, env=ENV)
+    record = json.loads((run / "summary.json").read_text())["surface"]
+    assert record["cube_size"] == 0.75 and record["frames"] == 3
+    kept = {p.name: p.stat().st_mtime_ns for p in run.glob("surface_*.vtu")}
+    assert sorted(kept) == [f"surface_{k:05d}.vtu" for k in range(3)]
+    written = surface.reconstruct_run(run, cube_size=0.75, progress=False)
+    assert [p.name for p in written] == [f"surface_{k:05d}.vtu" for k in range(3, 5)]
+    assert [t for t, _ in read_pvd(run / "surface.pvd")] == [t for t, _ in read_pvd(run / "fluid.pvd")]
+    assert {n: (run / n).stat().st_mtime_ns for n in kept} == kept

@@ -233,6 +233,15 @@ def _resume(args) -> int:
     return _drive(sim, out, run, resume_frames=int(run["frames"]))
 
 
+def _surface_record(out: Path) -> dict | None:
+    """The `surface` entry (itsph surface's parameters) of a run folder's summary, if any."""
+    try:
+        record = json.loads((out / "summary.json").read_text()).get("surface")
+    except (OSError, ValueError, AttributeError):
+        return None
+    return record if isinstance(record, dict) else None
+
+
 def _drive(sim, out: Path, run: dict, resume_frames: int | None) -> int:
     """Run sim to run['until'], writing frames every 1/fps, checkpoints, and the summary.
 
@@ -255,6 +264,10 @@ def _drive(sim, out: Path, run: dict, resume_frames: int | None) -> int:
     # SIGINT and SIGTERM only set a flag, or stop the engine, from here until the summary is written.
     with _StopOnSignals() as stop:
         writer = FrameWriter(out, sim, resume_frames=resume_frames)
+        surfaces = None  # the surfaces (itsph surface) of the frames kept by a resumed run
+        if resume_frames is not None:
+            from .surface import keep_frames
+            surfaces = keep_frames(out, resume_frames, _surface_record(out))
         if run.get("probe_rate") is not None:
             if resume_frames is None:
                 sim.record_probes(out / "probes.csv", run["probe_rate"])
@@ -305,6 +318,7 @@ def _drive(sim, out: Path, run: dict, resume_frames: int | None) -> int:
             "params": {name: getattr(p, name) for name in PARAMETERS},
             "stats": sim.stats, "frames": len(writer.frames), "checkpoint_every": ck_every,
             "resumed_from_frame": None if resume_frames is None else resume_frames - 1,
+            **({"surface": surfaces} if surfaces else {}),
             "machine": machine(), "version": __version__})
     if error:
         print(f"itsph: {error}", file=sys.stderr)

@@ -21,7 +21,8 @@ Files follow the run folder's rules (:mod:`itsph.atomic`): each mesh is written 
 temporary name and renamed into place, so a stopped reconstruction never leaves half a
 file. Run again with the same parameters, it keeps the meshes that are newer than their
 fluid frame and reconstructs the rest; with other parameters, or after the run was
-resumed (its summary no longer names them), it reconstructs every frame.
+`itsph resume` keeps the surfaces of the frames before its checkpoint (see
+:func:`keep_frames`), so running this again after it reconstructs the new frames only.
 """
 from __future__ import annotations
 
@@ -83,6 +84,22 @@ def surface_mesh(points: np.ndarray, velocity: np.ndarray | None, *, particle_ra
     triangles = np.array(mesh.mesh.triangles, dtype=np.int64).reshape(-1, 3)
     point_data = {name: np.array(a, dtype=np.float64) for name, a in mesh.point_attributes.items()}
     return meshio.Mesh(vertices, [("triangle", triangles)] if len(triangles) else [], point_data=point_data)
+
+
+def keep_frames(run_dir: str | os.PathLike, frames: int, record: dict | None) -> dict | None:
+    """For a run continued after its first `frames` frames: drop the later surface meshes,
+    list the rest in surface.pvd, and return the summary's `surface` record to carry over
+    (None when the run had no surfaces)."""
+    run = Path(run_dir)
+    for path in run.glob("surface_[0-9][0-9][0-9][0-9][0-9].vtu"):
+        if int(path.stem.split("_")[1]) >= frames:
+            path.unlink()
+    pvd = run / "surface.pvd"
+    if not pvd.is_file():
+        return None
+    series = read_pvd(pvd)[:frames]
+    write_pvd(pvd, series)
+    return None if not record else dict(record, frames=len(series), status="interrupted")
 
 
 def _summary(run: Path) -> dict:
