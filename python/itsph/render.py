@@ -1,4 +1,4 @@
-"""PNG previews of a run folder: particles projected on the x–y plane, and a Δt/active timeline.
+"""PNG previews of a run folder: particles (or surfaces) projected on the x–y plane, and a Δt/active timeline.
 
 Needs matplotlib (``pip install itsph[render]``); it is imported only when a
 picture is drawn, and always with the non-interactive Agg canvas, so this works

@@ -91,15 +91,20 @@ def keep_frames(run_dir: str | os.PathLike, frames: int, record: dict | None) ->
     list the rest in surface.pvd, and return the summary's `surface` record to carry over
     (None when the run had no surfaces)."""
     run = Path(run_dir)
-    for path in run.glob("surface_[0-9][0-9][0-9][0-9][0-9].vtu"):
-        if int(path.stem.split("_")[1]) >= frames:
-            path.unlink()
+    _drop_meshes(run, lambda k: k >= frames)
     pvd = run / "surface.pvd"
     if not pvd.is_file():
         return None
     series = read_pvd(pvd)[:frames]
     write_pvd(pvd, series)
     return None if not record else dict(record, frames=len(series), status="interrupted")
+
+
+def _drop_meshes(run: Path, drop) -> None:
+    """Delete the surface_NNNNN.vtu of `run` whose frame number k has drop(k)."""
+    for path in run.glob("surface_[0-9][0-9][0-9][0-9][0-9].vtu"):
+        if drop(int(path.stem.split("_")[1])):
+            path.unlink()
 
 
 def _summary(run: Path) -> dict:
@@ -161,10 +166,8 @@ def reconstruct_run(run_dir: str | os.PathLike, *, smoothing_length: float = DEF
     series = read_pvd(pvd)
     previous = summary.get("surface") or {}
     same = all(previous.get(k) == v for k, v in params.items())
-    # meshes of frames the run no longer has (a resumed run dropped them) go first
-    for path in run.glob("surface_[0-9][0-9][0-9][0-9][0-9].vtu"):
-        if int(path.stem.split("_")[1]) >= len(series) or not same:
-            path.unlink()
+    # meshes of frames the run no longer has, or made with other parameters, go first
+    _drop_meshes(run, lambda k: k >= len(series) or not same)
     record = dict(params, units="smoothing_length and cube_size in multiples of particle_radius",
                   particle_radius=radius, tool=f"pysplashsurf {version('pysplashsurf')}",
                   parallel=bool(parallel), status="running", frames=0)
