@@ -8,9 +8,9 @@ and the static boundary particles (boundary.vtu, as grey spheres, without the wa
 the camera's side) are drawn too. itsph's y axis
 (up) becomes Blender's z. The camera looks at the frame's bounding box from the front and
 above; the picture is rendered with Cycles on the CPU (`samples` per pixel) and written as
-a PNG atomically. `bpy` is Blender as a Python module: its wheels exist for one Python
-version per Blender release (4.2-4.5: Python 3.11, numpy < 2), so it is an extra of its
-own, not part of the test extra.
+a PNG atomically. `bpy` is Blender as a Python module, built for one Python version per
+Blender release (bpy 4.5.17: Python 3.11, numpy < 2, a 373 MB wheel), so it is an extra of
+its own, not part of the test extra.
 """
 from __future__ import annotations
 
