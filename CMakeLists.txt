@@ -41,6 +41,7 @@ add_library(itsph_engine STATIC
   cpp/stepping/individual_binned_scheme.cpp
   cpp/rigid/bullet_world.cpp
   cpp/rigid/body_coupling.cpp
+  cpp/rigid/mesh_shape.cpp
   cpp/world/world.cpp
   cpp/scenes/scene_setup.cpp
   cpp/scenes/scenes.cpp

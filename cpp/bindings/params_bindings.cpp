@@ -8,6 +8,7 @@
 namespace py = pybind11;
 using namespace itsph;
 using itsph::bindings::to_vec3;
+using itsph::bindings::to_vec3s;
 using itsph::bindings::vec3_tuple;
 
 namespace {
@@ -116,7 +117,78 @@ void register_params(py::module_& m) {
                    ", hi=" + py::repr(vec3_tuple(b.hi)).cast<std::string>() + ")";
         });
 
-    py::class_<RigidBodySettings>(m, "RigidBodySettings", "A dynamic box coupled to the fluid through Bullet; SI units")
+    py::class_<MeshShape, std::shared_ptr<MeshShape>>(
+        m, "MeshShape",
+        "A closed triangle mesh in its body frame (centre of mass at 0, principal axes), read and measured by "
+        "itsph.mesh; immutable")
+        .def(py::init([](const std::string& file, py::handle vertices, py::handle triangles, Real volume,
+                         py::handle inertia_per_density, const std::vector<py::handle>& pieces,
+                         const std::vector<py::handle>& planes, py::handle surface) {
+                 auto s = std::make_shared<MeshShape>();
+                 s->file = file;
+                 s->vertices = to_vec3s(vertices, "vertices");
+                 auto t = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(triangles);
+                 if (!t || t.ndim() != 2 || t.shape(1) != 3) throw py::value_error("triangles must have shape (F, 3)");
+                 auto r = t.unchecked<2>();
+                 for (py::ssize_t f = 0; f < t.shape(0); ++f) {
+                     std::array<Index, 3> tri;
+                     for (int c = 0; c < 3; ++c) {
+                         if (r(f, c) < 0 || r(f, c) >= static_cast<std::int64_t>(s->vertices.size()))
+                             throw py::value_error("triangles[" + std::to_string(f) + "] = " + std::to_string(r(f, c)) +
+                                                   " is not a vertex index (" + std::to_string(s->vertices.size()) +
+                                                   " vertices)");
+                         tri[c] = static_cast<Index>(r(f, c));
+                     }
+                     s->triangles.push_back(tri);
+                 }
+                 s->volume = volume;
+                 s->inertia_per_density = to_vec3(inertia_per_density, "inertia_per_density");
+                 for (const py::handle& p : pieces) s->pieces.push_back(to_vec3s(p, "pieces"));
+                 for (const py::handle& p : planes) {
+                     auto a = py::array_t<Real, py::array::c_style | py::array::forcecast>::ensure(p);
+                     if (!a || a.ndim() != 2 || a.shape(1) != 4) throw py::value_error("planes must be (P, 4) arrays (n, d)");
+                     std::vector<Eigen::Vector4d> rows;
+                     for (py::ssize_t i = 0; i < a.shape(0); ++i)
+                         rows.emplace_back(a.at(i, 0), a.at(i, 1), a.at(i, 2), a.at(i, 3));
+                     s->planes.push_back(std::move(rows));
+                 }
+                 s->surface = to_vec3s(surface, "surface");
+                 return s;
+             }),
+             py::arg("file"), py::arg("vertices"), py::arg("triangles"), py::arg("volume"),
+             py::arg("inertia_per_density"), py::arg("pieces"), py::arg("planes"), py::arg("surface"))
+        .def_readonly("file", &MeshShape::file)
+        .def_readonly("volume", &MeshShape::volume, "[m^3]")
+        .def_property_readonly("vertices", [](const MeshShape& s) {
+            py::array_t<Real> out({static_cast<py::ssize_t>(s.vertices.size()), py::ssize_t(3)});
+            for (std::size_t i = 0; i < s.vertices.size(); ++i)
+                for (int c = 0; c < 3; ++c) out.mutable_at(i, c) = s.vertices[i][c];
+            return out;
+        }, "(V, 3) body frame [m] (a copy)")
+        .def_property_readonly("triangles", [](const MeshShape& s) {
+            py::array_t<std::int64_t> out({static_cast<py::ssize_t>(s.triangles.size()), py::ssize_t(3)});
+            for (std::size_t i = 0; i < s.triangles.size(); ++i)
+                for (int c = 0; c < 3; ++c) out.mutable_at(i, c) = s.triangles[i][c];
+            return out;
+        }, "(F, 3) vertex indices (a copy)")
+        .def_property_readonly("surface_count", [](const MeshShape& s) { return s.surface.size(); },
+                               "number of boundary particles")
+        .def_property_readonly("piece_count", [](const MeshShape& s) { return s.pieces.size(); },
+                               "number of convex pieces (Bullet and the guard)")
+        .def("winding_numbers", [](const MeshShape& s, py::handle points) {
+            const std::vector<Vec3> p = to_vec3s(points, "points");
+            std::vector<Real> out(p.size());
+            for (std::size_t i = 0; i < p.size(); ++i) out[i] = s.winding_number(p[i]);
+            return out;
+        }, py::arg("points"), "generalised winding number of each body-frame point (1 inside, 0 outside)")
+        .def("distances", [](const MeshShape& s, py::handle points) {
+            const std::vector<Vec3> p = to_vec3s(points, "points");
+            std::vector<Real> out(p.size());
+            for (std::size_t i = 0; i < p.size(); ++i) out[i] = s.distance(p[i]);
+            return out;
+        }, py::arg("points"), "distance of each body-frame point from the nearest triangle [m]");
+
+    py::class_<RigidBodySettings>(m, "RigidBodySettings", "A dynamic box, or a mesh body (dynamic or static), coupled to the fluid through Bullet; SI units")
         .def(py::init<>())
         .def_property(
             "size", [](const RigidBodySettings& b) { return vec3_tuple(b.size); },
@@ -148,6 +220,14 @@ void register_params(py::module_& m) {
             [](RigidBodySettings& b, py::handle v) { b.angular_velocity = to_vec3(v, "angular_velocity"); }, "[rad/s]")
         .def_readwrite("friction", &RigidBodySettings::friction)
         .def_readwrite("restitution", &RigidBodySettings::restitution)
+        .def_property(
+            "mesh", [](const RigidBodySettings& b) { return std::const_pointer_cast<MeshShape>(b.mesh); },
+            [](RigidBodySettings& b, std::shared_ptr<MeshShape> m) { b.mesh = std::move(m); },
+            "the body's triangle mesh (MeshShape), None for a box")
+        .def_property(
+            "box_centre", [](const RigidBodySettings& b) { return vec3_tuple(b.box_centre); },
+            [](RigidBodySettings& b, py::handle v) { b.box_centre = to_vec3(v, "box_centre"); },
+            "centre of the bounding box `size` in the body frame [m] (0 for a box)")
         .def_property_readonly("mass", &RigidBodySettings::mass, "[kg]");
 
     py::class_<SceneSetup>(m, "SceneSetup", "Scene geometry: container, fluid blocks, obstacles, rigid bodies")

@@ -18,7 +18,11 @@ BodyCoupling::BodyCoupling(const std::vector<RigidBodySettings>& bodies, const S
     bs.static_count = bs.size();
     for (std::size_t b = 0; b < bodies.size(); ++b) {
         const Vec3 half = layer_half(bodies[b].size);
-        const std::vector<Vec3> local = sample_box_surface(Box{-half, half}, d, false);
+        if (bodies[b].mesh && bodies[b].mesh->surface.empty())
+            throw std::invalid_argument("bodies[" + std::to_string(b) + "] (mesh " + bodies[b].mesh->file +
+                                        ") has no boundary particles: sample its surface first (itsph.Scene.setup)");
+        const std::vector<Vec3> local =
+            bodies[b].mesh ? bodies[b].mesh->surface : sample_box_surface(Box{-half, half}, d, false);
         const std::vector<Real> volume = akinci_volumes(local, constants.kernel);
         for (std::size_t k = 0; k < local.size(); ++k) {
             bs.x_local.push_back(local[k]);
@@ -54,8 +58,16 @@ void BodyCoupling::place_particles(BoundarySet& bs) const {
 
 void BodyCoupling::place_boxes() {
     m_boxes.clear();
+    m_hulls.clear();
     for (std::size_t b = 0; b < m_bullet->size(); ++b) {
         const RigidBodyState& s = m_bullet->state(b);
+        if (const MeshShape* mesh = m_bullet->settings(b).mesh.get()) {
+            const Real radius = mesh->radius();
+            for (const std::vector<Eigen::Vector4d>& planes : mesh->planes)
+                m_hulls.push_back(MovingHull{s.position, s.orientation.toRotationMatrix(), s.velocity, s.angular_velocity,
+                                             &planes, radius});
+            continue;
+        }
         m_boxes.push_back(MovingBox{s.position, s.orientation.toRotationMatrix(), s.velocity, s.angular_velocity,
                                     layer_half(m_bullet->settings(b).size)});
     }

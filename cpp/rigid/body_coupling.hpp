@@ -1,6 +1,6 @@
 // itsph — two-way rigid–fluid coupling (paper Section IV, Eqs. 12–14).
 //
-// Each dynamic box is sampled with one layer of boundary particles body_layer_depth·r
+// Each dynamic box (or mesh body, rigid/mesh_shape.hpp) is sampled with one layer of boundary particles body_layer_depth·r
 // behind its surface, with Akinci volumes of its own, appended to the BoundarySet
 // after the static solids. Per step, in the stage order every scheme runs:
 //   neighbour lists   the fluid neighbours of every body particle            find_fluid_neighbors
@@ -53,6 +53,7 @@ class BodyCoupling {
     bool enforce(Vec3& x, Vec3& v) const {
         bool corrected = false;
         for (const MovingBox& b : m_boxes) corrected = b.enforce(x, v) || corrected;
+        for (const MovingHull& h : m_hulls) corrected = h.enforce(x, v) || corrected;
         return corrected;
     }
 
@@ -72,6 +73,7 @@ class BodyCoupling {
     std::vector<Index> m_rows;          ///< boundary indices of the body particles
     NeighborList m_fluid_nbrs;          ///< fluid neighbours of each body particle
     std::vector<MovingBox> m_boxes;     ///< the bodies' layer boxes after they moved
+    std::vector<MovingHull> m_hulls;    ///< the mesh bodies' convex layer pieces after they moved
 };
 
 }  // namespace itsph

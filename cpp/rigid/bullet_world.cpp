@@ -10,6 +10,7 @@ static_assert(sizeof(btScalar) == sizeof(Real), "Bullet must be built in the pre
 
 bool RigidBodySettings::contains(const Vec3& p, Real margin) const {
     const Vec3 local = orientation.conjugate() * (p - position);
+    if (mesh) return mesh->contains(local, margin);
     return (local.array().abs() < (size / 2).array() + margin).all();
 }
 
@@ -35,6 +36,15 @@ struct BulletWorld::Bullet {
         shape->setMargin(margin);
         btVector3 inertia(0, 0, 0);
         if (mass > 0) shape->calculateLocalInertia(mass, inertia);
+        btRigidBody* body = add(std::move(shape), pose, mass, inertia, friction, restitution);
+        (mass > 0 ? bodies : statics).push_back(std::move(owned.back()));
+        owned.pop_back();
+        return body;
+    }
+
+    /// A body of the given shape; the caller moves it from `owned` into bodies or statics.
+    btRigidBody* add(std::unique_ptr<btCollisionShape> shape, const btTransform& pose, Real mass,
+                     const btVector3& inertia, Real friction, Real restitution) {
         auto motion = std::make_unique<btDefaultMotionState>(pose);
         btRigidBody::btRigidBodyConstructionInfo info(mass, motion.get(), shape.get(), inertia);
         info.m_friction = friction;
@@ -44,9 +54,33 @@ struct BulletWorld::Bullet {
         world.addRigidBody(raw);
         shapes.push_back(std::move(shape));
         motions.push_back(std::move(motion));
-        (mass > 0 ? bodies : statics).push_back(std::move(body));
+        owned.push_back(std::move(body));
         return raw;
     }
+
+    /// The collision shape of a mesh: the convex hull of its one piece, or a compound of
+    /// the hulls of its pieces (body frame), with a margin `margin` around each hull.
+    std::unique_ptr<btCollisionShape> mesh_shape(const MeshShape& mesh, Real margin) {
+        auto hull = [&](const std::vector<Vec3>& points) {
+            auto h = std::make_unique<btConvexHullShape>();
+            for (const Vec3& p : points) h->addPoint(btVector3(p[0], p[1], p[2]), false);
+            h->recalcLocalAabb();
+            h->setMargin(margin);
+            return h;
+        };
+        if (mesh.pieces.size() == 1) return hull(mesh.pieces[0]);
+        auto compound = std::make_unique<btCompoundShape>();
+        btTransform identity;
+        identity.setIdentity();
+        for (const std::vector<Vec3>& piece : mesh.pieces) {
+            std::unique_ptr<btConvexHullShape> h = hull(piece);
+            compound->addChildShape(identity, h.get());
+            shapes.push_back(std::move(h));
+        }
+        return compound;
+    }
+
+    std::vector<std::unique_ptr<btRigidBody>> owned;  ///< just added, not yet filed
 };
 
 namespace {
@@ -86,11 +120,23 @@ BulletWorld::BulletWorld(const std::vector<RigidBodySettings>& bodies, const Box
         pose.setIdentity();
         pose.setOrigin(bt(s.position));
         pose.setRotation(btQuaternion(s.orientation.x(), s.orientation.y(), s.orientation.z(), s.orientation.w()));
-        // A collision margin small against the body: 2% of its smallest edge.
-        btRigidBody* body = m_bullet->add(s.size / 2, pose, s.mass(), 0.02 * s.size.minCoeff(), s.friction,
-                                          s.restitution);
-        body->setLinearVelocity(bt(s.velocity));
-        body->setAngularVelocity(bt(s.angular_velocity));
+        btRigidBody* body;
+        if (s.mesh) {
+            // The hulls grown by a margin of 0.5% of the smallest extent (Bullet's GJK needs one).
+            const Real mass = s.is_static() ? 0 : s.mass();
+            const btVector3 inertia = s.is_static() ? btVector3(0, 0, 0) : bt(s.density * s.mesh->inertia_per_density);
+            body = m_bullet->add(m_bullet->mesh_shape(*s.mesh, 0.005 * s.size.minCoeff()), pose, mass, inertia,
+                                 s.friction, s.restitution);
+            m_bullet->bodies.push_back(std::move(m_bullet->owned.back()));
+            m_bullet->owned.pop_back();
+        } else {
+            // A collision margin small against the body: 2% of its smallest edge.
+            body = m_bullet->add(s.size / 2, pose, s.mass(), 0.02 * s.size.minCoeff(), s.friction, s.restitution);
+        }
+        if (!s.is_static()) {
+            body->setLinearVelocity(bt(s.velocity));
+            body->setAngularVelocity(bt(s.angular_velocity));
+        }
         body->setActivationState(DISABLE_DEACTIVATION);  // fluid forces keep acting on a resting body
         body->setDamping(0, 0);
     }

@@ -14,13 +14,14 @@
 #include <memory>
 
 #include "core/types.hpp"
+#include "rigid/mesh_shape.hpp"
 
 namespace itsph {
 
-/// A dynamic box. SI units.
+/// A dynamic box, or a body shaped as a triangle mesh (dynamic, or static with density 0). SI units.
 struct RigidBodySettings {
-    Vec3 size = Vec3::Constant(0.1);                    ///< edge lengths [m]
-    Real density = 500;                                 ///< [kg/m^3]
+    Vec3 size = Vec3::Constant(0.1);                    ///< edge lengths [m]; of a mesh: its bounding box in the body frame
+    Real density = 500;                                 ///< [kg/m^3]; 0: a static mesh obstacle
     Vec3 position = Vec3::Zero();                       ///< centre of mass [m]
     Eigen::Quaternion<Real> orientation = Eigen::Quaternion<Real>::Identity();  ///< body to world
     Vec3 velocity = Vec3::Zero();                       ///< of the centre of mass [m/s]
@@ -28,8 +29,13 @@ struct RigidBodySettings {
     Real friction = 0.5;                                ///< Bullet contact friction [-]
     Real restitution = 0.1;                             ///< Bullet restitution [-]
 
-    Real mass() const { return density * size.prod(); }
-    /// True when the world point p is inside the box grown by `margin`.
+    std::shared_ptr<const MeshShape> mesh;              ///< the shape when not a box (body frame)
+    Vec3 box_centre = Vec3::Zero();                     ///< centre of the bounding box `size` in the body frame [m]
+
+    bool is_static() const { return mesh && density == 0; }
+    Real volume() const { return mesh ? mesh->volume : size.prod(); }
+    Real mass() const { return density * volume(); }
+    /// True when the world point p is inside the body (its box, or its mesh) grown by `margin`.
     bool contains(const Vec3& p, Real margin) const;
 };
 

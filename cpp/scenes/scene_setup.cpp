@@ -55,7 +55,10 @@ void check_body(const RigidBodySettings& s, std::size_t index, const Box& contai
         throw std::invalid_argument(field + "." + name + " = " + value + " must be " + rule);
     };
     if (!s.size.allFinite() || !(s.size.minCoeff() > 0)) bad("size", to_text(s.size), "finite and > 0 on every axis [m]");
-    if (!std::isfinite(s.density) || !(s.density > 0)) bad("density", to_text(s.density), "finite and > 0 [kg/m^3]");
+    if (!std::isfinite(s.density) || !(s.density > 0 || s.is_static()))
+        bad("density", to_text(s.density), s.mesh ? "finite and >= 0 (0: a static obstacle) [kg/m^3]" : "finite and > 0 [kg/m^3]");
+    if (s.mesh && (s.mesh->surface.empty() || s.mesh->pieces.empty() || s.mesh->pieces.size() != s.mesh->planes.size()))
+        bad("mesh", s.mesh->file, "sampled (boundary particles) and decomposed (convex pieces with their planes)");
     if (!s.position.allFinite()) bad("position", to_text(s.position), "finite [m]");
     const Eigen::Vector4d q(s.orientation.w(), s.orientation.x(), s.orientation.y(), s.orientation.z());
     if (!q.allFinite() || !(q.norm() > 0))
@@ -69,7 +72,8 @@ void check_body(const RigidBodySettings& s, std::size_t index, const Box& contai
 
 // ---- Overlaps of solids -------------------------------------------------------
 //
-// Solids are boxes: the obstacles axis-aligned, the bodies oriented. Two solids overlap
+// Solids are boxes: the obstacles axis-aligned, the bodies oriented (a mesh body by its
+// bounding box in its body frame, so a concave one is checked conservatively). Two solids overlap
 // when no separating axis parts them (the separating-axis theorem for two boxes: their 3 + 3
 // face normals and the 9 cross products of their edges), and the overlap depth reported is
 // the smallest overlap of their projections over those axes. Solids that only touch are
@@ -87,7 +91,8 @@ struct OrientedBox {
 
 OrientedBox oriented(const Box& b) { return {(b.lo + b.hi) / 2, Eigen::Matrix<Real, 3, 3>::Identity(), b.size() / 2}; }
 OrientedBox oriented(const RigidBodySettings& b) {
-    return {b.position, b.orientation.normalized().toRotationMatrix(), b.size / 2};
+    const Eigen::Matrix<Real, 3, 3> axes = b.orientation.normalized().toRotationMatrix();
+    return {b.position + axes * b.box_centre, axes, b.size / 2};
 }
 
 /// How far two boxes overlap [m]: the smallest overlap of their projections on the 15
@@ -131,7 +136,8 @@ Shape shape(const Box& b, const std::string& name) { return {oriented(b), name, 
 Shape shape(const RigidBodySettings& b, const std::string& name) {
     const Eigen::Quaternion<Real> q = b.orientation.normalized();
     return {oriented(b), name,
-            name + " = box of size " + to_text(b.size) + " at " + to_text(b.position) + ", orientation (w, x, y, z) = (" +
+            name + " = " + (b.mesh ? "mesh " + b.mesh->file + " (bounding box " : "box of size ") + to_text(b.size) +
+                (b.mesh ? ")" : "") + " at "+ to_text(b.position) + ", orientation (w, x, y, z) = (" +
                 to_text(q.w()) + ", " + to_text(q.x()) + ", " + to_text(q.y()) + ", " + to_text(q.z()) + ")"};
 }
 

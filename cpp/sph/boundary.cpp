@@ -65,6 +65,34 @@ bool SolidGeometry::enforce(Vec3& x, Vec3& v) const {
     return corrected;
 }
 
+namespace {
+/// x moved onto a moving body's face with outward normal n: removes the velocity into the body
+/// relative to the body's own motion at x.
+void stop_inward(const Vec3& x, const Vec3& n, const Vec3& centre, const Vec3& velocity, const Vec3& angular_velocity,
+                 Vec3& v) {
+    const Real inward = (v - velocity - angular_velocity.cross(x - centre)).dot(n);
+    if (inward < 0) v -= inward * n;
+}
+}  // namespace
+
+bool MovingHull::enforce(Vec3& x, Vec3& v) const {
+    const Vec3 arm = x - centre;
+    if (arm.squaredNorm() >= radius * radius) return false;
+    const Vec3 local = rotation.transpose() * arm;
+    std::size_t nearest = 0;
+    Real best = -std::numeric_limits<Real>::infinity();  // the largest n·x − d: the nearest plane
+    for (std::size_t f = 0; f < planes->size(); ++f) {
+        const Eigen::Vector4d& p = (*planes)[f];
+        const Real s = p.head<3>().dot(local) - p[3];
+        if (s >= 0) return false;  // outside this plane: outside the piece
+        if (s > best) best = s, nearest = f;
+    }
+    const Vec3 n_local = (*planes)[nearest].head<3>();
+    x = centre + rotation * (local - best * n_local);
+    stop_inward(x, rotation * n_local, centre, velocity, angular_velocity, v);
+    return true;
+}
+
 bool MovingBox::enforce(Vec3& x, Vec3& v) const {
     const Vec3 arm = x - centre;
     if (arm.squaredNorm() >= half.squaredNorm()) return false;  // outside the circumscribed sphere
@@ -77,9 +105,7 @@ bool MovingBox::enforce(Vec3& x, Vec3& v) const {
     const Real side = local[axis] < 0 ? Real(-1) : Real(1);
     local[axis] = side * half[axis];
     x = centre + rotation * local;
-    const Vec3 n = side * rotation.col(axis);  // outward normal of that face
-    const Real inward = (v - velocity - angular_velocity.cross(x - centre)).dot(n);
-    if (inward < 0) v -= inward * n;
+    stop_inward(x, side * rotation.col(axis), centre, velocity, angular_velocity, v);  // outward normal of that face
     return true;
 }
 

@@ -63,6 +63,21 @@ struct MovingBox {
     bool enforce(Vec3& x, Vec3& v) const;
 };
 
+/// The layer of a moving convex piece of a mesh body, for the same guard: its planes
+/// n·x ≤ d (body frame) moved inwards to the body's boundary particles. A fluid particle
+/// inside all of them is put back onto the plane it is nearest to, and loses its velocity
+/// into the body relative to the body's own motion there.
+struct MovingHull {
+    Vec3 centre;                        ///< c [m]
+    Eigen::Matrix<Real, 3, 3> rotation;  ///< body → world
+    Vec3 velocity, angular_velocity;    ///< v_c [m/s], ω [rad/s]
+    const std::vector<Eigen::Vector4d>* planes;  ///< (n, d) in the body frame, |n| = 1
+    Real radius;                        ///< no point of the piece is farther from c [m]
+
+    /// Move x out and remove the inward relative velocity; true when it corrected anything.
+    bool enforce(Vec3& x, Vec3& v) const;
+};
+
 /// Points on the surface of `box`, on a lattice of spacing ≤ `spacing` per axis
 /// (a zero extent on an axis gives a single plane)
 /// (corners and edges included once). With `open_top` the face y = hi.y is left out

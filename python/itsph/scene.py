@@ -86,6 +86,18 @@ def _box(lo, hi, field_name: str) -> _core.Box:
     return _core.Box(lo3, hi3)
 
 
+def _pose_and_contact(k: int, orientation, friction, restitution) -> tuple:
+    """The orientation of bodies[k] as a tuple, after checking it and the contact coefficients."""
+    q = tuple(float(x) for x in orientation)
+    if len(q) != 4 or not all(math.isfinite(x) for x in q) or abs(math.sqrt(sum(x * x for x in q)) - 1) > 1e-6:
+        raise ValueError(f"bodies[{k}].orientation must be a unit quaternion (w, x, y, z), got {orientation!r}")
+    for name, value, rule in (("friction", friction, "finite and >= 0"), ("restitution", restitution, "in [0, 1]")):
+        value = float(value)
+        if not math.isfinite(value) or value < 0 or (name == "restitution" and value > 1):
+            raise ValueError(f"bodies[{k}].{name} must be {rule}, got {value!r}")
+    return q
+
+
 @dataclass
 class Scene:
     """A scene: a container with fluid blocks and static obstacles, and its settings."""
@@ -99,6 +111,8 @@ class Scene:
     end_time: float = 1.0
     name: str = "custom"
     probes: list = field(default_factory=list)
+    #: the mesh bodies by their index in `bodies`: (itsph.mesh.MeshBody, velocities, friction, restitution)
+    meshes: dict = field(default_factory=dict)
 
     @classmethod
     def box_tank(cls, lo: Vec3, hi: Vec3, *, particle_radius: float, open_top: bool = True, **settings) -> "Scene":
@@ -143,18 +157,49 @@ class Scene:
         density = float(density)
         if not (math.isfinite(density) and density > 0):
             raise ValueError(f"bodies[{k}].density must be finite and > 0 [kg/m^3], got {density!r}")
-        q = tuple(float(x) for x in orientation)
-        if len(q) != 4 or not all(math.isfinite(x) for x in q) or abs(math.sqrt(sum(x * x for x in q)) - 1) > 1e-6:
-            raise ValueError(f"bodies[{k}].orientation must be a unit quaternion (w, x, y, z), got {orientation!r}")
-        for name, value, rule in (("friction", friction, "finite and >= 0"), ("restitution", restitution, "in [0, 1]")):
-            value = float(value)
-            if not math.isfinite(value) or value < 0 or (name == "restitution" and value > 1):
-                raise ValueError(f"bodies[{k}].{name} must be {rule}, got {value!r}")
+        q = _pose_and_contact(k, orientation, friction, restitution)
         b.size, b.density, b.position, b.orientation = size3, density, _vec3(position, f"bodies[{k}].position"), q
         b.velocity = _vec3(velocity, f"bodies[{k}].velocity")
         b.angular_velocity = _vec3(angular_velocity, f"bodies[{k}].angular_velocity")
         b.friction, b.restitution = float(friction), float(restitution)
         self.bodies.append(b)
+        return self
+
+    def add_mesh_body(self, mesh, *, density: float | None = None, position: Vec3 = (0, 0, 0),
+                      orientation=(1.0, 0.0, 0.0, 0.0), scale: float | Vec3 = 1.0, velocity: Vec3 = (0, 0, 0),
+                      angular_velocity: Vec3 = (0, 0, 0), friction: float = 0.5, restitution: float = 0.1,
+                      decomposition: str = "auto") -> "Scene":
+        """A body shaped as the closed triangle mesh in the file `mesh` (OBJ, STL, PLY, ...; a bare name
+        such as ``"duck.obj"`` not found as a path is looked up among the built-in meshes): its
+        coordinates × `scale`, turned by `orientation` (unit quaternion w, x, y, z) and moved by
+        `position` (where the file's origin goes) [m]. With a `density` (kg/m^3) it is dynamic, its mass,
+        centre of mass and inertia those of the closed mesh; without, a static obstacle. `decomposition`:
+        its convex pieces for Bullet and the guard ("auto": itself when convex, else CoACD; "hull";
+        "coacd"). ValueError naming the file and what is wrong with a bad mesh."""
+        from pathlib import Path
+
+        from .mesh import DATA_DIR, MeshBody
+
+        k = len(self.bodies)
+        path = Path(mesh)
+        if not path.exists() and (DATA_DIR / path.name).is_file() and path.parent == Path("."):
+            path = DATA_DIR / path.name
+        if density is not None:
+            density = float(density)
+            if not (math.isfinite(density) and density > 0):
+                raise ValueError(f"bodies[{k}].density must be finite and > 0 [kg/m^3] (or None: static), got {density!r}")
+        q = _pose_and_contact(k, orientation, friction, restitution)
+        try:
+            body = MeshBody(path, scale=scale if np.ndim(scale) == 0 else tuple(scale),
+                            position=_vec3(position, f"bodies[{k}].position"), orientation=q, density=density,
+                            decomposition=decomposition)
+        except ValueError as err:
+            raise ValueError(f"bodies[{k}]: {err}") from None
+        extra = dict(velocity=_vec3(velocity, f"bodies[{k}].velocity"),
+                     angular_velocity=_vec3(angular_velocity, f"bodies[{k}].angular_velocity"),
+                     friction=float(friction), restitution=float(restitution))
+        self.meshes[k] = (body, extra)
+        self.bodies.append(body.settings(self.params, **extra))
         return self
 
     def add_probe(self, kind: str, name: str, *, position: Vec3 | None = None, y_range=None,
@@ -235,14 +280,18 @@ class Scene:
         self.params.speed_of_sound = c
         return c
 
-    def setup(self) -> _core.SceneSetup:
-        """The engine's geometry description."""
+    def setup(self, params: _core.SimParams | None = None) -> _core.SceneSetup:
+        """The engine's geometry description; the mesh bodies sampled at the spacing of `params`
+        (default: the scene's)."""
         s = _core.SceneSetup()
         s.container = self.container
         s.open_top = self.open_top
         s.fluid_blocks = list(self.fluid_blocks)
         s.obstacles = list(self.obstacles)
-        s.bodies = list(self.bodies)
+        bodies = list(self.bodies)
+        for k, (body, extra) in self.meshes.items():
+            bodies[k] = body.settings(params if params is not None else self.params, **extra)
+        s.bodies = bodies
         return s
 
 

@@ -37,7 +37,7 @@ class Simulation:
     def __init__(self, scene: Scene, **settings):
         self.scene = scene
         params = make_params(scene.params, **settings) if settings else scene.params
-        self.world = _core.World(params, scene.setup())
+        self.world = _core.World(params, scene.setup(params))
         #: keep every body row in memory for body_history() (22 floats per body per step);
         #: `itsph run` turns it off and streams the rows to bodies.csv instead
         self.keep_body_history = True
