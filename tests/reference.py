@@ -192,3 +192,38 @@ def probe_front(x, h, r, axis, direction, min_neighbors):
     if not ok.any():
         return float("nan")
     return float(direction * np.max(direction * x[ok, axis]) + direction * r)
+
+
+def winding_numbers(points, vertices, triangles):
+    """Generalised winding number of each point: sum of the triangles' signed solid angles / 4 pi,
+    each from the determinant of (a, b, c) and the edge lengths (the tan(Omega/2) formula)."""
+    p = np.asarray(points, float)[:, None, None, :]
+    t = np.asarray(vertices, float)[np.asarray(triangles)][None] - p  # (P, F, 3, 3)
+    a, b, c = t[..., 0, :], t[..., 1, :], t[..., 2, :]
+    la, lb, lc = (np.linalg.norm(q, axis=-1) for q in (a, b, c))
+    det = np.linalg.det(t)
+    den = la * lb * lc + (a * b).sum(-1) * lc + (b * c).sum(-1) * la + (c * a).sum(-1) * lb
+    return (2 * np.arctan2(det, den)).sum(-1) / (4 * np.pi)
+
+
+def _segment_distance(p, a, b):
+    ab = b - a
+    t = np.clip(((p - a) * ab).sum(-1) / (ab * ab).sum(-1), 0, 1)
+    return np.linalg.norm(p - (a + t[..., None] * ab), axis=-1)
+
+
+def mesh_distances(points, vertices, triangles):
+    """Distance of each point from the nearest triangle: the plane's distance where the point's
+    projection falls inside the triangle, else the nearest of its three edges."""
+    p = np.asarray(points, float)[:, None, :]
+    t = np.asarray(vertices, float)[np.asarray(triangles)][None]
+    a, b, c = t[..., 0, :], t[..., 1, :], t[..., 2, :]
+    n = np.cross(b - a, c - a)
+    n /= np.linalg.norm(n, axis=-1)[..., None]
+    s = ((p - a) * n).sum(-1)
+    q = p - s[..., None] * n
+    inside = np.ones(s.shape, bool)
+    for u, v in ((a, b), (b, c), (c, a)):
+        inside &= (np.cross(v - u, q - u) * n).sum(-1) >= 0
+    edges = np.minimum(np.minimum(_segment_distance(p, a, b), _segment_distance(p, b, c)), _segment_distance(p, c, a))
+    return np.where(inside, np.abs(s), edges).min(axis=1)

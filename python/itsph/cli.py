@@ -18,7 +18,7 @@ from pathlib import Path
 
 from . import _core, render
 from .output import FrameWriter, machine, write_json
-from .scene import PARAMETER_TABLE, PARAMETERS, Scene, builtin_scene_names
+from .scene import PARAMETER_TABLE, PARAMETERS, Scene, builtin_scene_description, builtin_scene_names
 from .scenefile import read_scene
 from .simulation import Simulation, load_checkpoint
 from .version import __version__
@@ -384,8 +384,7 @@ def main(argv=None) -> int:
             return _print_params()
         if args.command == "scenes":
             for name in builtin_scene_names():
-                s = _core.builtin_scene(name)
-                print(f"{name:20s} {s.description}")
+                print(f"{name:20s} {builtin_scene_description(name)}")
             return 0
         return _run(args)
     except ValueError as err:

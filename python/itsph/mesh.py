@@ -131,7 +131,8 @@ def check_mesh(v: np.ndarray, f: np.ndarray, name: str) -> None:
 
 
 def _self_intersection(v: np.ndarray, f: np.ndarray):
-    """The first pair of triangles without a common vertex where an edge of one crosses the other, or None."""
+    """The first pair of triangles without a common vertex where an edge of one meets the other, or None
+    (triangles of a closed mesh meet only where they share a vertex)."""
     tri = v[f]
     lo, hi = tri.min(1), tri.max(1)
     tol = 1e-9 * float(np.ptp(v, axis=0).max())
@@ -153,7 +154,7 @@ def _self_intersection(v: np.ndarray, f: np.ndarray):
 
 
 def _segments_cross(a: np.ndarray, b: np.ndarray, t: np.ndarray) -> np.ndarray:
-    """Whether each segment a–b passes through the interior of triangle t (Möller–Trumbore)."""
+    """Whether each segment a–b meets triangle t, its edges included (Möller–Trumbore)."""
     e1, e2 = t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]
     d = b - a
     p = np.cross(d, e2)
@@ -166,7 +167,7 @@ def _segments_cross(a: np.ndarray, b: np.ndarray, t: np.ndarray) -> np.ndarray:
     w = np.einsum("ij,ij->i", d, q) * inv
     s_t = np.einsum("ij,ij->i", e2, q) * inv
     eps = 1e-9
-    return ok & (u > eps) & (w > eps) & (u + w < 1 - eps) & (s_t > eps) & (s_t < 1 - eps)
+    return ok & (u >= -eps) & (w >= -eps) & (u + w <= 1 + eps) & (s_t >= -eps) & (s_t <= 1 + eps)
 
 
 def is_convex(v: np.ndarray, f: np.ndarray) -> bool:

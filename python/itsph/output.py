@@ -28,21 +28,51 @@ def write_points_vtu(path: Path, points: np.ndarray, point_data: dict) -> None:
     atomic_write(Path(path), lambda tmp: meshio.write(tmp, mesh, file_format="vtu"))
 
 
-def write_bodies_vtu(path: Path, bodies: list[dict]) -> None:
-    """A VTU with one hexahedron per rigid body (its box at its pose) and cell data
-    body (id), velocity [m/s], angular_velocity [rad/s], fluid_force [N], fluid_torque [N m]."""
+def write_bodies_vtu(path: Path, bodies: list[dict], meshes: dict | None = None) -> None:
+    """A VTU with the rigid bodies at their poses: a hexahedron per box, the triangles of its mesh
+    per mesh body (`meshes`: body index -> (vertices (V, 3) in the body frame, triangles (F, 3)));
+    cell data body (id), velocity [m/s], angular_velocity [rad/s], fluid_force [N], fluid_torque [N m]."""
+    meshes = meshes or {}
     corners = np.array([[-1, -1, -1], [1, -1, -1], [1, 1, -1], [-1, 1, -1],
                         [-1, -1, 1], [1, -1, 1], [1, 1, 1], [-1, 1, 1]], dtype=np.float64)  # VTK_HEXAHEDRON order
-    points = np.zeros((8 * len(bodies), 3))
-    for k, b in enumerate(bodies):
-        points[8 * k:8 * k + 8] = corners * (np.asarray(b["size"]) / 2) @ _rotation(b["orientation"]).T + b["position"]
-    cells = [("hexahedron", np.arange(8 * len(bodies), dtype=np.int64).reshape(-1, 8))] if bodies else []
-    vec = lambda key: [np.array([b[key] for b in bodies], dtype=np.float64).reshape(-1, 3)]  # noqa: E731
-    cell_data = {"body": [np.arange(len(bodies), dtype=np.int64)], "velocity": vec("velocity"),
-                 "angular_velocity": vec("angular_velocity"), "fluid_force": vec("fluid_force"),
-                 "fluid_torque": vec("fluid_torque")} if bodies else {}
-    mesh = meshio.Mesh(points, cells, cell_data=cell_data)
+    boxes = [k for k in range(len(bodies)) if k not in meshes]
+    points, cells, owner = [np.zeros((0, 3))], [], []
+    if boxes:
+        for k in boxes:
+            b = bodies[k]
+            points.append(corners * (np.asarray(b["size"]) / 2) @ _rotation(b["orientation"]).T + b["position"])
+        cells.append(("hexahedron", np.arange(8 * len(boxes), dtype=np.int64).reshape(-1, 8)))
+        owner.append(np.array(boxes, dtype=np.int64))
+    base = 8 * len(boxes)
+    for k in sorted(meshes):
+        v, f = meshes[k]
+        b = bodies[k]
+        points.append(np.asarray(v) @ _rotation(b["orientation"]).T + b["position"])
+        cells.append(("triangle", np.asarray(f, dtype=np.int64) + base))
+        owner.append(np.full(len(f), k, dtype=np.int64))
+        base += len(v)
+    vec = lambda key: [np.array([bodies[k][key] for k in o], dtype=np.float64).reshape(-1, 3) for o in owner]  # noqa: E731
+    cell_data = {"body": owner, "velocity": vec("velocity"), "angular_velocity": vec("angular_velocity"),
+                 "fluid_force": vec("fluid_force"), "fluid_torque": vec("fluid_torque")} if cells else {}
+    mesh = meshio.Mesh(np.vstack(points), cells, cell_data=cell_data)
     atomic_write(Path(path), lambda tmp: meshio.write(tmp, mesh, file_format="vtu"))
+
+
+def copy_meshes(scene, out_dir: Path) -> None:
+    """Copy the mesh files of the scene's mesh bodies (and their convex pieces' cache, if kept beside
+    them) into out_dir/meshes/, and point the bodies at the copies: a checkpoint of the run then
+    needs nothing outside its folder."""
+    import shutil
+    for k, (body, _) in sorted(scene.meshes.items()):
+        target = out_dir / "meshes" / f"{k}_{body.file.name}"
+        if body.file.resolve() == target.resolve():
+            continue
+        target.parent.mkdir(parents=True, exist_ok=True)
+        for src, dst in ((body.file, target), (body.file.with_name(f"{body.file.name}.{body.decomposition}.npz"),
+                                               target.with_name(f"{target.name}.{body.decomposition}.npz"))):
+            if src.is_file():
+                atomic_write(dst, lambda tmp, src=src: shutil.copyfile(src, tmp))
+        body.file = target.resolve()
 
 
 def _rotation(q) -> np.ndarray:
@@ -245,7 +275,7 @@ class FrameWriter:
     Layout: fluid_NNNNN.vtu, fluid.pvd (the series with times), boundary.vtu (the
     static solids' boundary particles, once) and steps.csv (one row per frame, see
     StepLog). With rigid bodies, also per frame: bodies_NNNNN.vtu (one hexahedron per
-    body, series bodies.pvd), boundary_NNNNN.vtu (the bodies' boundary particles,
+    box, its triangles per mesh body, series bodies.pvd; the mesh files are copied into meshes/), boundary_NNNNN.vtu (the bodies' boundary particles,
     series boundary.pvd), and bodies.csv (every step, see BodyLog). A scene without
     bodies writes none of these.
 
@@ -275,7 +305,9 @@ class FrameWriter:
         self.frames: list[tuple[float, str]] = []
         self.body_frames: list[tuple[float, str]] = []
         self.boundary_frames: list[tuple[float, str]] = []
+        self.meshes = {k: (body.vertices, body.triangles) for k, (body, _) in sim.scene.meshes.items()}
         if resume_frames is None:
+            copy_meshes(sim.scene, self.out_dir)
             b = np.asarray(sim.boundary_positions)[self.static]
             write_points_vtu(self.out_dir / "boundary.vtu", b,
                              {"volume": np.asarray(sim.world.boundary_volumes)[self.static]})
@@ -317,7 +349,7 @@ class FrameWriter:
         write_points_vtu(self.out_dir / name, sim.positions, self.point_data())
         if self.has_bodies:
             self.bodies.append(sim.take_body_log())
-            write_bodies_vtu(self.out_dir / f"bodies_{k:05d}.vtu", sim.bodies)
+            write_bodies_vtu(self.out_dir / f"bodies_{k:05d}.vtu", sim.bodies, self.meshes)
             dyn = ~self.static
             w = sim.world
             write_points_vtu(self.out_dir / f"boundary_{k:05d}.vtu", np.asarray(w.boundary_positions)[dyn],

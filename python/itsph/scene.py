@@ -126,6 +126,9 @@ class Scene:
         """A built-in scene (see :func:`builtin_scene_names`) at about `particles` fluid particles."""
         if particles is not None and (not isinstance(particles, (int, np.integer)) or particles < 1):
             raise ValueError(f"particles must be a positive integer, got {particles!r}")
+        from .mesh_scenes import MESH_SCENES, mesh_scene
+        if name in MESH_SCENES:
+            return mesh_scene(name, particles, **settings)
         s = _core.builtin_scene(name, int(particles or 0))
         scene = cls(container=s.setup.container, fluid_blocks=list(s.setup.fluid_blocks),
                     obstacles=list(s.setup.obstacles), bodies=list(s.setup.bodies), open_top=s.setup.open_top,
@@ -296,8 +299,15 @@ class Scene:
 
 
 def builtin_scene_names() -> list[str]:
-    """Names of the built-in scenes."""
-    return list(_core.builtin_scene_names())
+    """Names of the built-in scenes (the engine's, then those with mesh bodies)."""
+    from .mesh_scenes import MESH_SCENES
+    return list(_core.builtin_scene_names()) + list(MESH_SCENES)
+
+
+def builtin_scene_description(name: str) -> str:
+    """One line on the built-in scene `name`."""
+    from .mesh_scenes import MESH_SCENES
+    return MESH_SCENES[name][0] if name in MESH_SCENES else _core.builtin_scene(name).description
 
 
 def builtin_scene(name: str, particles: int | None = None, **settings) -> Scene:

@@ -26,6 +26,12 @@ with ``tomli-w``/``json``)::
     density = 500.0
     position = [0.3, 0.3, 0.05]
 
+    [[bodies]]                   # a body from a closed triangle mesh (OBJ, STL, PLY), path relative to this file
+    mesh = "duck.obj"            # (a bare name not found there: one of the built-in meshes)
+    scale = 0.05                 # the file's coordinates x scale [m] (or 3 numbers)
+    position = [0.3, 0.2, 0.05]  # where the file's origin goes [m]
+    density = 600.0              # leave out: a static obstacle
+
     [[probes]]                   # sampled by itsph run --probe-rate HZ into probes.csv
     kind = "height"              # or "pressure" (position, normal, offset) or "front" (axis, direction)
     name = "H1"
@@ -62,6 +68,10 @@ PROBE_KEYS = ("kind", "name", "position", "y_range", "normal", "offset", "axis",
 #: Keys of a rigid body, with defaults (None: required).
 BODY_KEYS = {"size": None, "density": None, "position": None, "orientation": [1.0, 0.0, 0.0, 0.0],
              "velocity": [0.0, 0.0, 0.0], "angular_velocity": [0.0, 0.0, 0.0], "friction": 0.5, "restitution": 0.1}
+#: Keys of a mesh body, with defaults (None: required; density absent: a static obstacle).
+MESH_BODY_KEYS = {"mesh": None, "scale": 1.0, "position": [0.0, 0.0, 0.0], "orientation": [1.0, 0.0, 0.0, 0.0],
+                  "density": None, "velocity": [0.0, 0.0, 0.0], "angular_velocity": [0.0, 0.0, 0.0], "friction": 0.5,
+                  "restitution": 0.1, "decomposition": "auto"}
 #: Bytes per fluid particle the engine needs, all arrays and neighbour lists included (measured order of magnitude).
 BYTES_PER_PARTICLE = 1200
 
@@ -106,8 +116,10 @@ def _inside(inner, outer) -> bool:
     return all(o0 - 1e-12 <= i0 and i1 <= o1 + 1e-12 for i0, i1, o0, o1 in zip(inner[0], inner[1], outer[0], outer[1]))
 
 
-def scene_from_dict(data: dict, *, memory_bytes: int | None = None) -> tuple[Scene, float]:
-    """A Scene and its frame rate from a scene description; ValueError naming any bad field."""
+def scene_from_dict(data: dict, *, memory_bytes: int | None = None,
+                    base_dir: str | os.PathLike | None = None) -> tuple[Scene, float]:
+    """A Scene and its frame rate from a scene description; ValueError naming any bad field. Mesh
+    paths are relative to `base_dir` (default: the working directory)."""
     if not isinstance(data, dict):
         _fail("scene", data, "must be a table")
     for key in data:
@@ -143,7 +155,24 @@ def scene_from_dict(data: dict, *, memory_bytes: int | None = None) -> tuple[Sce
     for k, item in enumerate(bodies):
         field = f"bodies[{k}]"
         if not isinstance(item, dict):
-            _fail(field, item, "must be a table with size, density and position")
+            _fail(field, item, "must be a table with size, density and position (or a mesh)")
+        if "mesh" in item:
+            for key in item:
+                if key not in MESH_BODY_KEYS:
+                    _fail(f"{field}.{key}", item[key], f"unknown key for a mesh body; known: {', '.join(MESH_BODY_KEYS)}")
+            if not isinstance(item["mesh"], str) or not item["mesh"]:
+                _fail(f"{field}.mesh", item["mesh"], "must be a file name (OBJ, STL, PLY)")
+            if not isinstance(item.get("decomposition", "auto"), str):
+                _fail(f"{field}.decomposition", item["decomposition"], "must be a string")
+            scale = item.get("scale", 1.0)
+            if isinstance(scale, list):
+                _vec3(scale, f"{field}.scale")
+            else:
+                _number(item, "scale", f"{field}.scale")
+            if "density" in item:
+                _number(item, "density", f"{field}.density")
+            _vec3(item.get("position", [0, 0, 0]), f"{field}.position")
+            continue
         for key in item:
             if key not in BODY_KEYS:
                 _fail(f"{field}.{key}", item[key], f"unknown key; known: {', '.join(BODY_KEYS)}")
@@ -174,6 +203,13 @@ def scene_from_dict(data: dict, *, memory_bytes: int | None = None) -> tuple[Sce
     for lo, hi in obstacles:
         scene.add_obstacle(lo, hi)
     for k, item in enumerate(bodies):
+        if "mesh" in item:
+            m = {key: item.get(key, default) for key, default in MESH_BODY_KEYS.items()}
+            path = Path(m.pop("mesh"))
+            if base_dir is not None and not path.is_absolute() and (Path(base_dir) / path).exists():
+                path = Path(base_dir) / path
+            scene.add_mesh_body(path, **m)  # ValueError naming bodies[k] and the file
+            continue
         b = {key: item.get(key, default) for key, default in BODY_KEYS.items()}
         try:
             scene.add_body(b["size"], b["density"], b["position"], orientation=b["orientation"], velocity=b["velocity"],
@@ -226,12 +262,22 @@ def scene_to_dict(scene: Scene, fps: float = 30.0) -> dict:
     return {"name": scene.name, "particle_radius": scene.params.particle_radius, "end_time": scene.end_time,
             "fps": fps, "container": {**box(scene.container), "open_top": scene.open_top},
             "fluid_blocks": [box(b) for b in scene.fluid_blocks], "obstacles": [box(b) for b in scene.obstacles],
-            "bodies": [{"size": list(b.size), "density": b.density, "position": list(b.position),
+            "bodies": [_mesh_to_dict(*scene.meshes[k]) if k in scene.meshes else
+                       {"size": list(b.size), "density": b.density, "position": list(b.position),
                         "orientation": list(b.orientation), "velocity": list(b.velocity),
                         "angular_velocity": list(b.angular_velocity), "friction": b.friction,
-                        "restitution": b.restitution} for b in scene.bodies],
+                        "restitution": b.restitution} for k, b in enumerate(scene.bodies)],
             **({"probes": [_probe_to_dict(p) for p in scene.probes]} if scene.probes else {}),
             "params": params}
+
+
+def _mesh_to_dict(body, extra: dict) -> dict:
+    d = {"mesh": str(body.file), "scale": body.scale if isinstance(body.scale, float) else list(body.scale),
+         "position": list(body.position), "orientation": list(body.orientation)}
+    if body.density is not None:
+        d["density"] = body.density
+    d.update({k: list(v) if isinstance(v, tuple) else v for k, v in extra.items()}, decomposition=body.decomposition)
+    return d
 
 
 def _probe_to_dict(p) -> dict:
@@ -266,13 +312,19 @@ def read_scene(path: str | os.PathLike, **kw) -> tuple[Scene, float]:
         data = json.loads(text) if path.suffix == ".json" else tomllib.loads(text.decode("utf-8"))
     except (tomllib.TOMLDecodeError, json.JSONDecodeError, UnicodeDecodeError) as err:
         raise ValueError(f"scene file {str(path)!r} is not valid {path.suffix[1:].upper()}: {err}") from None
-    return scene_from_dict(data, **kw)
+    return scene_from_dict(data, **{"base_dir": path.parent, **kw})
 
 
 def write_scene(path: str | os.PathLike, scene: Scene, fps: float = 30.0) -> None:
     """Write a scene file (.toml or .json) that read_scene reads back to the same scene."""
     path = Path(path)
     data = scene_to_dict(scene, fps)
+    for b in data["bodies"]:  # mesh paths relative to the scene file where they can be
+        if "mesh" in b:
+            try:
+                b["mesh"] = os.path.relpath(Path(b["mesh"]).resolve(), path.resolve().parent)
+            except ValueError:  # another drive
+                pass
     if path.suffix == ".json":
         text = json.dumps(data, indent=2) + "\n"
     elif path.suffix == ".toml":

@@ -1,0 +1,225 @@
+"""Bodies and obstacles from triangle meshes: mass properties against analytic values, the
+winding number and distance against NumPy, fluid kept out at build, even surface sampling,
+bad meshes refused, contacts of a concave body, floating, scene files and frames."""
+import math
+
+import numpy as np
+import pytest
+
+import itsph
+from itsph import mesh, output, scenefile
+import reference as ref
+
+CUBE, SPHERE, BOWL, DUCK = (mesh.DATA_DIR / n for n in ("cube.obj", "sphere.obj", "bowl.obj", "duck.obj"))
+
+
+def rotation(axis, angle):
+    axis = np.asarray(axis, float) / np.linalg.norm(axis)
+    q = np.r_[math.cos(angle / 2), math.sin(angle / 2) * axis]
+    return q, mesh.quat_matrix(q)
+
+
+def test_mass_properties_of_a_turned_box_and_a_sphere():
+    """A box 0.2 x 0.1 x 0.3 turned and moved: volume, centre and the full inertia tensor
+    R diag(m/12 (b^2 + c^2), ...) R^T exactly; the icosphere within its facets' volume deficit of
+    a sphere's 4/3 pi R^3 and 2/5 m R^2. Catches a wrong divergence-theorem sum (a missing factor,
+    the inertia about the origin instead of the centre of mass, a transposed rotation)."""
+    v, f = mesh.read_mesh(CUBE, (0.2, 0.1, 0.3))
+    _, rot = rotation((1, 2, 3), 0.7)
+    shift = np.array([0.4, -1.0, 2.5])
+    volume, com, inertia = mesh.mass_properties(v @ rot.T + shift, f)
+    a, b, c = 0.2, 0.1, 0.3
+    local = volume / 12 * np.diag([b * b + c * c, a * a + c * c, a * a + b * b])
+    assert volume == pytest.approx(a * b * c, rel=1e-12)
+    assert np.allclose(com, shift, atol=1e-12)
+    assert np.allclose(inertia, rot @ local @ rot.T, rtol=0, atol=1e-12 * np.abs(local).max())
+    v, f = mesh.read_mesh(SPHERE, 0.5)
+    volume, com, inertia = mesh.mass_properties(v, f)
+    sphere = 4 / 3 * math.pi * 0.5**3
+    assert 0.97 < volume / sphere < 1.0  # inscribed facets: a little less than the sphere
+    assert np.allclose(com, 0, atol=1e-12)
+    assert np.allclose(inertia, np.eye(3) * inertia[0, 0], atol=1e-6 * inertia[0, 0])
+    assert 0.96 < inertia[0, 0] / (0.4 * volume * 0.5**2) < 1.0
+
+
+def test_body_frame_is_the_principal_frame():
+    """The duck's body frame: vertices about the centre of mass with a diagonal inertia tensor;
+    the placement (position of the file's origin, orientation) gives back the file's vertices.
+    Catches Bullet's diagonal inertia applied in the file's axes."""
+    q, rot = rotation((0, 1, 1), 0.4)
+    body = mesh.MeshBody(DUCK, scale=0.05, position=(0.3, 0.2, 0.1), orientation=tuple(q), density=400)
+    _, com, inertia = mesh.mass_properties(body.vertices, body.triangles)
+    assert np.allclose(com, 0, atol=1e-12)
+    assert np.allclose(inertia - np.diag(np.diag(inertia)), 0, atol=1e-10 * inertia.max())
+    v, _ = mesh.read_mesh(DUCK, 0.05)
+    placed = v @ rot.T + np.array([0.3, 0.2, 0.1])
+    assert np.allclose(body.world_vertices(body.centre_of_mass, body.body_orientation), placed, atol=1e-12)
+
+
+def test_winding_number_and_distance_match_numpy():
+    """The engine's generalised winding number and distance to the nearest triangle (MeshShape)
+    against tests/reference.py at points inside, outside and near the concave bowl, to 1e-10;
+    the winding number is 1 inside and 0 outside. Catches a wrong solid-angle sum or a
+    closest-point region that misses an edge or a vertex."""
+    scene = itsph.Scene.box_tank((0, 0, 0), (1, 1, 1), particle_radius=0.01)
+    scene.add_mesh_body(BOWL, scale=0.2, position=(0.5, 0.3, 0.5))
+    shape = scene.setup().bodies[0].mesh
+    v, f = shape.vertices, shape.triangles
+    rng = np.random.default_rng(1)
+    points = rng.uniform(v.min(0) - 0.03, v.max(0) + 0.03, (300, 3))
+    w = np.array(shape.winding_numbers(points))
+    assert np.allclose(w, ref.winding_numbers(points, v, f), rtol=0, atol=1e-10)
+    assert np.all((np.abs(w) < 1e-9) | (np.abs(w - 1) < 1e-9))
+    assert 0 < np.sum(w > 0.5) < len(points)
+    dist = np.array(shape.distances(points))
+    assert np.allclose(dist, ref.mesh_distances(points, v, f), rtol=1e-10, atol=1e-14)
+
+
+def test_fluid_inside_a_static_mesh_is_not_created():
+    """A static duck in a fluid block: exactly the lattice points outside the mesh (winding
+    number < 1/2) and at least r from it are fluid particles (NumPy reference). Catches a
+    containment test by bounding box or convex hull, or a missing margin."""
+    scene = itsph.Scene.box_tank((0, 0, 0), (0.2, 0.2, 0.2), particle_radius=0.004)
+    scene.add_fluid_block((0, 0, 0), (0.2, 0.2, 0.2))
+    scene.add_mesh_body(DUCK, scale=0.05, position=(0.1, 0.08, 0.1))  # static: no density
+    sim = itsph.Simulation(scene)
+    d, r = 0.008, 0.004
+    g = (np.arange(25) + 0.5) * d
+    lattice = np.stack(np.meshgrid(g, g, g, indexing="ij"), -1).reshape(-1, 3)
+    body, _ = scene.meshes[0]
+    v = body.world_vertices(body.centre_of_mass, body.body_orientation)
+    near = np.all((lattice > v.min(0) - d) & (lattice < v.max(0) + d), axis=1)
+    out = np.ones(len(lattice), bool)
+    out[near] = (ref.winding_numbers(lattice[near], v, body.triangles) < 0.5) & \
+        (ref.mesh_distances(lattice[near], v, body.triangles) >= r)
+    got = {tuple(np.round(p / d - 0.5).astype(int)) for p in sim.positions}
+    want = {tuple(np.round(p / d - 0.5).astype(int)) for p in lattice[out]}
+    assert got == want
+    assert sim.world.has_bullet_world and sim.bodies[0]["mass"] == 0  # static
+
+
+def test_surface_sampling_is_even_and_one_layer_deep():
+    """Boundary particles of the sphere and cube meshes: no two closer than 0.78 d, about one per d^2
+    of the layer's area (0.95-1.1), and all body_layer_depth r behind the surface (the cube's
+    exactly on its inset faces). Catches vertex-based or clumped sampling and a layer at the
+    surface or pushed through it."""
+    d, depth = 0.01, 0.005
+    for file, scale in ((SPHERE, 0.05), (CUBE, 0.1)):
+        body = mesh.MeshBody(file, scale=scale, density=500)
+        s = body.surface(d, depth)
+        gap = np.sqrt(np.sort(np.sum(ref.pair_offsets(s, s) ** 2, axis=2), axis=1)[:, 1])
+        assert gap.min() >= mesh.POISSON_DISTANCE * d * (1 - 1e-9)
+        inset = mesh.inset_vertices(body.vertices, body.triangles, depth)
+        t = inset[body.triangles]
+        area = np.linalg.norm(np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]), axis=1).sum() / 2
+        assert 0.95 < len(s) * d * d / area < 1.1, (file.name, len(s) * d * d / area)
+        dist = ref.mesh_distances(s, body.vertices, body.triangles)
+        w = ref.winding_numbers(s, body.vertices, body.triangles)
+        assert np.all(w > 0.5)
+        tol = 1e-9 if file == CUBE else 0.05 * depth  # the sphere's facets bend between vertices
+        assert np.all(np.abs(dist - depth) < tol), (file.name, dist.min(), dist.max())
+
+
+def write_obj(path, v, f):
+    path.write_text("".join(f"v {x} {y} {z}\n" for x, y, z in v) + "".join(f"f {a + 1} {b + 1} {c + 1}\n"
+                                                                         for a, b, c in f))
+    return path
+
+
+@pytest.mark.parametrize("kind", ["missing", "open", "degenerate", "self-intersecting", "zero volume",
+                                  "inconsistent"])
+def test_bad_meshes_are_refused_naming_the_file(tmp_path, kind):
+    """Each bad mesh gives a ValueError naming the file and what is wrong with it, from the Python
+    API and from a scene file. Catches a mesh accepted into Bullet and the fluid build that has no
+    inside (open, flat) or a wrong one (crossing, flipped triangles)."""
+    v, f = mesh.read_mesh(CUBE)
+    path = tmp_path / f"{kind.replace(' ', '_')}.obj"
+    if kind == "open":
+        write_obj(path, v, f[1:])
+    elif kind == "degenerate":
+        write_obj(path, v, np.vstack([f, [[0, 0, 1]]]))
+    elif kind == "self-intersecting":
+        write_obj(path, np.vstack([v, v + (0.3, 0.2, 0.1)]), np.vstack([f, f + len(v)]))
+    elif kind == "zero volume":
+        flat = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0.0]])
+        write_obj(path, flat, np.array([[0, 1, 2], [1, 3, 2], [0, 2, 3], [0, 3, 1]]))
+    elif kind == "inconsistent":
+        write_obj(path, v, np.vstack([f[:1, ::-1], f[1:]]))
+    words = {"missing": "does not exist", "open": "open", "degenerate": "degenerate",
+             "self-intersecting": "self-intersecting", "zero volume": "zero volume",
+             "inconsistent": "not consistently oriented"}[kind]
+    scene = itsph.Scene.box_tank((0, 0, 0), (1, 1, 1), particle_radius=0.02)
+    with pytest.raises(ValueError, match=words) as err:
+        scene.add_mesh_body(path, density=500, scale=0.1, position=(0.5, 0.5, 0.5))
+    assert path.name in str(err.value) and "bodies[0]" in str(err.value)
+    data = {"particle_radius": 0.02, "container": {"lo": [0, 0, 0], "hi": [1, 1, 1]},
+            "bodies": [{"mesh": path.name, "scale": 0.1, "position": [0.5, 0.5, 0.5], "density": 500}]}
+    with pytest.raises(ValueError, match=words):
+        scenefile.scene_from_dict(data, base_dir=tmp_path)
+    assert scene.bodies == []
+
+
+def drop(decomposition, extra_body=None):
+    """A bowl of 700 kg/m^3 (0.2 m wide) dropped tilted onto the floor, no fluid; optionally a
+    small cube dropped into it."""
+    scene = itsph.Scene.box_tank((0, 0, 0), (0.6, 0.6, 0.6), particle_radius=0.01)
+    q, _ = rotation((1, 0, 0.3), 0.3)
+    scene.add_mesh_body(BOWL, density=700, scale=0.1, position=(0.3, 0.1, 0.3), orientation=tuple(q),
+                        decomposition=decomposition)
+    if extra_body:
+        scene.add_body((0.03, 0.03, 0.03), 500, (0.3, 0.2, 0.3))
+    sim = itsph.Simulation(scene)
+    sim.advance(1.5)
+    return scene, sim
+
+
+def test_a_bowl_comes_to_rest_on_its_base_and_holds_what_falls_in():
+    """Bullet alone: the bowl (CoACD's convex pieces as a compound) dropped tilted comes to rest
+    upright on its foot (its axis within 2 degrees of vertical, the foot on the floor); a small
+    cube dropped into it comes to rest on the bowl's inner floor (0.02 m above the ground), not on
+    the convex hull's lid at the rim (0.06 m), where it rests when the bowl's shape is its hull
+    (measured here too). Catches a concave body given its convex hull, a centre of mass or inertia
+    in the wrong frame (the bowl would not right itself)."""
+    scene, sim = drop("auto", extra_body=True)
+    body, _ = scene.meshes[0]
+    assert len(body.pieces) > 10
+    b, cube = sim.bodies
+    axis = mesh.quat_matrix(b["orientation"]) @ body.axes.T @ [0, 1, 0]  # the file's y axis, now
+    lowest = body.world_vertices(b["position"], b["orientation"])[:, 1].min()
+    inner_floor, rim = 0.02, 0.06
+    print(f"bowl: axis tilt {math.degrees(math.acos(min(1, axis[1] / np.linalg.norm(axis)))):.2f} deg, lowest point "
+          f"{lowest:.4f} m; cube on top of the bowl's floor at {cube['position'][1] - 0.015:.4f} m (CoACD)")
+    assert axis[1] / np.linalg.norm(axis) > math.cos(math.radians(2))
+    assert abs(lowest) < 2e-3 and np.linalg.norm(b["velocity"]) < 0.02
+    assert cube["position"][1] - 0.015 < inner_floor + 0.005
+    _, hull = drop("hull", extra_body=True)
+    print(f"with the convex hull: the cube at {hull.bodies[1]['position'][1] - 0.015:.4f} m")
+    assert hull.bodies[1]["position"][1] - 0.015 > rim - 0.005
+
+
+def test_scene_file_round_trip_copies_the_mesh_and_writes_its_triangles(tmp_path):
+    """A scene file with a mesh body (path relative to the file) reads back to the same body; a run
+    copies the mesh into its folder and writes the body per frame as its triangles at its pose.
+    Catches a path resolved against the working directory, a lost scale or orientation, and body
+    frames written as bounding boxes."""
+    import meshio
+    import shutil
+    shutil.copy(DUCK, tmp_path / "duck.obj")
+    q, rot = rotation((0, 0, 1), 0.2)
+    scene = itsph.Scene.box_tank((0, 0, 0), (0.4, 0.4, 0.4), particle_radius=0.01)
+    scene.add_mesh_body(tmp_path / "duck.obj", density=400, scale=0.05, position=(0.2, 0.2, 0.2),
+                        orientation=tuple(q))
+    scenefile.write_scene(tmp_path / "s.toml", scene)
+    assert 'mesh = "duck.obj"' in (tmp_path / "s.toml").read_text()
+    again, _ = scenefile.read_scene(tmp_path / "s.toml")
+    b0, b1 = scene.setup().bodies[0], again.setup().bodies[0]
+    assert np.allclose(b0.position, b1.position) and np.allclose(b0.orientation, b1.orientation)
+    assert b0.mass == pytest.approx(b1.mass, rel=1e-12)
+    sim = itsph.Simulation(again)
+    writer = output.FrameWriter(tmp_path / "run", sim)
+    writer.write_frame()  # at t = 0: the pose as placed
+    assert (tmp_path / "run" / "meshes" / "0_duck.obj").is_file()
+    m = meshio.read(tmp_path / "run" / "bodies_00000.vtu")
+    v, _ = mesh.read_mesh(DUCK, 0.05)
+    assert m.cells[0].type == "triangle" and len(m.cells[0].data) == len(again.meshes[0][0].triangles)
+    assert np.allclose(m.points, v @ rot.T + [0.2, 0.2, 0.2], atol=1e-12)
