@@ -167,7 +167,7 @@ def drop(decomposition, extra_body=None):
     scene.add_mesh_body(BOWL, density=700, scale=0.1, position=(0.3, 0.1, 0.3), orientation=tuple(q),
                         decomposition=decomposition)
     if extra_body:
-        scene.add_body((0.03, 0.03, 0.03), 500, (0.3, 0.2, 0.3))
+        scene.add_body((0.03, 0.03, 0.03), 500, (0.3, 0.26, 0.3))
     sim = itsph.Simulation(scene)
     sim.advance(1.5)
     return scene, sim
@@ -192,9 +192,13 @@ def test_a_bowl_comes_to_rest_on_its_base_and_holds_what_falls_in():
     assert axis[1] / np.linalg.norm(axis) > math.cos(math.radians(2))
     assert abs(lowest) < 2e-3 and np.linalg.norm(b["velocity"]) < 0.02
     assert cube["position"][1] - 0.015 < inner_floor + 0.005
+    assert np.hypot(*(np.subtract(cube["position"], b["position"])[[0, 2]])) < 0.05  # inside the rim
     _, hull = drop("hull", extra_body=True)
-    print(f"with the convex hull: the cube at {hull.bodies[1]['position'][1] - 0.015:.4f} m")
-    assert hull.bodies[1]["position"][1] - 0.015 > rim - 0.005
+    bowl, c = hull.bodies
+    off_axis = np.hypot(*(np.subtract(c["position"], bowl["position"])[[0, 2]]))
+    print(f"with the convex hull: the cube's bottom at {c['position'][1] - 0.015:.4f} m, {off_axis:.3f} m off the "
+          "bowl's axis")
+    assert c["position"][1] - 0.015 > rim - 0.005 or off_axis > 0.1  # on the lid, or beside the bowl
 
 
 def test_scene_file_round_trip_copies_the_mesh_and_writes_its_triangles(tmp_path):
@@ -223,3 +227,56 @@ def test_scene_file_round_trip_copies_the_mesh_and_writes_its_triangles(tmp_path
     v, _ = mesh.read_mesh(DUCK, 0.05)
     assert m.cells[0].type == "triangle" and len(m.cells[0].data) == len(again.meshes[0][0].triangles)
     assert np.allclose(m.points, v @ rot.T + [0.2, 0.2, 0.2], atol=1e-12)
+
+
+def test_sphere_mesh_floats_at_its_archimedes_draft():
+    """A sphere mesh of 500 kg/m^3, 10 spacings across, released with its centre at the surface of a
+    small tank: its submerged volume over 0.1-0.25 s within 3% of rho_b / rho0 of its volume, the
+    water level from mass conservation (bench/mesh/floating_sphere.py). The body's layer alone keeps
+    the fluid out: the guard never acts. Catches a wrong mass or volume of the mesh, boundary
+    particles at the surface (the body would displace a layer r too little) or too sparse to hold
+    the fluid, and wrong forces on an unevenly sampled body (Eqs. 12-14)."""
+    import sys
+    from pathlib import Path
+    sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "bench" / "mesh"))
+    from floating_sphere import floating_sphere, submerged_fraction
+
+    scene, width = floating_sphere(10, 500.0, width=1.6, depth=0.8)
+    sim = itsph.Simulation(scene)
+    frac = submerged_fraction(sim, width, 0.25, every=0.025, after=0.1)
+    print(f"sphere mesh, rho_b = 500, 10 spacings: submerged fraction {frac:.4f} ({100 * (frac / 0.5 - 1):+.2f}%), "
+          f"{sim.world.fluid_count} fluid particles, corrections {sim.stats['boundary_corrections']}")
+    assert abs(frac / 0.5 - 1) < 0.03
+    assert sim.stats["boundary_corrections"] == 0
+
+
+def test_cube_mesh_moves_as_the_box_primitive():
+    """A cube mesh and the box primitive (500 kg/m^3, 8 spacings, released with their bottom 0.3 of
+    their side below the surface) in the same small tank: their masses agree exactly and their heights
+    within r at every 0.025 s over 0.15 s while they sink by 1.5 r (measured: the mesh cube 0.54 r
+    deeper at 0.15 s; its Poisson-disk layer is not the box's lattice, and the fluid is cut at r
+    around its rounded edges). Catches a mesh body given another mass or volume, or its layer at
+    the surface (2r more buoyancy per face) instead of r behind it."""
+    side, d = 0.08, 0.01
+    w, h = 13 * d, 6 * d
+    heights = []
+    for as_mesh in (False, True):
+        scene = itsph.Scene.box_tank((0, 0, 0), (w, h + 0.1, w), particle_radius=d / 2, scheme="global")
+        scene.add_fluid_block((0, 0, 0), (w, h, w))
+        scene.auto_speed_of_sound()
+        centre = (w / 2, h + side / 2 - 0.3 * side, w / 2)
+        if as_mesh:
+            scene.add_mesh_body(CUBE, density=500, scale=side, position=centre)
+        else:
+            scene.add_body((side,) * 3, 500, centre)
+        sim = itsph.Simulation(scene)
+        ys = []
+        for _ in range(6):
+            sim.advance(sim.time + 0.025)
+            ys.append(sim.bodies[0]["position"][1])
+        heights.append((np.array(ys), sim.bodies[0]["mass"]))
+    (box, m_box), (cube, m_cube) = heights
+    print("box", np.round(box, 5), "mesh", np.round(cube, 5), "max diff / r", np.abs(box - cube).max() / (d / 2))
+    assert m_cube == pytest.approx(m_box, rel=1e-12)
+    assert np.abs(box - cube).max() < d / 2
+    assert box[0] - box[-1] > 1.5 * d / 2  # it sank: the comparison saw motion

@@ -2,7 +2,7 @@
 
     PYTHONPATH=python python bench/mesh/floating_sphere.py [--spacings 10] [--density 500 800] [--until 2]
 
-The water level follows from mass conservation: the fluid's volume sum(m / rho_i) plus the
+The water level follows from mass conservation: the fluid's volume N m / rho_bar plus the
 submerged volume of the mesh at its pose fill the tank's cross-section up to the level
 (itsph.mesh.submerged_volume, solved by bisection). The submerged fraction is averaged over
 the last quarter of the run. tests/test_mesh.py runs the same scene (floating_sphere()).
@@ -32,28 +32,35 @@ def floating_sphere(spacings: int, density: float, scheme: str = "global", diame
 
 
 def water_level(sim, width: float) -> float:
-    """The level at which the fluid's volume and the body's submerged volume fill the tank [m]."""
+    """The level at which the fluid's volume and the body's submerged volume fill the tank [m]. The
+    fluid's volume is N m / rho_bar, rho_bar the mean density of the particles more than h below the
+    surface (near it the kernel's missing half lowers rho_i, which is no loss of volume)."""
     body, _ = sim.scene.meshes[0]
     b = sim.bodies[0]
     verts = body.world_vertices(b["position"], b["orientation"])
-    fluid = float(np.sum(sim.params.rest_density * sim.params.spacing**3 / sim.densities))
-    lo, hi = 0.0, sim.scene.container.hi[1]
-    for _ in range(60):
-        mid = (lo + hi) / 2
-        if width * width * mid < fluid + mesh.submerged_volume(verts, body.triangles, mid):
-            lo = mid
-        else:
-            hi = mid
-    return (lo + hi) / 2
+    p = sim.params
+    volume = sim.world.fluid_count * p.spacing**3
+
+    def level(volume):
+        lo, hi = 0.0, sim.scene.container.hi[1]
+        for _ in range(60):
+            mid = (lo + hi) / 2
+            if width * width * mid < volume + mesh.submerged_volume(verts, body.triangles, mid):
+                lo = mid
+            else:
+                hi = mid
+        return (lo + hi) / 2
+    deep = sim.positions[:, 1] < level(volume) - p.support
+    return level(volume * p.rest_density / float(np.mean(sim.densities[deep])))
 
 
-def submerged_fraction(sim, width: float, until: float, every: float = 0.05) -> float:
-    """Mean over the last quarter of [0, until] of the submerged volume / the body's volume."""
+def submerged_fraction(sim, width: float, until: float, every: float = 0.05, after: float | None = None) -> float:
+    """Mean over (after, until] (default: the last quarter) of the submerged volume / the body's volume."""
     body, _ = sim.scene.meshes[0]
     fractions = []
     while sim.time < until - 1e-9:
         sim.advance(sim.time + every)
-        if sim.time > 0.75 * until:
+        if sim.time > (0.75 * until if after is None else after) + 1e-9:
             b = sim.bodies[0]
             level = water_level(sim, width)
             verts = body.world_vertices(b["position"], b["orientation"])

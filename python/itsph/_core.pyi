@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BlowUpError', 'Box', 'BuiltinScene', 'ProbeSet', 'ProbeSettings', 'RigidBodySettings', 'SceneSetup', 'SimParams', 'World', 'akinci_volumes', 'builtin_scene', 'builtin_scene_names', 'check_scene', 'default_speed_of_sound', 'find_neighbors', 'kernel_grad_w', 'kernel_w', 'lattice_kernel_sum', 'parameter_table', 'sample_box_surface']
+__all__: list[str] = ['BlowUpError', 'Box', 'BuiltinScene', 'MeshShape', 'ProbeSet', 'ProbeSettings', 'RigidBodySettings', 'SceneSetup', 'SimParams', 'World', 'akinci_volumes', 'builtin_scene', 'builtin_scene_names', 'check_scene', 'default_speed_of_sound', 'find_neighbors', 'kernel_grad_w', 'kernel_w', 'lattice_kernel_sum', 'parameter_table', 'sample_box_surface']
 class SimParams:
     """
     Simulation settings; SI units. Each property's doc, unit and valid range: itsph.PARAMETERS, _core.parameter_table().
@@ -205,9 +205,51 @@ class Box:
     @property
     def lo(self) -> tuple:
         ...
+class MeshShape:
+    """
+    A closed triangle mesh in its body frame (centre of mass at 0, principal axes), read and measured by itsph.mesh; immutable
+    """
+    def __init__(self, file: str, vertices: typing.Any, triangles: typing.Any, volume: typing.SupportsFloat | typing.SupportsIndex, inertia_per_density: typing.Any, pieces: collections.abc.Sequence[typing.Any], planes: collections.abc.Sequence[typing.Any], surface: typing.Any) -> None:
+        ...
+    def distances(self, points: typing.Any) -> list[float]:
+        """
+        distance of each body-frame point from the nearest triangle [m]
+        """
+    def winding_numbers(self, points: typing.Any) -> list[float]:
+        """
+        generalised winding number of each body-frame point (1 inside, 0 outside)
+        """
+    @property
+    def file(self) -> str:
+        ...
+    @property
+    def piece_count(self) -> int:
+        """
+        number of convex pieces (Bullet and the guard)
+        """
+    @property
+    def surface_count(self) -> int:
+        """
+        number of boundary particles
+        """
+    @property
+    def triangles(self) -> numpy.typing.NDArray[numpy.int64]:
+        """
+        (F, 3) vertex indices (a copy)
+        """
+    @property
+    def vertices(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (V, 3) body frame [m] (a copy)
+        """
+    @property
+    def volume(self) -> float:
+        """
+        [m^3]
+        """
 class RigidBodySettings:
     """
-    A dynamic box coupled to the fluid through Bullet; SI units
+    A dynamic box, or a mesh body (dynamic or static), coupled to the fluid through Bullet; SI units
     """
     def __init__(self) -> None:
         ...
@@ -218,6 +260,14 @@ class RigidBodySettings:
         """
     @angular_velocity.setter
     def angular_velocity(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def box_centre(self) -> tuple:
+        """
+        centre of the bounding box `size` in the body frame [m] (0 for a box)
+        """
+    @box_centre.setter
+    def box_centre(self, arg1: typing.Any) -> None:
         ...
     @property
     def density(self) -> float:
@@ -238,6 +288,14 @@ class RigidBodySettings:
         """
         [kg]
         """
+    @property
+    def mesh(self) -> MeshShape:
+        """
+        the body's triangle mesh (MeshShape), None for a box
+        """
+    @mesh.setter
+    def mesh(self, arg1: MeshShape) -> None:
+        ...
     @property
     def orientation(self) -> tuple[float, float, float, float]:
         """
