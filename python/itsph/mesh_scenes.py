@@ -21,19 +21,14 @@ MESH_SCENES = {
 }
 
 
-def mesh_scene(name: str, particles: int | None = None, **settings):
-    """The built-in mesh scene `name` at about `particles` fluid particles (None: 20000)."""
-    from .scene import Scene
-
-    description, file, scale, density, drop, end = MESH_SCENES[name]
+def mesh_scene_layout(name: str, particles: int | None = None) -> dict:
+    """Where everything of the built-in mesh scene `name` is at about `particles` fluid particles
+    (None: 20000): particle_radius, container (lo, hi), fluid block (lo, hi), the mesh body's
+    file, scale, density and position, end_time (itsph.Scene.builtin builds it)."""
+    _, file, scale, density, drop, end = MESH_SCENES[name]
     (x0, y0, z0), (x1, y1, z1) = TANK
     n = particles or DEFAULT_PARTICLES
     volume = (x1 - x0) * WATER * (z1 - z0)
-    radius = (volume / n) ** (1 / 3) / 2
-    scene = Scene.box_tank(TANK[0], TANK[1], particle_radius=radius)
-    scene.name, scene.end_time = name, end
-    scene.add_fluid_block((x0, y0, z0), (x1, WATER, z1))
-    scene.auto_speed_of_sound()
-    scene.set(**settings)
-    scene.add_mesh_body(file, density=density, scale=scale, position=((x0 + x1) / 2, drop, (z0 + z1) / 2))
-    return scene
+    return {"particle_radius": (volume / n) ** (1 / 3) / 2, "container": TANK,
+            "fluid_block": ((x0, y0, z0), (x1, WATER, z1)), "mesh": file, "scale": scale, "density": density,
+            "position": ((x0 + x1) / 2, drop, (z0 + z1) / 2), "end_time": end}

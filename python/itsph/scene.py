@@ -126,9 +126,15 @@ class Scene:
         """A built-in scene (see :func:`builtin_scene_names`) at about `particles` fluid particles."""
         if particles is not None and (not isinstance(particles, (int, np.integer)) or particles < 1):
             raise ValueError(f"particles must be a positive integer, got {particles!r}")
-        from .mesh_scenes import MESH_SCENES, mesh_scene
+        from .mesh_scenes import MESH_SCENES, mesh_scene_layout
         if name in MESH_SCENES:
-            return mesh_scene(name, particles, **settings)
+            m = mesh_scene_layout(name, particles)
+            scene = cls.box_tank(*m["container"], particle_radius=m["particle_radius"])
+            scene.name, scene.end_time = name, m["end_time"]
+            scene.add_fluid_block(*m["fluid_block"])
+            scene.auto_speed_of_sound()
+            scene.set(**settings)
+            return scene.add_mesh_body(m["mesh"], density=m["density"], scale=m["scale"], position=m["position"])
         s = _core.builtin_scene(name, int(particles or 0))
         scene = cls(container=s.setup.container, fluid_blocks=list(s.setup.fluid_blocks),
                     obstacles=list(s.setup.obstacles), bodies=list(s.setup.bodies), open_top=s.setup.open_top,
