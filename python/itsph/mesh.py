@@ -32,9 +32,9 @@ DATA_DIR = Path(__file__).resolve().parent / "data" / "meshes"
 #: Ways of splitting a mesh into convex pieces (Bullet's shapes and the guard's).
 DECOMPOSITIONS = ("auto", "hull", "coacd")
 
-#: Dart-throwing distance in spacings: dart throwing saturates near 0.55 of the plane
-#: covered by disks of this diameter, about 1/d^2 points per area, the density of the
-#: box faces' lattice (measured on the sphere and cube meshes: see tests/test_mesh.py).
+#: Dart-throwing distance in spacings: with 30 candidates per d^2 it leaves 0.95-1.03 points per
+#: d^2 on the built-in meshes, the density of the box faces' lattice (0.82-0.88 at 0.84;
+#: bench/mesh/REPORT.md; tests/test_mesh.py asserts 0.95-1.1).
 POISSON_DISTANCE = 0.78
 
 
