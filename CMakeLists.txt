@@ -30,6 +30,7 @@ endif()
 add_library(itsph_engine STATIC
   cpp/core/params.cpp
   cpp/neighbors/neighbor_grid.cpp
+  cpp/neighbors/verlet_lists.cpp
   cpp/sph/fluid_state.cpp
   cpp/sph/boundary.cpp
   cpp/sph/wcsph.cpp

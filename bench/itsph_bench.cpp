@@ -5,6 +5,7 @@
 // Progress goes to stderr; the last line on stdout is the JSON record. Threads
 // follow OMP_NUM_THREADS.
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -22,7 +23,7 @@ namespace {
 
 void usage(std::ostream& out) {
     out << "usage: itsph-bench [--scene NAME] [--particles N] [--scheme constant|global|individual|individual-binned] [--until T]\n"
-           "                   [--dt SECONDS] [--quiet]\n\n"
+           "                   [--dt SECONDS] [--skin R] [--quiet]\n\n"
            "Runs a built-in scene and prints one line of JSON with timings on stdout.\n\n"
            "  --scene NAME      built-in scene (default dam-break):";
     for (const std::string& n : builtin_scene_names()) out << " " << n;
@@ -32,6 +33,7 @@ void usage(std::ostream& out) {
            "                    each with its own step-size defaults (README)\n"
            "  --until T         simulated end time in seconds (default: the scene's)\n"
            "  --dt SECONDS      step of the constant scheme (default 1e-4)\n"
+           "  --skin R          neighbor_skin, the Verlet skin in particle radii (default: the engine's)\n"
            "  --quiet           no progress lines on stderr\n"
            "  --table1          the paper's Table I: dam-break-obstacle with constant, global and\n"
            "                    individual steps to --until (JSON line per run, then the table)\n"
@@ -80,6 +82,7 @@ RunResult run(const BuiltinScene& scene, Real t_end, bool quiet) {
                   << world.boundary().size() << " boundary particles, scheme " << scheme << ", " << thread_count()
                   << " threads, until " << t_end << " s\n";
     const auto start = std::chrono::steady_clock::now();
+    const std::clock_t cpu_start = std::clock();
     double next_report = 0;
     RunResult out;
     out.min_dt = std::numeric_limits<double>::infinity();
@@ -96,6 +99,9 @@ RunResult run(const BuiltinScene& scene, Real t_end, bool quiet) {
         }
     }
     out.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    // CPU seconds of all threads: on a shared machine they move less than the wall time
+    // (idle threads sleep with OMP_WAIT_POLICY=passive).
+    const double cpu = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
     const RunStats& s = world.stats();
     out.avg_dt = s.avg_dt();
     out.active = s.avg_active_fraction();
@@ -106,13 +112,16 @@ RunResult run(const BuiltinScene& scene, Real t_end, bool quiet) {
     j << "{\"scene\": \"" << json_escape(scene.name) << "\", \"scheme\": \"" << scheme
       << "\", \"fluid_particles\": " << world.fluid().size() << ", \"boundary_particles\": " << world.boundary().size()
       << ", \"particle_radius\": " << scene.params.particle_radius << ", \"threads\": " << thread_count()
-      << ", \"steps\": " << s.steps << ", \"sim_time\": " << s.sim_time << ", \"wall_s\": " << out.wall
+      << ", \"steps\": " << s.steps << ", \"sim_time\": " << s.sim_time << ", \"wall_s\": " << out.wall << ", \"cpu_s\": " << cpu
       << ", \"avg_dt\": " << s.avg_dt() << ", \"min_dt\": " << out.min_dt
       << ", \"avg_active_fraction\": " << s.avg_active_fraction() << ", \"evaluations\": " << s.evaluations
       << ", \"ns_per_particle_step\": " << (particle_steps > 0 ? out.wall * 1e9 / particle_steps : 0)
       << ", \"max_density_error\": " << s.max_density_error << ", \"lambda_v\": " << scene.params.lambda_v
       << ", \"lambda_f\": " << scene.params.lambda_f << ", \"lambda_c\": " << scene.params.lambda_c
-      << ", \"dt_fixed\": " << scene.params.dt_fixed << ", \"stage_s\": {";
+      << ", \"dt_fixed\": " << scene.params.dt_fixed << ", \"neighbor_skin\": " << scene.params.neighbor_skin
+      << ", \"list_builds\": " << world.list_builds()
+      << ", \"neighbor_bytes_per_fluid_particle\": " << (world.fluid().size() ? static_cast<double>(world.neighbor_bytes()) / world.fluid().size() : 0)
+      << ", \"stage_s\": {";
     for (int k = 0; k < kStageCount; ++k)
         j << (k ? ", " : "") << "\"" << stage_name(static_cast<Stage>(k)) << "\": " << s.stage_seconds[k];
     j << "}";
@@ -140,8 +149,9 @@ RunResult run(const BuiltinScene& scene, Real t_end, bool quiet) {
 }
 
 /// The paper's Table I: breaking dam with obstacle under constant, global and individual steps.
-int table1(std::size_t particles, Real until, bool quiet) {
+int table1(std::size_t particles, Real until, Real skin, bool quiet) {
     BuiltinScene base = builtin_scene("dam-break-obstacle", particles);
+    if (skin >= 0) base.params.neighbor_skin = skin;
     const Real t_end = until > 0 ? until : base.end_time;
     BuiltinScene global = base, constant = base, individual = base;
     apply_scheme_defaults(global.params, Scheme::Global);
@@ -167,7 +177,7 @@ int table1(std::size_t particles, Real until, bool quiet) {
 
 int main(int argc, char** argv) {
     std::string scene_name = "dam-break", scheme = "global";
-    double particles = 0, until = -1, dt = -1;
+    double particles = 0, until = -1, dt = -1, skin = -1;
     bool quiet = false, table = false;
     for (int k = 1; k < argc; ++k) {
         const std::string a = argv[k];
@@ -190,6 +200,8 @@ int main(int argc, char** argv) {
             if (!(until > 0)) fail("--until must be > 0");
         } else if (a == "--dt") {
             dt = parse_number(a, value());
+        } else if (a == "--skin") {
+            skin = parse_number(a, value());
         } else if (a == "--quiet") {
             quiet = true;
         } else if (a == "--table1") {
@@ -200,10 +212,11 @@ int main(int argc, char** argv) {
         }
     }
     try {
-        if (table) return table1(static_cast<std::size_t>(particles), until, quiet);
+        if (table) return table1(static_cast<std::size_t>(particles), until, skin, quiet);
         BuiltinScene scene = builtin_scene(scene_name, static_cast<std::size_t>(particles));
         apply_scheme_defaults(scene.params, parse_scheme(scheme));
         if (dt > 0) scene.params.dt_fixed = dt;
+        if (skin >= 0) scene.params.neighbor_skin = skin;
         std::cout << run(scene, until > 0 ? until : scene.end_time, quiet).json << std::endl;
     } catch (const BlowUpError& e) {
         std::cerr << "itsph-bench: " << e.what() << "\n";

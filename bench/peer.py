@@ -76,6 +76,22 @@ def find_missing(peer_dir: str, peer_python: str, bench: str | None) -> list[str
     return missing
 
 
+def parse_skins(text: str) -> list[float]:
+    """'0,2' -> [0.0, 2.0]; ValueError naming --skins and the value otherwise."""
+    try:
+        skins = [float(v) for v in text.split(",")]
+    except ValueError:
+        skins = []
+    if not skins or not all(0 <= v <= 4 for v in skins):
+        raise ValueError(f"--skins must be numbers in [0, 4] (particle radii), comma-separated, got {text!r}")
+    return skins
+
+
+def run_name(scheme: str, skin: float | None) -> str:
+    """'global' at the engine's skin, 'global, skin 2' with --skins."""
+    return scheme if skin is None else f"{scheme}, skin {skin:g}"
+
+
 def per_particle_second(run: dict) -> float:
     """Wall seconds per simulated second per fluid particle."""
     return run["wall_s"] / run["sim_time"] / run["fluid_particles"]
@@ -126,6 +142,15 @@ def git_commit() -> str:
         return "unknown"
 
 
+def omp_env(threads: int) -> dict:
+    """The environment of every run: the thread count, and idle OpenMP threads that sleep
+    (OMP_WAIT_POLICY=passive unless set) for both engines alike: on this shared machine
+    spinning threads made 2-thread runs many times slower (tests/conftest.py)."""
+    env = dict(os.environ, OMP_NUM_THREADS=str(threads))
+    env.setdefault("OMP_WAIT_POLICY", "passive")
+    return env
+
+
 def run_peer(peer_dir: str, peer_python: str, size: str, t_end: float, threads: int, timeout: float) -> dict:
     letter = SIZES[size][0]
     configs = [f"{m}_{letter}" for m in PEER_METHODS]
@@ -133,8 +158,7 @@ def run_peer(peer_dir: str, peer_python: str, size: str, t_end: float, threads: 
         cmd = [peer_python, os.path.join(peer_dir, "run_peer.py"), "--only", *configs, "--repeats", "1",
                "--t-end", str(t_end), "--threads", str(threads), "--timeout", str(timeout), "--out", out]
         print("peer:", " ".join(cmd), flush=True)
-        env = dict(os.environ, OMP_NUM_THREADS=str(threads))
-        subprocess.run(cmd, env=env, check=False)
+        subprocess.run(cmd, env=omp_env(threads), check=False)
         path = os.path.join(out, "summary.json")
         if not os.path.exists(path):
             raise SystemExit(f"peer.py: the peer harness wrote no {path}")
@@ -145,10 +169,12 @@ def run_peer(peer_dir: str, peer_python: str, size: str, t_end: float, threads: 
     return {name: peer_record(next(r for r in runs if r["method"] == method)) for name, method in PEER_METHODS.items()}
 
 
-def run_itsph(bench: str, scheme: str, particles: int, t_end: float, threads: int) -> dict:
+def run_itsph(bench: str, scheme: str, particles: int, t_end: float, threads: int, skin: float | None) -> dict:
     cmd = [bench, "--scene", ITSPH_SCENE, "--particles", str(particles), "--scheme", scheme, "--until", str(t_end), "--quiet"]
+    if skin is not None:
+        cmd += ["--skin", f"{skin:g}"]
     print("itsph:", " ".join(cmd), flush=True)
-    p = subprocess.run(cmd, env=dict(os.environ, OMP_NUM_THREADS=str(threads)), capture_output=True, text=True)
+    p = subprocess.run(cmd, env=omp_env(threads), capture_output=True, text=True)
     if p.returncode != 0:
         raise SystemExit(f"peer.py: {' '.join(cmd)} failed ({p.returncode}): {p.stderr.strip()}")
     return json.loads(p.stdout.strip().splitlines()[-1])
@@ -158,7 +184,7 @@ def markdown(result: dict) -> str:
     m, peer, itsph, rat = result["machine"], result["peer"], result["itsph"], result["ratios"]
     lines = [f"# itsph beside SPlisHSPlasH: SPHERIC Test 2 tank, {result['size']} fluid particles, to {result['t_end']} s",
              "", f"{result['date']}, commit `{result['commit']}`, {m['host']}: {m['cpu']}, {m['cores']} cores, "
-             f"{result['threads']} threads each, shared with other jobs (load average {m['load_avg'][0]:.2f} before, "
+             f"{result['threads']} threads each (OMP_WAIT_POLICY={result['omp_wait_policy']}), shared with other jobs (load average {m['load_avg'][0]:.2f} before, "
              f"{result['load_avg_after'][0]:.2f} after). One run each, one after the other: `{result['command']}`.", "",
              "| engine | fluid | steps | avg Δt [ms] | wall [s] | ns per fluid particle-step | wall per simulated second [s] |",
              "|---|---|---|---|---|---|---|"]
@@ -188,6 +214,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--t-end", type=float, default=None, help="simulated end time [s] (default: the peer's for the size)")
     ap.add_argument("--threads", type=int, default=2, help="OMP_NUM_THREADS of every run (default 2)")
     ap.add_argument("--schemes", default="global,individual,individual-binned", help="itsph schemes, comma-separated")
+    ap.add_argument("--skins", default=None,
+                    help="itsph neighbor_skin values [r], comma-separated: each scheme runs with each (default: the engine's)")
     ap.add_argument("--timeout", type=float, default=1800, help="per peer run [s]")
     ap.add_argument("--out", default=os.path.join(REPO, "bench", "results"), help="folder for the JSON and markdown")
     args = ap.parse_args(argv)
@@ -199,6 +227,7 @@ def main(argv: list[str] | None = None) -> int:
             raise ValueError(f"--schemes must be a comma-separated subset of {', '.join(SCHEMES)}, got {args.schemes!r}")
         if args.threads < 1:
             raise ValueError(f"--threads must be >= 1, got {args.threads}")
+        skins = [None] if args.skins is None else parse_skins(args.skins)
         t_end = SIZES[size][1] if args.t_end is None else args.t_end
         if not t_end > 0:
             raise ValueError(f"--t-end must be > 0, got {t_end}")
@@ -214,10 +243,11 @@ def main(argv: list[str] | None = None) -> int:
     command = "python3 bench/peer.py " + " ".join(argv if argv is not None else sys.argv[1:])
     peer = run_peer(args.peer_dir, args.peer_python, size, t_end, args.threads, args.timeout)
     particles = peer["wcsph"]["fluid_particles"]
-    itsph = {s: run_itsph(bench, s, particles, t_end, args.threads) for s in schemes}
+    itsph = {run_name(s, skin): run_itsph(bench, s, particles, t_end, args.threads, skin) for s in schemes for skin in skins}
     result = {"date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%MZ"), "commit": git_commit(),
               "command": command, "machine": before, "load_avg_after": list(os.getloadavg()), "size": size,
-              "t_end": t_end, "threads": args.threads, "itsph_scene": ITSPH_SCENE, "peer": peer, "itsph": itsph,
+              "t_end": t_end, "threads": args.threads, "omp_wait_policy": omp_env(args.threads)["OMP_WAIT_POLICY"],
+              "itsph_scene": ITSPH_SCENE, "peer": peer, "itsph": itsph,
               "ratios": ratios(peer, itsph)}
     os.makedirs(args.out, exist_ok=True)
     stem = os.path.join(args.out, f"peer-{size}-{t_end:g}s")

@@ -42,6 +42,12 @@ def neighbor_sets(query, points, h):
     return out
 
 
+def within_support(query, points, h):
+    """(Q, P) bool: |q - x_j|^2 < h^2, summed as (dx² + dy²) + dz² (the engine's order)."""
+    d = np.asarray(query, float)[:, None, :] - np.asarray(points, float)[None, :, :]
+    return (d[..., 0] * d[..., 0] + d[..., 1] * d[..., 1]) + d[..., 2] * d[..., 2] < h * h
+
+
 def pair_offsets(a, b):
     """x_a - x_b for all pairs, shape (len(a), len(b), 3)."""
     return np.asarray(a, float)[:, None, :] - np.asarray(b, float)[None, :, :]

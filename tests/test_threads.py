@@ -1,4 +1,5 @@
 """Results do not depend on the number of OpenMP threads: bit-identical state."""
+import json
 import os
 import subprocess
 import sys
@@ -7,9 +8,9 @@ import numpy as np
 import pytest
 
 SCRIPT = """
-import sys, numpy as np, itsph
+import json, sys, numpy as np, itsph
 scene, particles, scheme, until = sys.argv[2], int(sys.argv[3]), sys.argv[4], float(sys.argv[5])
-sim = itsph.Simulation(itsph.Scene.builtin(scene, particles=particles, scheme=scheme))
+sim = itsph.Simulation(itsph.Scene.builtin(scene, particles=particles, scheme=scheme), **json.loads(sys.argv[6]))
 sim.advance(until)
 order = np.argsort(sim.ids)
 bodies = np.array([list(b["position"]) + list(b["orientation"]) + list(b["velocity"]) for b in sim.bodies]).reshape(-1, 10)
@@ -18,22 +19,24 @@ np.savez(sys.argv[1], x=np.array(sim.positions)[order], v=np.array(sim.velocitie
 """
 
 
-def run(threads, path, scene, particles, scheme, until):
+def run(threads, path, scene, particles, scheme, until, settings):
     # passive waits: on a loaded machine spinning OpenMP threads lose their core (results are the same)
     env = dict(os.environ, OMP_NUM_THREADS=str(threads), OMP_WAIT_POLICY="passive")
-    subprocess.run([sys.executable, "-c", SCRIPT, str(path), scene, str(particles), scheme, str(until)], check=True,
+    subprocess.run([sys.executable, "-c", SCRIPT, str(path), scene, str(particles), scheme, str(until), json.dumps(settings)], check=True,
                    env=env)
     return np.load(path)
 
 
-@pytest.mark.parametrize("scene,particles,scheme,until,min_steps,min_speed", [
-    ("dam-break", 4000, "global", 0.08, 100, 0.5),
-    ("dam-break", 600, "individual", 0.05, 100, 0.3),
-    ("floating-box", 600, "individual", 0.04, 20, 0.05),  # a body: Bullet and Eqs. 12-14 in the loop
+@pytest.mark.parametrize("scene,particles,scheme,until,min_steps,min_speed,settings", [
+    ("dam-break", 4000, "global", 0.08, 100, 0.5, {}),
+    ("dam-break", 600, "individual", 0.05, 100, 0.3, {}),
+    ("dam-break", 600, "individual", 0.05, 100, 0.3, {"neighbor_skin": 0.0}),  # a grid search every step
+    ("floating-box", 600, "individual", 0.04, 20, 0.05, {}),  # a body: Bullet and Eqs. 12-14 in the loop
 ])
-def test_one_and_two_threads_agree_bit_for_bit(tmp_path, scene, particles, scheme, until, min_steps, min_speed):
-    a = run(1, tmp_path / "one.npz", scene, particles, scheme, until)
-    b = run(2, tmp_path / "two.npz", scene, particles, scheme, until)
+def test_one_and_two_threads_agree_bit_for_bit(tmp_path, scene, particles, scheme, until, min_steps, min_speed,
+                                               settings):
+    a = run(1, tmp_path / "one.npz", scene, particles, scheme, until, settings)
+    b = run(2, tmp_path / "two.npz", scene, particles, scheme, until, settings)
     assert a["steps"] == b["steps"] > min_steps
     for key in ("x", "v", "rho", "bodies"):
         assert np.array_equal(a[key], b[key]), key

@@ -138,6 +138,9 @@ void register_world(py::module_& m) {
         .def_property_readonly("params", &World::params)
         .def_property_readonly("time", &World::time)
         .def_property_readonly("step_count", &World::step_count)
+        .def_property_readonly("list_builds", &World::list_builds,
+                               "neighbour lists built from the grid so far: every step without neighbor_skin, "
+                               "with it the Verlet candidate rebuilds")
         .def_property_readonly("mass", [](const World& w) { return w.constants().mass; }, "fluid particle mass [kg]")
         .def_property_readonly("total_mass", &World::total_mass)
         .def_property_readonly("domain", [](const World& w) { return w.domain(); })

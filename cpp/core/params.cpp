@@ -142,7 +142,12 @@ const std::vector<ParamInfo>& parameter_table() {
         {"lambda_c", &P::lambda_c, "-", at_least(0, "0: off"),
          "acoustic factor λ_c: Δt ≤ λ_c h/c; its default depends on the scheme"},
         {"reorder_every", &P::reorder_every, "steps", count_from(0, "0: never"),
-         "steps between Z-order reorderings of the particle arrays, for locality"},
+         "steps between Z-order reorderings of the particle arrays, for locality (with neighbor_skin > 0: at the "
+         "first rebuild of the lists after that many steps)"},
+        {"neighbor_skin", &P::neighbor_skin, "r", within(0, 4),
+         "Verlet skin in particle radii: neighbour candidates within h + skin are found on the grid and reused "
+         "until some fluid or body particle has moved half the skin; each step's lists are the candidates within "
+         "h (0: a grid search every step)"},
         {"force_all_active", &P::force_all_active, "", none(),
          "individual schemes: update every particle every step (then equal to global bit for bit; a test of the "
          "scheme)"},

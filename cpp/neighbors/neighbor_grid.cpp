@@ -33,10 +33,12 @@ std::uint64_t morton(int x, int y, int z) {
 
 }  // namespace
 
-NeighborGrid::NeighborGrid(const Box& domain, Real cell_size)
-    : m_origin(domain.lo), m_cell_size(cell_size), m_inv_cell(1 / cell_size) {
+NeighborGrid::NeighborGrid(const Box& domain, Real cell_size, Real radius)
+    : m_origin(domain.lo), m_cell_size(cell_size), m_inv_cell(1 / cell_size), m_radius(radius > 0 ? radius : cell_size) {
 
     if (!(cell_size > 0)) throw std::invalid_argument("cell_size = " + to_text(cell_size) + " must be > 0 [m]");
+    if (!(m_radius <= cell_size))
+        throw std::invalid_argument("radius = " + to_text(m_radius) + " m must not exceed the cell size " + to_text(cell_size) + " m");
     std::size_t cells = 1;
     for (int a = 0; a < 3; ++a) {
         const Real extent = domain.hi[a] - domain.lo[a];
@@ -100,9 +102,12 @@ void NeighborGrid::build(const std::vector<Vec3>& x) {
 void NeighborGrid::set_sorted() { std::iota(m_order.begin(), m_order.end(), Index(0)); }
 
 void NeighborGrid::find_neighbors(const std::vector<Vec3>& query, const std::vector<Vec3>& x,
-                                  const std::vector<Index>* rows, NeighborList& out) const {
+                                  const std::vector<Index>* rows, NeighborList& out, Real radius) const {
     const std::size_t n_rows = rows ? rows->size() : query.size();
-    const Real h2 = m_cell_size * m_cell_size;
+    if (radius <= 0) radius = m_radius;
+    if (radius > m_cell_size)
+        throw std::invalid_argument("radius = " + to_text(radius) + " m must not exceed the cell size " + to_text(m_cell_size) + " m");
+    const Real h2 = radius * radius;
     // One pass: each chunk collects its rows' neighbours into its own buffer, then
     // the buffers are concatenated in chunk order (deterministic CSR).
     //
@@ -210,29 +215,24 @@ void NeighborGrid::find_neighbors(const std::vector<Vec3>& query, const std::vec
     });
 }
 
-void merge_neighbor_rows(const NeighborList& old, const NeighborList& fresh, const std::vector<Index>& row_of,
-                         NeighborList& out) {
+std::size_t merged_offsets(const NeighborList& old, const NeighborList& fresh, const std::vector<Index>& row_of,
+                           std::vector<Index>& offsets) {
     const std::size_t n = row_of.size();
-    out.offsets.resize(n + 1);
-    out.offsets[0] = 0;
-    auto count = [&](std::size_t i) {
-        const Index r = row_of[i];
-        return r != kNoRow ? fresh.end(r) - fresh.begin(r) : old.end(i) - old.begin(i);
-    };
+    offsets.resize(n + 1);
+    offsets[0] = 0;
     std::size_t total = 0;
     for (std::size_t i = 0; i < n; ++i) {
-        total += count(i);
-        if (total >= (std::size_t(1) << 32)) throw std::length_error("neighbour list exceeds 2^32 entries");
-        out.offsets[i + 1] = static_cast<Index>(total);
-    }
-    out.indices.resize(total);
-    parallel_for(n, [&](std::size_t i) {
         const Index r = row_of[i];
-        const NeighborList& src = r != kNoRow ? fresh : old;
-        const std::size_t row = r != kNoRow ? r : i;
-        std::copy(src.indices.begin() + src.begin(row), src.indices.begin() + src.end(row),
-                  out.indices.begin() + out.offsets[i]);
-    });
+        total += r != kNoRow ? fresh.end(r) - fresh.begin(r) : old.end(i) - old.begin(i);
+        if (total >= (std::size_t(1) << 32)) throw std::length_error("neighbour list exceeds 2^32 entries");
+        offsets[i + 1] = static_cast<Index>(total);
+    }
+    return total;
+}
+
+void merge_neighbor_rows(const NeighborList& old, const NeighborList& fresh, const std::vector<Index>& row_of,
+                         NeighborList& out) {
+    merge_neighbor_rows(old, fresh, row_of, out, [](std::size_t, const Index*, const Index*) {});
 }
 
 }  // namespace itsph

@@ -13,8 +13,10 @@
 // order (cell by cell, then by sorted position), independent of the thread count.
 #pragma once
 
+#include <algorithm>
 #include <array>
 
+#include "core/parallel.hpp"
 #include "core/types.hpp"
 
 namespace itsph {
@@ -31,17 +33,25 @@ struct NeighborList {
 };
 
 /// The lists of all particles after some of them were searched again: row i of `out`
-/// is row row_of[i] of `fresh` when row_of[i] != kNoRow, else row i of `old`.
+/// is row row_of[i] of `fresh` when row_of[i] != kNoRow, else row i of `old`. Then, in
+/// the same parallel pass (the row is in cache), on_row(i, first, last) for every row.
 constexpr Index kNoRow = ~Index(0);
+template <class OnRow>
+void merge_neighbor_rows(const NeighborList& old, const NeighborList& fresh, const std::vector<Index>& row_of,
+                         NeighborList& out, OnRow&& on_row);
 void merge_neighbor_rows(const NeighborList& old, const NeighborList& fresh, const std::vector<Index>& row_of,
                          NeighborList& out);
+/// The offsets of merge_neighbor_rows' `out` (total entries returned; std::length_error past 2^32).
+std::size_t merged_offsets(const NeighborList& old, const NeighborList& fresh, const std::vector<Index>& row_of,
+                           std::vector<Index>& offsets);
 
 class NeighborGrid {
    public:
-    /// A grid over `domain` with cell edge `cell_size` [m]. Points outside the
+    /// A grid over `domain` with cell edge `cell_size` [m] whose searches find the points
+    /// within `radius` [m] (≤ cell_size; the cell size when 0). Points outside the
     /// domain are clamped into its border cells (the World reports them as a
     /// blow-up before they get here).
-    NeighborGrid(const Box& domain, Real cell_size);
+    NeighborGrid(const Box& domain, Real cell_size, Real radius = 0);
 
     /// Sort the points `x` (N,) by cell: stable counting sort, parallel.
     void build(const std::vector<Vec3>& x);
@@ -52,10 +62,11 @@ class NeighborGrid {
     void set_sorted();
 
     /// Neighbour lists of the points `query` among the stored points `x`: every
-    /// stored j with |query_r − x_j|² < h², the point itself included when it is
-    /// stored. `rows` selects the query points (all of them when null).
+    /// stored j with |query_r − x_j|² < radius², the point itself included when it is
+    /// stored. `rows` selects the query points (all of them when null); the radius is
+    /// the grid's when not given (at most the cell size).
     void find_neighbors(const std::vector<Vec3>& query, const std::vector<Vec3>& x,
-                        const std::vector<Index>* rows, NeighborList& out) const;
+                        const std::vector<Index>* rows, NeighborList& out, Real radius = 0) const;
 
     /// f(begin, end) for the sorted-slot range of each of the (up to) 27 cells around the
     /// cell with coordinates c, in a fixed order (z, then y, then x).
@@ -86,6 +97,7 @@ class NeighborGrid {
     }
 
     Real cell_size() const { return m_cell_size; }
+    Real radius() const { return m_radius; }
     std::size_t cell_count() const { return m_zrank.size(); }
 
    private:
@@ -104,7 +116,7 @@ class NeighborGrid {
     }
 
     Vec3 m_origin;
-    Real m_cell_size, m_inv_cell;
+    Real m_cell_size, m_inv_cell, m_radius;
     std::array<int, 3> m_dims{};
     std::vector<std::uint32_t> m_zrank;       ///< linear cell index -> Z-order rank (cells,)
     std::vector<Index> m_cell_start;          ///< first sorted slot of each cell, by Z rank (cells + 1,)
@@ -120,5 +132,19 @@ class NeighborGrid {
     };
     mutable std::vector<Scratch> m_local;
 };
+
+template <class OnRow>
+void merge_neighbor_rows(const NeighborList& old, const NeighborList& fresh, const std::vector<Index>& row_of,
+                         NeighborList& out, OnRow&& on_row) {
+    out.indices.resize(merged_offsets(old, fresh, row_of, out.offsets));
+    parallel_for(row_of.size(), [&](std::size_t i) {
+        const Index r = row_of[i];
+        const NeighborList& src = r != kNoRow ? fresh : old;
+        const std::size_t row = r != kNoRow ? r : i;
+        Index* first = out.indices.data() + out.offsets[i];
+        std::copy(src.indices.begin() + src.begin(row), src.indices.begin() + src.end(row), first);
+        on_row(i, static_cast<const Index*>(first), static_cast<const Index*>(out.indices.data() + out.offsets[i + 1]));
+    });
+}
 
 }  // namespace itsph

@@ -32,8 +32,8 @@ Real IndividualScheme::step(World& w, Real max_dt) {
         w.compute_body_forces();                                            // 14–15. Eq. 12
     });
     w.timed(Stage::TimeStep, [&] {
-        update_all_lists(w);                                                // 16. every particle's neighbours
-        compute_individual_dt(m_state, m_all_nbrs);                         // 17. Δt_i = min_j Δt'_j
+        update_lists_and_dt(w);                                             // 16. every particle's neighbours,
+                                                                            // 17. Δt_i = min_j Δt'_j
         dt = system_step(w, max_dt);                                        // 17–18. bodies; Δt = min_i Δt_i
         w.update_extrema();
     });
@@ -50,16 +50,19 @@ Real IndividualScheme::system_step(World& w, Real max_dt) {
     return std::min({min_individual_dt(m_state), w.params().dt_max, max_dt, w.body_cfl_dt()});  // line 18 (Eq. 21)
 }
 
-void IndividualScheme::update_all_lists(World& w) {
-    const FluidState& f = w.fluid();
-    if (m_all_lists_valid) {
-        m_row_of.assign(f.size(), kNoRow);
+void IndividualScheme::update_lists_and_dt(World& w) {
+    if (m_all_lists_valid) {  // the fresh rows merged in, Δt_i taken in the same pass over each row
+        m_row_of.assign(w.fluid().size(), kNoRow);
         for (std::size_t r = 0; r < m_active.size(); ++r) m_row_of[m_active[r]] = static_cast<Index>(r);
-        merge_neighbor_rows(m_all_nbrs, w.fluid_neighbors(), m_row_of, m_merge_scratch);
+        merge_neighbor_rows(m_all_nbrs, w.fluid_neighbors(), m_row_of, m_merge_scratch,
+                            [&](std::size_t i, const Index* first, const Index* last) {
+                                m_state.individual_dt[i] = individual_dt_of(m_state, first, last);
+                            });
         std::swap(m_all_nbrs, m_merge_scratch);
     } else {
-        w.fluid_grid().find_neighbors(f.x, f.x, nullptr, m_all_nbrs);
+        w.find_fluid_neighbors(nullptr, m_all_nbrs);
         m_all_lists_valid = true;
+        compute_individual_dt(m_state, m_all_nbrs);
     }
 }
 
@@ -86,6 +89,12 @@ void IndividualScheme::restart(std::size_t i, Real t_next) {
 void IndividualScheme::permute(const std::vector<Index>& order) {
     IndividualState::for_each_field(m_state, [&](const FieldInfo&, auto& array) { permute_array(array, order); });
     m_all_lists_valid = false;  // the lists hold the old indices
+}
+
+std::size_t IndividualScheme::neighbor_bytes() const {
+    std::size_t n = 0;
+    for (const NeighborList* l : {&m_all_nbrs, &m_merge_scratch}) n += l->offsets.capacity() + l->indices.capacity();
+    return sizeof(Index) * (n + m_row_of.capacity());
 }
 
 void IndividualScheme::save(FieldSet& out) const {

@@ -24,6 +24,7 @@ class IndividualScheme : public SteppingScheme {
 
     Real step(World& world, Real max_dt) override;
     void permute(const std::vector<Index>& order) override;
+    std::size_t neighbor_bytes() const override;
     void save(FieldSet& out) const override;
     void check(const FieldSet& in, std::size_t particles) const override;
     void restore(const FieldSet& in) override;
@@ -45,7 +46,8 @@ class IndividualScheme : public SteppingScheme {
     NeighborList m_all_nbrs;      ///< every particle's fluid neighbours, from its last update
 
    private:
-    void update_all_lists(World& world);  ///< every particle's fluid neighbours: fresh rows for the active
+    /// Every particle's fluid neighbours (fresh rows for the active) and Δt_i over them (lines 16–17).
+    void update_lists_and_dt(World& world);
     void integrate(World& world, Real dt);  ///< lines 23–26
 
     std::vector<Real> m_drho;      ///< dρ/dt of the active rows (line 11)

@@ -36,6 +36,9 @@ class SteppingScheme {
     /// The particle arrays were reordered: new slot s holds the particle that was at order[s].
     virtual void permute(const std::vector<Index>& /*order*/) {}
 
+    /// Bytes of the neighbour lists the scheme keeps itself.
+    virtual std::size_t neighbor_bytes() const { return 0; }
+
     /// The scheme's own state for a checkpoint, appended to `out` (nothing for the global schemes).
     virtual void save(FieldSet& /*out*/) const {}
     /// Check the scheme's fields of `in` (std::invalid_argument naming the field) without changing anything.

@@ -58,9 +58,7 @@ void record_active(IndividualState& s, const FluidState& f, const std::vector<In
 
 void compute_individual_dt(IndividualState& s, const NeighborList& nbrs) {
     parallel_for(s.size(), [&](std::size_t i) {
-        Real dt = std::numeric_limits<Real>::infinity();
-        for (Index n = nbrs.begin(i); n < nbrs.end(i); ++n) dt = std::min(dt, s.condition_dt[nbrs.indices[n]]);
-        s.individual_dt[i] = dt;
+        s.individual_dt[i] = individual_dt_of(s, nbrs.indices.data() + nbrs.begin(i), nbrs.indices.data() + nbrs.end(i));
     });
 }
 

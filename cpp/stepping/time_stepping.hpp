@@ -7,6 +7,9 @@
 // when the fluid is at rest and the first two terms grow without bound.
 #pragma once
 
+#include <algorithm>
+#include <limits>
+
 #include "core/parallel.hpp"
 #include "core/params.hpp"
 #include "sph/fluid_state.hpp"
@@ -54,6 +57,12 @@ void record_active(IndividualState& s, const FluidState& f, const std::vector<In
 
 /// Line 17: Δt_i = min over i's fluid neighbours j (itself included) of Δt'_j, for every particle.
 void compute_individual_dt(IndividualState& s, const NeighborList& all_neighbors);
+/// Eq. 20, Δt_i = min over the neighbours [first, last) of Δt'_j (infinite without any).
+inline Real individual_dt_of(const IndividualState& s, const Index* first, const Index* last) {
+    Real dt = std::numeric_limits<Real>::infinity();
+    for (const Index* j = first; j != last; ++j) dt = std::min(dt, s.condition_dt[*j]);
+    return dt;
+}
 
 /// Line 18: Δt = min_i Δt_i.
 Real min_individual_dt(const IndividualState& s);

@@ -84,10 +84,15 @@ World::~World() = default;
 
 void World::init_boundary(std::vector<Vec3> xb) {
     const Real h = m_params.support();
-    m_fluid_grid = std::make_unique<NeighborGrid>(m_domain, h);
+    // With a Verlet skin the cells are h + skin wide (the candidates' search); every other
+    // search of the grids (the bodies') still finds the points within h.
+    const Real skin = m_params.neighbor_skin * m_params.particle_radius;
+    m_fluid_grid = std::make_unique<NeighborGrid>(m_domain, h + skin, h);
+    m_fluid_verlet = VerletLists(h, skin);
+    m_boundary_verlet = VerletLists(h, skin);
     // Static boundary particles are sorted by cell once and never again. (Points
     // outside the domain fall into its border cells, which keeps the search exact.)
-    m_boundary_grid = std::make_unique<NeighborGrid>(m_domain, h);
+    m_boundary_grid = std::make_unique<NeighborGrid>(m_domain, h + skin, h);
     m_boundary_grid->build(xb);
     std::vector<Vec3> sorted(xb.size());
     for (std::size_t s = 0; s < xb.size(); ++s) sorted[s] = xb[m_boundary_grid->order()[s]];
@@ -170,17 +175,38 @@ bool World::advance_to(Real t_end, const std::function<bool()>& stop, int check_
 }
 
 void World::build_grid() {
-    if (m_bodies) m_boundary_grid->build(m_boundary.x);  // bodies move their boundary particles
-    m_fluid_grid->build(m_fluid.x);
-    if (reorder_due()) {
+    m_lists_due = verlet_due();  // every step without a skin
+    if (m_bodies && m_lists_due) m_boundary_grid->build(m_boundary.x);  // bodies move their boundary particles
+    if (m_lists_due || m_bodies) m_fluid_grid->build(m_fluid.x);        // the bodies search it every step
+    if (m_lists_due && reorder_due()) {
         m_fluid.permute(m_fluid_grid->order());
         m_scheme->permute(m_fluid_grid->order());
         m_fluid_grid->set_sorted();
+        m_reordered_step = m_stats.steps;
     }
 }
 
 bool World::reorder_due() const {
-    return m_params.reorder_every > 0 && m_stats.steps % static_cast<std::uint64_t>(m_params.reorder_every) == 0;
+    if (m_params.reorder_every <= 0) return false;
+    const auto every = static_cast<std::uint64_t>(m_params.reorder_every);
+    if (!m_fluid_verlet.skin()) return m_stats.steps % every == 0;
+    // Under a skin only when the lists are rebuilt anyway, at least `every` steps apart.
+    return m_reordered_step == kNever || m_stats.steps - m_reordered_step >= every;
+}
+
+bool World::verlet_due() const {
+    if (!(m_fluid_verlet.skin() > 0) || !m_fluid_verlet.built()) return true;
+    // A pair within h now was within h + skin at the build while d_i + d_j < skin.
+    const Real d_fluid = max_displacement(m_fluid.x, m_x_ref);
+    const Real d_body = max_displacement(m_boundary.x, m_body_x_ref, m_boundary.static_count);
+    return d_fluid + std::max(d_fluid, d_body) >= m_fluid_verlet.skin();
+}
+
+void World::build_verlet_lists() {
+    m_fluid_verlet.build(*m_fluid_grid, m_fluid.x, m_fluid.x);
+    m_boundary_verlet.build(*m_boundary_grid, m_fluid.x, m_boundary.x);
+    m_x_ref = m_fluid.x;
+    m_body_x_ref.assign(m_boundary.x.begin() + static_cast<std::ptrdiff_t>(m_boundary.static_count), m_boundary.x.end());
 }
 
 void World::reorder() {
@@ -188,12 +214,31 @@ void World::reorder() {
     m_fluid.permute(m_fluid_grid->order());
     m_scheme->permute(m_fluid_grid->order());
     m_fluid_grid->set_sorted();
+    m_fluid_verlet.clear();  // the candidates hold the old indices
+    m_boundary_verlet.clear();
 }
 
 void World::find_neighbors(const std::vector<Index>* rows) {
-    m_fluid_grid->find_neighbors(m_fluid.x, m_fluid.x, rows, m_fluid_nbrs);
-    m_boundary_grid->find_neighbors(m_fluid.x, m_boundary.x, rows, m_boundary_nbrs);
+    if (m_fluid_verlet.skin() > 0) {
+        if (m_lists_due) build_verlet_lists();
+        m_boundary_verlet.find_neighbors(m_fluid.x, m_boundary.x, rows, m_boundary_nbrs);
+    } else {
+        m_boundary_grid->find_neighbors(m_fluid.x, m_boundary.x, rows, m_boundary_nbrs);
+    }
+    if (m_lists_due) ++m_list_builds;
+    find_fluid_neighbors(rows, m_fluid_nbrs);
     if (m_bodies) m_bodies->find_fluid_neighbors(*m_fluid_grid, m_fluid, m_boundary);
+}
+
+void World::find_fluid_neighbors(const std::vector<Index>* rows, NeighborList& out) const {
+    if (m_fluid_verlet.skin() > 0) m_fluid_verlet.find_neighbors(m_fluid.x, m_fluid.x, rows, out);
+    else m_fluid_grid->find_neighbors(m_fluid.x, m_fluid.x, rows, out);
+}
+
+std::size_t World::neighbor_bytes() const {
+    auto list = [](const NeighborList& l) { return sizeof(Index) * (l.offsets.capacity() + l.indices.capacity()); };
+    return list(m_fluid_nbrs) + list(m_boundary_nbrs) + m_fluid_verlet.bytes() + m_boundary_verlet.bytes() +
+           sizeof(Vec3) * (m_x_ref.capacity() + m_body_x_ref.capacity()) + m_scheme->neighbor_bytes();
 }
 
 void World::compute_density_pressure(const std::vector<Index>* rows) {

@@ -17,6 +17,7 @@
 #include "core/parallel.hpp"
 #include "sph/fluid_state.hpp"
 #include "neighbors/neighbor_grid.hpp"
+#include "neighbors/verlet_lists.hpp"
 #include "core/params.hpp"
 #include "rigid/body_coupling.hpp"
 #include "scenes/scene_setup.hpp"
@@ -87,11 +88,14 @@ class World {
     bool advance_to(Real t_end, const std::function<bool()>& stop = {}, int check_every = 50);
 
     // ---- Stages, called by the schemes in this order (public for tests and tools) ----
-    /// 1. counting sort by cell; reorders the fluid and the scheme's state when due
+    /// 1. counting sort by cell; reorders the fluid and the scheme's state when due. With
+    ///    neighbor_skin > 0 only when the Verlet lists are due (or bodies need the grid).
     void build_grid();
     /// 2. fluid–fluid and fluid–boundary CSR lists of `rows` (all when null), and the
     ///    fluid neighbours of every body particle
     void find_neighbors(const std::vector<Index>* rows = nullptr);
+    /// Fluid–fluid lists of `rows` (all when null) into `out`, as find_neighbors makes them.
+    void find_fluid_neighbors(const std::vector<Index>* rows, NeighborList& out) const;
     /// 3. Eq. 9 and Tait for `rows` (all when null)
     void compute_density_pressure(const std::vector<Index>* rows = nullptr);
     /// 3. p_k of the body particles (with extrapolate_body_pressure; no-op without bodies)
@@ -130,6 +134,10 @@ class World {
     const NeighborGrid& fluid_grid() const { return *m_fluid_grid; }
     const NeighborList& fluid_neighbors() const { return m_fluid_nbrs; }
     const NeighborList& boundary_neighbors() const { return m_boundary_nbrs; }
+    /// Verlet lists rebuilt so far (every step without a skin).
+    std::uint64_t list_builds() const { return m_list_builds; }
+    /// Bytes of the neighbour lists, candidates and reference positions (not the grids).
+    std::size_t neighbor_bytes() const;
     const SteppingScheme& scheme() const { return *m_scheme; }
     /// The individual schemes' per-particle state (null under the global schemes).
     const IndividualState* individual_state() const;
@@ -160,6 +168,12 @@ class World {
     void log_bodies();
     [[noreturn]] void report_blow_up(std::size_t i, Real dt) const;
     bool reorder_due() const;
+    /// With a skin: no lists yet, or some particle moved half the skin since they were built.
+    bool verlet_due() const;
+    /// With a skin: candidates of every fluid particle and the reference positions, now.
+    void build_verlet_lists();
+    /// After a checkpoint: the candidates rebuilt from the positions of their build (none: at the next step).
+    void restore_verlet_lists(const std::vector<Vec3>& x_ref, const std::vector<Vec3>& body_x_ref);
 
     SimParams m_params;
     WcsphConstants m_constants;
@@ -170,6 +184,14 @@ class World {
     std::unique_ptr<NeighborGrid> m_fluid_grid;
     std::unique_ptr<NeighborGrid> m_boundary_grid;
     NeighborList m_fluid_nbrs, m_boundary_nbrs;  ///< rows: all particles (global) or the active ones (individual)
+    /// Verlet candidates (neighbor_skin > 0): fluid–fluid and fluid–boundary.
+    VerletLists m_fluid_verlet, m_boundary_verlet;
+    std::vector<Vec3> m_x_ref;       ///< fluid positions at the lists' build [m], (N,) (empty: none)
+    std::vector<Vec3> m_body_x_ref;  ///< body particles' positions at the build [m], (B − static,)
+    bool m_lists_due = true;         ///< this step rebuilds the candidates
+    std::uint64_t m_reordered_step = kNever;  ///< step of the last reordering under a skin
+    std::uint64_t m_list_builds = 0;
+    static constexpr std::uint64_t kNever = ~std::uint64_t(0);
     std::unique_ptr<BodyCoupling> m_bodies;      ///< null without dynamic bodies
     std::unique_ptr<SteppingScheme> m_scheme;
     std::vector<Real> m_body_log;                ///< rows of kBodyLogColumns not yet taken

@@ -134,6 +134,14 @@ class SimParams:
     def lambda_v(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def neighbor_skin(self) -> float:
+        """
+        Verlet skin in particle radii: neighbour candidates within h + skin are found on the grid and reused until some fluid or body particle has moved half the skin; each step's lists are the candidates within h (0: a grid search every step) [r]
+        """
+    @neighbor_skin.setter
+    def neighbor_skin(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def particle_radius(self) -> float:
         """
         particle radius r; spacing d = 2r, kernel support h = 4r (a scene sets it from its particle count) [m]
@@ -144,7 +152,7 @@ class SimParams:
     @property
     def reorder_every(self) -> int:
         """
-        steps between Z-order reorderings of the particle arrays, for locality [steps]
+        steps between Z-order reorderings of the particle arrays, for locality (with neighbor_skin > 0: at the first rebuild of the lists after that many steps) [steps]
         """
     @reorder_every.setter
     def reorder_every(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
@@ -473,6 +481,11 @@ class World:
     @property
     def last_report(self) -> dict:
         ...
+    @property
+    def list_builds(self) -> int:
+        """
+        neighbour lists built from the grid so far: every step without neighbor_skin, with it the Verlet candidate rebuilds
+        """
     @property
     def mass(self) -> float:
         """
