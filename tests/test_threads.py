@@ -30,7 +30,7 @@ def run(threads, path, scene, particles, scheme, until, settings):
 @pytest.mark.parametrize("scene,particles,scheme,until,min_steps,min_speed,settings", [
     ("dam-break", 4000, "global", 0.08, 100, 0.5, {}),
     ("dam-break", 600, "individual", 0.05, 100, 0.3, {}),
-    ("dam-break", 600, "individual", 0.05, 100, 0.3, {"neighbor_skin": 0.0}),  # a grid search every step
+    ("dam-break", 600, "individual", 0.05, 100, 0.3, {"neighbor_skin": 1.0}),  # Verlet lists, filtered in parallel
     ("floating-box", 600, "individual", 0.04, 20, 0.05, {}),  # a body: Bullet and Eqs. 12-14 in the loop
 ])
 def test_one_and_two_threads_agree_bit_for_bit(tmp_path, scene, particles, scheme, until, min_steps, min_speed,

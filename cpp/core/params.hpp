@@ -76,9 +76,7 @@ struct SimParams {
     Real lambda_c = 0.2;
     int reorder_every = 32;
     /// Verlet skin [r]: candidates within h + skin·r reused until a particle moved half of it (0: off).
-    /// 1 r by measurement (bench/results/README.md, SPHERIC Test 2 at 30K: the least CPU time
-    /// of 0, 1, 2, 3 r for the global and the individual scheme).
-    Real neighbor_skin = 1;
+    Real neighbor_skin = 0;
     bool force_all_active = false;
 
     Real spacing() const { return 2 * particle_radius; }        ///< d [m]
