@@ -75,6 +75,8 @@ struct SimParams {
     Real lambda_f = 0.25;
     Real lambda_c = 0.2;
     int reorder_every = 32;
+    /// Verlet skin [r]: candidates within h + skin·r reused until a particle moved half of it (0: off).
+    Real neighbor_skin = 0;
     bool force_all_active = false;
 
     Real spacing() const { return 2 * particle_radius; }        ///< d [m]
