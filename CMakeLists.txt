@@ -33,6 +33,7 @@ add_library(itsph_engine STATIC
   cpp/sph/fluid_state.cpp
   cpp/sph/boundary.cpp
   cpp/sph/wcsph.cpp
+  cpp/sph/density_model.cpp
   cpp/stepping/time_stepping.cpp
   cpp/stepping/scheme.cpp
   cpp/stepping/constant_scheme.cpp

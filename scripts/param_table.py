@@ -30,7 +30,7 @@ def _value(row: dict, v) -> str:
         return "true" if v else "false"
     if kind == "vec3":
         return "(" + ", ".join(_number(x) for x in v) + ")"
-    if kind == "scheme":
+    if kind == "choice":
         return f"`{v}`"
     return _number(v)
 
@@ -39,7 +39,7 @@ def _scheme_defaults(core) -> dict[str, dict[str, object]]:
     """name -> {scheme: default} for the settings whose default depends on the scheme."""
     fresh = core.SimParams()
     out: dict[str, dict[str, object]] = {}
-    schemes = next(row["choices"] for row in core.parameter_table() if row["type"] == "scheme")
+    schemes = next(row["choices"] for row in core.parameter_table() if row["name"] == "scheme")
     for scheme in schemes:
         p = core.SimParams()
         p.apply_scheme_defaults(scheme)

@@ -142,6 +142,36 @@ def density_rate(x, v, xb, vb, psi, mass, h):
     return rate
 
 
+def density_diffusion(x, rho, mass, h, c, delta, kind, rho0=1000.0, gravity=(0.0, -9.81, 0.0), gamma=7.0):
+    """The density diffusion of the continuity equation, over fluid neighbours:
+    D_i = delta (h/2) c sum_j psi_ij . grad W_ij m / rho_j (h/2: the smoothing length), with
+    psi_ij = 2 (rho_j - rho_i) x_ji / |x_ij|^2 (Molteni & Colagrossi 2009) or
+    psi_ij = 2 (rho_j - rho_i - rho^H_ji) x_ji / |x_ij|^2,
+    rho^H_ji = rho0 ((1 + rho0 g.x_ji / B)^(1/gamma) - 1), B = rho0 c^2 / gamma (Fourtakas et al. 2019)."""
+    rho = np.asarray(rho, float)
+    xji = -pair_offsets(x, x)
+    r2 = np.einsum("ijk,ijk->ij", xji, xji)
+    diff = rho[None, :] - rho[:, None]
+    if kind == "fourtakas":
+        b = rho0 * c * c / gamma
+        diff = diff - rho0 * ((1.0 + rho0 * (xji @ np.asarray(gravity, float)) / b) ** (1.0 / gamma) - 1.0)
+    inv_r2 = np.divide(1.0, r2, out=np.zeros_like(r2), where=r2 > 0)
+    psi = 2.0 * (diff * inv_r2)[:, :, None] * xji
+    return delta * (h / 2) * c * np.einsum("ijk,ijk,j->i", psi, _grads(-xji, h), mass / rho)
+
+
+def hydrostatic_density(x, r, rho0, c, gravity=(0.0, -9.81, 0.0), gamma=7.0):
+    """The continuity model's hydrostatic start: p = rho0 |g| (y_top + r - y_i), y_top the highest
+    particle of the same (x, z) lattice column (spacing 2r), rho = rho0 (1 + p/B)^(1/gamma)."""
+    x = np.asarray(x, float)
+    g = np.linalg.norm(gravity)
+    col = np.floor(x[:, [0, 2]] / (2 * r)).astype(np.int64)
+    same = np.all(col[:, None, :] == col[None, :, :], axis=2)
+    top = np.where(same, x[None, :, 1], -np.inf).max(axis=1)
+    p = rho0 * g * (top + r - x[:, 1])
+    return rho0 * (1.0 + p * gamma / (rho0 * c * c)) ** (1.0 / gamma)
+
+
 def fluid_inside_body(sim, body):
     """How many fluid particles have crossed a box body's layer of boundary particles: their
     centre lies inside the box spanned by that layer (body_layer_depth r behind its faces)."""

@@ -56,6 +56,17 @@ def test_restored_dam_break_is_bit_exact(scheme):
     assert a.stats["steps"] == b.stats["steps"] and a.stats["evaluations"] == b.stats["evaluations"]
 
 
+@pytest.mark.parametrize("scheme", ["global", "individual"])
+def test_restored_continuity_dam_break_is_bit_exact(scheme):
+    """Under the continuity model ρ is state (saved with the fluid, ρ_last and dρ/dt_last with
+    the individual scheme). Catches a density recomputed or re-initialised at the restore."""
+    scene = itsph.Scene.builtin("dam-break", 1000, scheme=scheme, density_model="continuity",
+                                density_diffusion="fourtakas", initial_pressure="hydrostatic")
+    a, b, _ = halves(scene, 0.2)
+    assert equal(a, b)
+    assert np.ptp(a.densities) > 1.0  # the densities evolve (they are not all rho0)
+
+
 @pytest.mark.parametrize("scheme", ["global", "individual", "individual-binned"])
 def test_restored_floating_box_is_bit_exact(scheme):
     a, b, contacts = halves(itsph.Scene.builtin("floating-box", 3000, scheme=scheme), 0.1)

@@ -11,19 +11,26 @@ from itsph.validation import front_error
 from test_dam_break import surge_front
 
 
-def run_steps(scheme, steps, force_all_active=False):
+def run_steps(scheme, steps, force_all_active=False, **settings):
     scene = itsph.Scene.builtin("dam-break", particles=3000)
     lam = {k: getattr(scene.params, k) for k in ("lambda_v", "lambda_f", "lambda_c")}  # the global rule
-    sim = itsph.Simulation(scene, scheme=scheme, force_all_active=force_all_active, **lam)
+    sim = itsph.Simulation(scene, scheme=scheme, force_all_active=force_all_active, **lam, **settings)
     for _ in range(steps):
         sim.step()
     order = np.argsort(sim.ids)
     return sim, {k: np.array(getattr(sim, k))[order] for k in ("positions", "velocities", "densities")}
 
 
-def test_all_active_reduces_to_global_scheme():
-    g, a = run_steps("global", 200)
-    i, b = run_steps("individual", 200, force_all_active=True)
+CONTINUITY = dict(density_model="continuity", density_diffusion="fourtakas", initial_pressure="hydrostatic")
+
+
+@pytest.mark.parametrize("model", [{}, CONTINUITY], ids=["summation", "continuity"])
+def test_all_active_reduces_to_global_scheme(model):
+    """Under either density model. Catches, with continuity, a density that the individual
+    scheme advances other than by the global Euler step (ρ_last + Δt' dρ/dt_last), or a
+    dρ/dt recorded from another state than the one the global scheme uses."""
+    g, a = run_steps("global", 200, **model)
+    i, b = run_steps("individual", 200, force_all_active=True, **model)
     assert i.time == g.time and i.stats["avg_active_fraction"] == 1.0
     for key in a:
         scale = np.abs(a[key]).max()

@@ -67,7 +67,7 @@ def test_the_table_lists_every_field_of_the_struct_in_order():
     missing from the README), a row for a field that is gone, and a reordering."""
     header = (ROOT / "cpp" / "core" / "params.hpp").read_text(encoding="utf-8")
     body = header.split("struct SimParams {", 1)[1].split("\n};", 1)[0]
-    fields = re.findall(r"^\s+(?:Real|bool|int|Vec3|Scheme)\s+(\w+)\s*=", body, flags=re.M)
+    fields = re.findall(r"^\s+(?:bool|int|[A-Z]\w*)\s+(\w+)\s*=", body, flags=re.M)  # Real, Vec3 and the choices
     assert len(fields) >= 20
     assert [row["name"] for row in TABLE] == fields
 
@@ -80,7 +80,7 @@ def test_every_row_is_a_settable_property_of_its_own_field():
     for row in TABLE:
         name = row["name"]
         assert row["default"] == getattr(fresh, name), name
-        assert type(getattr(fresh, name)).__name__ == {"vec3": "tuple", "scheme": "str"}.get(row["type"], row["type"])
+        assert type(getattr(fresh, name)).__name__ == {"vec3": "tuple", "choice": "str"}.get(row["type"], row["type"])
         assert row["doc"] in getattr(_core.SimParams, name).__doc__
         p = _core.SimParams()
         value = _other_value(row)

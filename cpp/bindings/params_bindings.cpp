@@ -12,13 +12,13 @@ using itsph::bindings::vec3_tuple;
 
 namespace {
 
-/// The Python value of field `member` of `p`: float, int, bool, (x, y, z) or the scheme's name.
+/// The Python value of field `member` of `p`: float, int, bool, (x, y, z) or the chosen value's name.
 py::object field_value(const SimParams& p, const ParamMember& member) {
     return std::visit(Overloaded{[&](Real SimParams::*m) -> py::object { return py::float_(p.*m); },
                                  [&](int SimParams::*m) -> py::object { return py::int_(p.*m); },
                                  [&](bool SimParams::*m) -> py::object { return py::bool_(p.*m); },
                                  [&](Vec3 SimParams::*m) -> py::object { return vec3_tuple(p.*m); },
-                                 [&](Scheme SimParams::*m) -> py::object { return py::str(scheme_name(p.*m)); }},
+                                 [&](auto m) -> py::object { return py::str(choice_name(p.*m)); }},
                       member);
 }
 
@@ -47,10 +47,13 @@ void def_parameter(py::class_<SimParams>& cls, const ParamInfo& info) {
                                   info.name, [m](const SimParams& p) { return vec3_tuple(p.*m); },
                                   [m, name](SimParams& p, py::handle v) { p.*m = to_vec3(v, name); }, doc.c_str());
                           },
-                          [&](Scheme SimParams::*m) {
+                          [&](auto m) {  // a choice: its value's name
+                              using E = typename MemberType<decltype(m)>::type;
+                              const char* name = info.name;
                               cls.def_property(
-                                  info.name, [m](const SimParams& p) { return scheme_name(p.*m); },
-                                  [m](SimParams& p, const std::string& s) { p.*m = parse_scheme(s); }, doc.c_str());
+                                  info.name, [m](const SimParams& p) { return choice_name(p.*m); },
+                                  [m, name](SimParams& p, const std::string& s) { p.*m = parse_choice<E>(name, s); },
+                                  doc.c_str());
                           }},
                info.member);
 }
@@ -76,10 +79,8 @@ py::list parameter_dicts() {
         row["min_inclusive"] = info.rule.min_inclusive;
         row["max_inclusive"] = info.rule.max_inclusive;
         row["finite"] = numeric && info.rule.finite;
-        py::list choices;
-        if (std::holds_alternative<Scheme SimParams::*>(info.member))
-            for (Scheme s : all_schemes()) choices.append(scheme_name(s));
-        row["choices"] = choices.empty() ? py::object(py::none()) : py::object(choices);
+        const std::vector<std::string> choices = info.choices();
+        row["choices"] = choices.empty() ? py::object(py::none()) : py::object(py::cast(choices));
         rows.append(row);
     }
     return rows;
@@ -103,8 +104,8 @@ void register_params(py::module_& m) {
 
     m.def("parameter_table", &parameter_dicts,
           "every SimParams field once, in declaration order: dicts with name, type ('float', 'int', 'bool', 'vec3', "
-          "'scheme'), default (of SimParams(); lambda_v/f/c: the global scheme's), unit, rule (text), doc, and the "
-          "rule as data: min, max (None: unbounded), min_inclusive, max_inclusive, finite, choices (scheme names)");
+          "'choice'), default (of SimParams(); lambda_v/f/c: the global scheme's), unit, rule (text), doc, and the "
+          "rule as data: min, max (None: unbounded), min_inclusive, max_inclusive, finite, choices (the names of a choice's values)");
 
     py::class_<Box>(m, "Box", "Axis-aligned box [lo, hi] in metres")
         .def(py::init([](py::handle lo, py::handle hi) { return Box{to_vec3(lo, "lo"), to_vec3(hi, "hi")}; }),

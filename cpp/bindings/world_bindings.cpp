@@ -134,6 +134,13 @@ void register_world(py::module_& m) {
         .def("find_neighbors", [](World& w) { w.find_neighbors(nullptr); })
         .def("compute_density_pressure", [](World& w) { w.compute_density_pressure(nullptr); })
         .def("compute_accelerations", [](World& w) { w.compute_accelerations(nullptr, nullptr); })
+        .def("compute_density_rates", [](World& w) {
+                 std::vector<Real> drho;
+                 w.compute_accelerations(nullptr, &drho);
+                 return py::array_t<Real>(static_cast<py::ssize_t>(drho.size()), drho.data());
+             },
+             "the accelerations stage of every particle with dρ/dt (Eq. 1 and the density diffusion of the "
+             "continuity model), returned as a new (N,) array [kg/m^3/s]")
         .def("reorder", &World::reorder)
         .def_property_readonly("params", &World::params)
         .def_property_readonly("time", &World::time)

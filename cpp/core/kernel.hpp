@@ -38,9 +38,11 @@ class CubicSplineKernel {
     }
 
     /// ∇W(x) for x = x_i − x_j [1/m⁴]
-    Vec3 grad_w(const Vec3& x) const {
-        const Real r2 = x.squaredNorm();
-        if (r2 >= m_h2 || r2 == 0) return Vec3::Zero();
+    Vec3 grad_w(const Vec3& x) const { return x * grad_factor(x.squaredNorm()); }
+
+    /// f with ∇W(x) = f x, for r² = |x|² [1/m⁵]: W'(q)/(r h), 0 where r ≥ h or r = 0
+    Real grad_factor(Real r2) const {
+        if (r2 >= m_h2 || r2 == 0) return 0;
         const Real r = std::sqrt(r2);
         const Real q = r * m_inv_h;
         Real dwdq;
@@ -50,7 +52,7 @@ class CubicSplineKernel {
             const Real s = 1 - q;
             dwdq = -m_grad_sigma * s * s;
         }
-        return x * (dwdq / (r * m_h));
+        return dwdq / (r * m_h);
     }
 
    private:

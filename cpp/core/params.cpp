@@ -4,23 +4,32 @@
 
 namespace itsph {
 
-Scheme parse_scheme(const std::string& name) {
-    if (name == "constant") return Scheme::Constant;
-    if (name == "global") return Scheme::Global;
-    if (name == "individual") return Scheme::Individual;
-    if (name == "individual-binned") return Scheme::IndividualBinned;
-    throw std::invalid_argument("scheme must be 'constant', 'global', 'individual' or 'individual-binned', got '" +
-                                name + "'");
+template <>
+const std::vector<std::string>& choice_names<Scheme>() {
+    static const std::vector<std::string> names = {"constant", "global", "individual", "individual-binned"};
+    return names;
+}
+template <>
+const std::vector<std::string>& choice_names<DensityModel>() {
+    static const std::vector<std::string> names = {"summation", "continuity"};
+    return names;
+}
+template <>
+const std::vector<std::string>& choice_names<DensityDiffusion>() {
+    static const std::vector<std::string> names = {"none", "molteni", "fourtakas"};
+    return names;
+}
+template <>
+const std::vector<std::string>& choice_names<InitialPressure>() {
+    static const std::vector<std::string> names = {"zero", "hydrostatic"};
+    return names;
 }
 
-std::string scheme_name(Scheme s) {
-    switch (s) {
-        case Scheme::Constant: return "constant";
-        case Scheme::Global: return "global";
-        case Scheme::Individual: return "individual";
-        case Scheme::IndividualBinned: return "individual-binned";
-    }
-    return "?";
+std::string choice_list(const std::vector<std::string>& names) {
+    std::string t;
+    for (std::size_t k = 0; k < names.size(); ++k)
+        t += (k == 0 ? "'" : k + 1 == names.size() ? " or '" : ", '") + names[k] + "'";
+    return t;
 }
 
 const std::vector<Scheme>& all_schemes() {
@@ -56,8 +65,17 @@ std::string ParamRule::text(const char* unit) const {
 const char* ParamInfo::type() const {
     return std::visit(Overloaded{[](Real SimParams::*) { return "float"; }, [](int SimParams::*) { return "int"; },
                                  [](bool SimParams::*) { return "bool"; }, [](Vec3 SimParams::*) { return "vec3"; },
-                                 [](Scheme SimParams::*) { return "scheme"; }},
+                                 [](auto) { return "choice"; }},
                       member);
+}
+
+std::vector<std::string> ParamInfo::choices() const {
+    return std::visit(
+        [](auto m) {
+            if constexpr (is_choice_member<decltype(m)>) return choice_names<typename MemberType<decltype(m)>::type>();
+            else return std::vector<std::string>{};
+        },
+        member);
 }
 
 std::string ParamInfo::rule_text() const {
@@ -65,12 +83,7 @@ std::string ParamInfo::rule_text() const {
                                  [&](int SimParams::*) { return rule.text(); },
                                  [](bool SimParams::*) { return std::string("true or false"); },
                                  [&](Vec3 SimParams::*) { return rule.text(); },  // of each component
-                                 [](Scheme SimParams::*) {
-                                     std::string t = "one of ";
-                                     for (Scheme s : all_schemes())
-                                         t += (s == all_schemes().front() ? "'" : ", '") + scheme_name(s) + "'";
-                                     return t;
-                                 }},
+                                 [&](auto) { return choice_list(choices()); }},
                       member);
 }
 
@@ -146,6 +159,16 @@ const std::vector<ParamInfo>& parameter_table() {
         {"force_all_active", &P::force_all_active, "", none(),
          "individual schemes: update every particle every step (then equal to global bit for bit; a test of the "
          "scheme)"},
+        {"density_model", &P::density_model, "", none(),
+         "summation: ρ from the kernel sum every step (Eq. 9); continuity: ρ integrated from dρ/dt (Eq. 1) with "
+         "the schemes' Euler step, from initial_pressure at t = 0"},
+        {"density_diffusion", &P::density_diffusion, "", none(),
+         "continuity only: density diffusion in dρ/dt, none, molteni (Molteni & Colagrossi 2009) or fourtakas "
+         "(its hydrostatic part removed, Fourtakas et al. 2019)"},
+        {"delta", &P::delta, "-", at_least(0), "δ of the density diffusion term, δ (h/2) c Σ_j ψ_ij·∇W_ij m/ρ_j"},
+        {"initial_pressure", &P::initial_pressure, "", none(),
+         "continuity only: the state at t = 0, zero (ρ = ρ0) or hydrostatic (p = ρ0 |g| times the depth below the "
+         "top particle of the column + r, ρ from Tait)"},
     };
     return table;
 }
@@ -177,7 +200,7 @@ void validate(const SimParams& p) {
                                   for (int a = 0; a < 3; ++a)
                                       if (!info.rule.admits((p.*m)[a])) reject(info, suffix[a], shown((p.*m)[a]));
                               },
-                              [](bool SimParams::*) {}, [](Scheme SimParams::*) {}},
+                              [](bool SimParams::*) {}, [](auto) {}},
                    info.member);
     }
 }

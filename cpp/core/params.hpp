@@ -7,7 +7,9 @@
 #pragma once
 
 #include <limits>
+#include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <variant>
 #include <vector>
 
@@ -27,8 +29,54 @@ enum class Scheme {
     IndividualBinned,
 };
 
-Scheme parse_scheme(const std::string& name);  ///< "constant" | "global" | "individual" | "individual-binned"
-std::string scheme_name(Scheme s);
+/// How the density is obtained (sph/density_model.hpp).
+enum class DensityModel {
+    Summation,   ///< ρ_i = Σ_j m W_ij + Σ_k Ψ_k W_ik every step (Eq. 9)
+    Continuity,  ///< ρ is state, integrated from dρ/dt (Eq. 1) like x from v
+};
+
+/// The density diffusion term added to dρ/dt under the continuity model.
+enum class DensityDiffusion {
+    None,
+    Molteni,    ///< Molteni & Colagrossi 2009: ψ_ij = 2(ρ_j − ρ_i) x_ji/|x_ij|²
+    Fourtakas,  ///< Fourtakas et al. 2019: ψ_ij = 2(ρ_ji − ρ^H_ji) x_ji/|x_ij|², the hydrostatic part removed
+};
+
+/// The density at t = 0 under the continuity model.
+enum class InitialPressure {
+    Zero,         ///< ρ = ρ0, p = 0 everywhere
+    Hydrostatic,  ///< p = ρ0 |g| (depth below the top of the particle's column), ρ from Tait
+};
+
+/// A choice setting: the names of its values, in the order of its enum (a value is its index).
+template <class E>
+const std::vector<std::string>& choice_names();
+template <>
+const std::vector<std::string>& choice_names<Scheme>();  ///< "constant" | "global" | "individual" | "individual-binned"
+template <>
+const std::vector<std::string>& choice_names<DensityModel>();  ///< "summation" | "continuity"
+template <>
+const std::vector<std::string>& choice_names<DensityDiffusion>();  ///< "none" | "molteni" | "fourtakas"
+template <>
+const std::vector<std::string>& choice_names<InitialPressure>();  ///< "zero" | "hydrostatic"
+
+template <class E>
+std::string choice_name(E e) {
+    return choice_names<E>().at(static_cast<std::size_t>(e));
+}
+/// "'a', 'b' or 'c'", for the rules and the error messages.
+std::string choice_list(const std::vector<std::string>& names);
+/// The value named `name` of setting `field`; std::invalid_argument "field must be 'a' or 'b', got 'x'".
+template <class E>
+E parse_choice(const char* field, const std::string& name) {
+    const std::vector<std::string>& names = choice_names<E>();
+    for (std::size_t k = 0; k < names.size(); ++k)
+        if (names[k] == name) return static_cast<E>(k);
+    throw std::invalid_argument(std::string(field) + " must be " + choice_list(names) + ", got '" + name + "'");
+}
+
+inline Scheme parse_scheme(const std::string& name) { return parse_choice<Scheme>("scheme", name); }
+inline std::string scheme_name(Scheme s) { return choice_name(s); }
 /// True for the schemes that update only the active particles (Algorithm 1).
 inline bool is_individual(Scheme s) { return s == Scheme::Individual || s == Scheme::IndividualBinned; }
 
@@ -76,6 +124,11 @@ struct SimParams {
     Real lambda_c = 0.2;
     int reorder_every = 32;
     bool force_all_active = false;
+    DensityModel density_model = DensityModel::Summation;
+    DensityDiffusion density_diffusion = DensityDiffusion::None;
+    /// δ of the diffusion term: 0.1, as Molteni & Colagrossi, Fourtakas et al. and DualSPHysics.
+    Real delta = 0.1;
+    InitialPressure initial_pressure = InitialPressure::Zero;
 
     Real spacing() const { return 2 * particle_radius; }        ///< d [m]
     Real support() const { return 4 * particle_radius; }        ///< h [m]
@@ -100,7 +153,19 @@ struct ParamRule {
 /// The field a table row describes; its type follows from the member, so a row can
 /// neither read nor write a field as the wrong type.
 using ParamMember = std::variant<Real SimParams::*, int SimParams::*, bool SimParams::*, Vec3 SimParams::*,
-                                 Scheme SimParams::*>;
+                                 Scheme SimParams::*, DensityModel SimParams::*, DensityDiffusion SimParams::*,
+                                 InitialPressure SimParams::*>;
+
+/// The type of the field a member pointer names: MemberType<DensityModel SimParams::*> is DensityModel.
+template <class M>
+struct MemberType;
+template <class T>
+struct MemberType<T SimParams::*> {
+    using type = T;
+};
+/// True for the members of a choice (enum) setting.
+template <class M>
+constexpr bool is_choice_member = std::is_enum_v<typename MemberType<M>::type>;
 
 /// A visitor of one lambda per alternative: std::visit(Overloaded{f_real, f_int, ...}, member).
 template <class... F>
@@ -118,7 +183,8 @@ struct ParamInfo {
     ParamRule rule;      ///< valid range of a Real or int field (Vec3: per component)
     const char* doc;     ///< one line
 
-    const char* type() const;  ///< "float", "int", "bool", "vec3" or "scheme"
+    const char* type() const;  ///< "float", "int", "bool", "vec3" or "choice"
+    std::vector<std::string> choices() const;  ///< the names of a choice setting's values (empty for the others)
     std::string rule_text() const;  ///< the rule of any type, as validate() states it
 };
 

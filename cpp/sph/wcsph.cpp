@@ -31,7 +31,18 @@ WcsphConstants::WcsphConstants(const SimParams& p)
       clamp(p.clamp_negative_pressure),
       adhesion(p.adhesion),
       extrapolate_body_pressure(p.extrapolate_body_pressure),
-      gravity(p.gravity) {}
+      gravity(p.gravity),
+      density_model(p.density_model) {
+    if (density_is_state() && p.density_diffusion != DensityDiffusion::None && p.delta > 0) {
+        diffusion.kind = p.density_diffusion;
+        diffusion.scale = -p.delta * kernel.h() * sound_speed * mass;  // −δ h c m = −2 δ ℓ c m
+        diffusion.rest_density = rest_density;
+        diffusion.g_over_b = gravity * (rest_density / stiffness);
+        diffusion.inv_gamma = 1 / gamma;
+    }
+}
+
+Real WcsphConstants::density_of(Real p) const { return rest_density * std::pow(1 + p / stiffness, 1 / gamma); }
 
 AkinciTerms WcsphConstants::akinci_terms() const {
     return AkinciTerms{sigma * kernel.h() * sound_speed / 2, kViscosityEpsilon * kernel.h() * kernel.h(), adhesion};
@@ -119,10 +130,12 @@ inline __m128d dot3(__m128d ax, __m128d ay, __m128d az, __m128d bx, __m128d by, 
 /// The terms of one pair (i, j) shared by the scalar loops: ∇W_ij, v_ij, v_ij·x_ij and |x_ij|².
 struct ScalarPair {
     ScalarPair(const Vec3& xi, const Vec3& vi, const Vec3& xj, const Vec3& vj, const CubicSplineKernel& W)
-        : xij(xi - xj), vij(vi - vj), grad(W.grad_w(xij)), vdx(vij.dot(xij)), r2(xij.squaredNorm()) {}
+        : xij(xi - xj), vij(vi - vj), r2(xij.squaredNorm()), f(W.grad_factor(r2)), grad(xij * f), vdx(vij.dot(xij)) {}
     Real rate() const { return vij.dot(grad); }  ///< v_ij·∇W_ij, the pair's term of Eq. 1
-    Vec3 xij, vij, grad;
-    Real vdx, r2;
+    Vec3 xij, vij;
+    Real r2, f;  ///< |x_ij|², f_ij with ∇W_ij = f_ij x_ij
+    Vec3 grad;
+    Real vdx;
 };
 
 #ifdef __SSE2__
@@ -241,6 +254,8 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
     const Real visc = 2 * k.alpha * h * k.sound_speed;   // ν (ρ_i + ρ_j)
     const AkinciTerms akinci = k.akinci_terms();
     const BoundaryPressure boundary_pressure = k.boundary_pressure(boundary);
+    const DensityDiffusionTerms& diffusion = k.diffusion;
+    const bool diffuse = drho && diffusion.active();
     parallel_for_dynamic(fluid_nbrs.rows(), 512, [&](std::size_t r) {
         const Index i = rows ? (*rows)[r] : static_cast<Index>(r);
         const Vec3 xi = fluid.x[i];
@@ -249,6 +264,7 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
         const Real pi_rho2 = fluid.p[i] / (rhoi * rhoi);
         Vec3 a_fluid = Vec3::Zero();  // Σ_j (...) ∇W_ij, times −m below
         Real rate_fluid = 0, rate_boundary = 0;  // Σ_j v_ij·∇W_ij, Σ_k Ψ_k v_ik·∇W_ik
+        Real diffusion_sum = 0;                  // Σ_j (ρ_j − ρ_i − ρ^H_ji) f_ij / ρ_j (D_i / scale)
         Index n = fluid_nbrs.begin(r);
         const Index fe = fluid_nbrs.end(r);
         const Index* fidx = fluid_nbrs.indices.data();
@@ -273,6 +289,7 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
                 coeff = select(_mm_cmplt_pd(vdx, _mm_setzero_pd()), _mm_add_pd(coeff, pi), coeff);
                 add_lanes(coeff, gx, gy, gz, acc_xy, acc_z);
                 if (drho) add_lanes(_mm_mul_pd(f, vdx), rate_fluid);
+                if (diffuse) add_lanes(diffusion.pair(vrhoi, rhoj, f, t.xx, t.xy, t.xz), diffusion_sum);
             }
         }
         a_fluid = Vec3(lane0(acc_xy), lane1(acc_xy), acc_z);
@@ -284,6 +301,7 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
             if (t.vdx < 0) coeff += -(visc / (rhoi + fluid.rho[j])) * t.vdx / (t.r2 + eps_h2);
             a_fluid += coeff * t.grad;
             if (drho) rate_fluid += t.rate();
+            if (diffuse) diffusion_sum += diffusion.pair(rhoi, fluid.rho[j], t.f, t.xij);
         }
         // Eqs. 10–11 with every boundary neighbour k: −Ψ_k c_ik ∇W_ik (sph/akinci_boundary.hpp)
         Vec3 a_boundary = Vec3::Zero();  // Σ_k Ψ_k c_ik ∇W_ik, times −1 below
@@ -319,6 +337,7 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
         }
         fluid.a[i] = k.gravity - k.mass * a_fluid - a_boundary;
         if (drho) drho[r] = k.mass * rate_fluid + rate_boundary;
+        if (diffuse) drho[r] += diffusion.scale * diffusion_sum;
     });
 }
 

@@ -18,6 +18,7 @@
 
 #include "sph/akinci_boundary.hpp"
 #include "sph/boundary.hpp"
+#include "sph/density_model.hpp"
 #include "sph/fluid_state.hpp"
 #include "core/kernel.hpp"
 #include "neighbors/neighbor_grid.hpp"
@@ -41,8 +42,12 @@ struct WcsphConstants {
     Real adhesion;      ///< k for p < 0
     bool extrapolate_body_pressure;  ///< body particles carry their own pressure p_k (BoundarySet::pressure), not the mirrored p_i
     Vec3 gravity;       ///< g [m/s^2]
+    DensityModel density_model;        ///< summation (Eq. 9) or continuity (Eq. 1, ρ is state)
+    DensityDiffusionTerms diffusion;   ///< D_i of dρ/dt (none under summation)
 
+    bool density_is_state() const { return density_model == DensityModel::Continuity; }
     Real pressure(Real rho) const;  ///< Tait equation [Pa]
+    Real density_of(Real p) const;  ///< its inverse without the clamp, ρ0 (1 + p/B)^(1/γ) [kg/m^3]
     AkinciTerms akinci_terms() const;  ///< the constants of the fluid–boundary pair term
     /// The pressure policy of the pair term for this boundary: p_k at body particles when
     /// extrapolate_body_pressure and the scene has bodies, the mirrored p_i elsewhere.
@@ -59,8 +64,10 @@ void compute_density_pressure(FluidState& fluid, const BoundarySet& boundary, co
 
 /// a of the particles in `rows` (all when null), Eqs. 5, 10, 11, viscosity, gravity.
 /// With `drho`, also the continuity equation (Eq. 1) in the same pass, row r to (*drho)[r]:
-///   dρ_i/dt = Σ_j m (v_i − v_j)·∇W_ij + Σ_k Ψ_k (v_i − v_k)·∇W_ik
-/// (individual stepping extrapolates the densities of sleeping particles with it).
+///   dρ_i/dt = Σ_j m (v_i − v_j)·∇W_ij + Σ_k Ψ_k (v_i − v_k)·∇W_ik + D_i
+/// with the density diffusion D_i of sph/density_model.hpp (continuity model only). The
+/// continuity model integrates ρ with it; individual stepping extrapolates the densities of
+/// sleeping particles with it under either model.
 void compute_accelerations(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
                            const NeighborList& boundary_nbrs, const std::vector<Index>* rows,
                            const WcsphConstants& k, std::vector<Real>* drho = nullptr);

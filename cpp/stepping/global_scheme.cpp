@@ -12,8 +12,9 @@ Real GlobalScheme::step(World& w, Real max_dt) {
         w.compute_density_pressure(nullptr);
         w.compute_body_pressures();
     });
-    w.timed(Stage::Accelerations, [&] {                                // 4. dv/dt (Eqs. 5, 10, 11), Eq. 12
-        w.compute_accelerations(nullptr, nullptr);
+    std::vector<Real>* drho = w.density_is_state() ? &m_drho : nullptr;
+    w.timed(Stage::Accelerations, [&] {                                // 4. dv/dt (Eqs. 5, 10, 11), dρ/dt, Eq. 12
+        w.compute_accelerations(nullptr, drho);
         w.compute_body_forces();
     });
     w.timed(Stage::TimeStep, [&] {                                     // 5. Δt (constant or Eq. 19)
@@ -21,11 +22,12 @@ Real GlobalScheme::step(World& w, Real max_dt) {
         dt = choose_dt(w, max_dt);
     });
     w.timed(Stage::RigidBodies, [&] { w.advance_bodies(dt); });         // 6. Eqs. 13–14, Bullet by Δt
-    w.timed(Stage::Integrate, [&] {                                    // 7. v, x (Eqs. 23–24, Δt' = Δt)
+    w.timed(Stage::Integrate, [&] {                                    // 7. v, x (Eqs. 23–24, Δt' = Δt), ρ
         FluidState& f = w.fluid();
         w.integrate(dt, [&](std::size_t i) {
             f.v[i] += dt * f.a[i];  // Eq. 23
             f.x[i] += dt * f.v[i];  // Eq. 24
+            if (drho) f.rho[i] += dt * m_drho[i];  // Eq. 1, continuity model
         }, [](std::size_t) {});
     });
     w.set_active_count(w.fluid().size());

@@ -6,6 +6,8 @@
 // ConstantScheme takes Δt = dt_fixed (stepping/constant_scheme.hpp).
 #pragma once
 
+#include <vector>
+
 #include "stepping/scheme.hpp"
 
 namespace itsph {
@@ -17,6 +19,9 @@ class GlobalScheme : public SteppingScheme {
    protected:
     /// The Δt rule (stage 5), at most max_dt; the extrema of the report are set before.
     virtual Real choose_dt(World& world, Real max_dt) const;
+
+   private:
+    std::vector<Real> m_drho;  ///< dρ/dt of the step (continuity model) [kg/m^3/s], (N,)
 };
 
 }  // namespace itsph

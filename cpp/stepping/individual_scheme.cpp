@@ -23,7 +23,10 @@ Real IndividualScheme::step(World& w, Real max_dt) {
     w.timed(Stage::NeighborLists, [&] { w.find_neighbors(&m_active); });   // 3–4. lists of the active
     w.timed(Stage::DensityPressure, [&] {
         w.compute_density_pressure(&m_active);                              // 5–7. ρ_i(t), p_i(t) of the active
-        interpolate_inactive_density(f, m_state, t, [&](Real rho) { return w.constants().pressure(rho); });  // 8–9
+        // 8–9: the sleeping ones' ρ_last + (t − t_last) dρ/dt_last. Under the continuity model
+        // stage 7 already advanced every particle's ρ so (its Euler step, like x and v).
+        if (!w.density_is_state())
+            interpolate_inactive_density(f, m_state, t, [&](Real rho) { return w.constants().pressure(rho); });
         w.compute_body_pressures();                                         //    p_k from the fluid at t
     });
     w.timed(Stage::Accelerations, [&] {
@@ -67,13 +70,16 @@ void IndividualScheme::integrate(World& w, Real dt) {
     FluidState& f = w.fluid();
     IndividualState& s = m_state;
     const Real t = w.time();
+    const bool continuity = w.density_is_state();
     w.integrate(dt, [&](std::size_t i) {
         const Real dt_i = (t - s.t_last[i]) + dt;  // line 24: Δt' = t + Δt − t_last (exactly Δt when active)
         f.v[i] = s.v_last[i] + dt_i * s.a_last[i];   // line 25, Eq. 23
         f.x[i] = s.x_last[i] + dt_i * f.v[i];        // line 26, Eq. 24
+        if (continuity) f.rho[i] = s.rho_last[i] + dt_i * s.drho_last[i];  // Eq. 1 (line 9's extrapolation)
     }, [&](std::size_t i) {  // put back on a wall by the guard: restart from there
         s.x_last[i] = f.x[i];
         s.v_last[i] = f.v[i];
+        s.rho_last[i] = f.rho[i];
         restart(i, t + dt);
     });
 }

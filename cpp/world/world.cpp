@@ -55,6 +55,7 @@ World::World(const SimParams& params, const SceneSetup& setup)
         m_bodies = std::make_unique<BodyCoupling>(scene.bodies, m_solids, m_params, m_constants, m_boundary);
         m_boundary_grid->build(m_boundary.x);
     }
+    if (m_constants.density_is_state()) initialize_density(m_fluid, m_params, m_constants);
 }
 
 World::World(const SimParams& params, const Box& domain, const std::vector<Vec3>& x, const std::vector<Vec3>& v,
@@ -78,6 +79,7 @@ World::World(const SimParams& params, const Box& domain, const std::vector<Vec3>
     m_fluid.v = v;
     for (std::size_t i = 0; i < x.size(); ++i) m_fluid.id[i] = static_cast<Index>(i);
     init_boundary(xb);
+    if (m_constants.density_is_state()) initialize_density(m_fluid, m_params, m_constants);
 }
 
 World::~World() = default;
@@ -197,7 +199,8 @@ void World::find_neighbors(const std::vector<Index>* rows) {
 }
 
 void World::compute_density_pressure(const std::vector<Index>* rows) {
-    itsph::compute_density_pressure(m_fluid, m_boundary, m_fluid_nbrs, m_boundary_nbrs, rows, m_constants);
+    if (m_constants.density_is_state()) update_pressures(m_fluid, m_constants);  // ρ(t) of every particle is current
+    else itsph::compute_density_pressure(m_fluid, m_boundary, m_fluid_nbrs, m_boundary_nbrs, rows, m_constants);
 }
 
 void World::compute_body_pressures() {

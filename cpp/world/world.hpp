@@ -92,8 +92,11 @@ class World {
     /// 2. fluid–fluid and fluid–boundary CSR lists of `rows` (all when null), and the
     ///    fluid neighbours of every body particle
     void find_neighbors(const std::vector<Index>* rows = nullptr);
-    /// 3. Eq. 9 and Tait for `rows` (all when null)
+    /// 3. Eq. 9 and Tait for `rows` (all when null); under the continuity model, where ρ is
+    ///    state, only Tait, for every particle
     void compute_density_pressure(const std::vector<Index>* rows = nullptr);
+    /// True under the continuity model: ρ is state, and the schemes' Euler step advances it.
+    bool density_is_state() const { return m_constants.density_is_state(); }
     /// 3. p_k of the body particles (with extrapolate_body_pressure; no-op without bodies)
     void compute_body_pressures();
     /// 4. Eqs. 5, 10, 11, viscosity, gravity for `rows`; with drho also dρ/dt (Eq. 1) per row

@@ -62,6 +62,30 @@ class SimParams:
     def clamp_negative_pressure(self, arg1: bool) -> None:
         ...
     @property
+    def delta(self) -> float:
+        """
+        δ of the density diffusion term, δ (h/2) c Σ_j ψ_ij·∇W_ij m/ρ_j [-]
+        """
+    @delta.setter
+    def delta(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def density_diffusion(self) -> str:
+        """
+        continuity only: density diffusion in dρ/dt, none, molteni (Molteni & Colagrossi 2009) or fourtakas (its hydrostatic part removed, Fourtakas et al. 2019)
+        """
+    @density_diffusion.setter
+    def density_diffusion(self, arg1: str) -> None:
+        ...
+    @property
+    def density_model(self) -> str:
+        """
+        summation: ρ from the kernel sum every step (Eq. 9); continuity: ρ integrated from dρ/dt (Eq. 1) with the schemes' Euler step, from initial_pressure at t = 0
+        """
+    @density_model.setter
+    def density_model(self, arg1: str) -> None:
+        ...
+    @property
     def dt_fixed(self) -> float:
         """
         Δt of the constant scheme [s]
@@ -108,6 +132,14 @@ class SimParams:
         """
     @gravity.setter
     def gravity(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def initial_pressure(self) -> str:
+        """
+        continuity only: the state at t = 0, zero (ρ = ρ0) or hydrostatic (p = ρ0 |g| times the depth below the top particle of the column + r, ρ from Tait)
+        """
+    @initial_pressure.setter
+    def initial_pressure(self, arg1: str) -> None:
         ...
     @property
     def lambda_c(self) -> float:
@@ -354,6 +386,10 @@ class World:
         """
     def compute_density_pressure(self) -> None:
         ...
+    def compute_density_rates(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        the accelerations stage of every particle with dρ/dt (Eq. 1 and the density diffusion of the continuity model), returned as a new (N,) array [kg/m^3/s]
+        """
     def find_neighbors(self) -> None:
         ...
     def fluid_neighbors(self) -> tuple:
@@ -664,7 +700,7 @@ def lattice_kernel_sum(h: typing.SupportsFloat | typing.SupportsIndex, spacing: 
     ...
 def parameter_table() -> list:
     """
-    every SimParams field once, in declaration order: dicts with name, type ('float', 'int', 'bool', 'vec3', 'scheme'), default (of SimParams(); lambda_v/f/c: the global scheme's), unit, rule (text), doc, and the rule as data: min, max (None: unbounded), min_inclusive, max_inclusive, finite, choices (scheme names)
+    every SimParams field once, in declaration order: dicts with name, type ('float', 'int', 'bool', 'vec3', 'choice'), default (of SimParams(); lambda_v/f/c: the global scheme's), unit, rule (text), doc, and the rule as data: min, max (None: unbounded), min_inclusive, max_inclusive, finite, choices (the names of a choice's values)
     """
 def sample_box_surface(box: Box, spacing: typing.SupportsFloat | typing.SupportsIndex, open_top: bool = False) -> numpy.typing.NDArray[numpy.float64]:
     ...

@@ -116,7 +116,7 @@ class _StopOnSignals:
         return _SIGNALS.get(self.requested, ("SIGINT", 130))[1]
 
 
-_SCHEMES = next(row["choices"] for row in PARAMETER_TABLE if row["type"] == "scheme")
+_SCHEMES = next(row["choices"] for row in PARAMETER_TABLE if row["name"] == "scheme")
 #: What --set may change: every setting but particle_radius (--particles or the scene file's).
 _SETTABLE = {row["name"]: row for row in PARAMETER_TABLE if row["name"] != "particle_radius"}
 
@@ -144,7 +144,7 @@ def _setting(text: str) -> tuple[str, object]:
             if len(v) != 3:
                 raise ValueError
             return name, v
-        return name, value  # scheme: make_params checks the name
+        return name, value  # a choice: make_params checks the name
     except (KeyError, ValueError):
         shape = {"float": "a number", "int": "an integer", "bool": "true or false", "vec3": "3 numbers x,y,z"}[kind]
         raise ValueError(f"--set {name}={value}: {name} must be {shape} ({row['rule']}), got {value!r}") from None

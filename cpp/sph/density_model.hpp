@@ -1,0 +1,86 @@
+// itsph — the density model: how ρ is obtained (SimParams::density_model).
+//
+// Summation (Eq. 9): ρ_i = Σ_j m W_ij + Σ_k Ψ_k W_ik, evaluated every step; the density
+// deficit of the outer ~2d of the fluid leaves it without pressure (p < 0 is clamped).
+// Continuity (Eq. 1): ρ is state like x and v, advanced by each scheme's Euler step,
+//   ρ_i(t + Δt) = ρ_i(t) + Δt dρ_i/dt,
+//   dρ_i/dt = Σ_j m v_ij·∇W_ij + Σ_k Ψ_k v_ik·∇W_ik + D_i     (v_ik with the body's velocity)
+// (the sums in sph/wcsph.cpp, in the pass that computes dv/dt), with the density diffusion
+//   D_i = δ ℓ c Σ_j ψ_ij·∇W_ij m/ρ_j,  ℓ = h/2 the smoothing length (h our support),
+//   Molteni & Colagrossi 2009:  ψ_ij = 2 (ρ_j − ρ_i) x_ji / |x_ij|²
+//   Fourtakas et al. 2019:      ψ_ij = 2 (ρ_j − ρ_i − ρ^H_ji) x_ji / |x_ij|²,
+//                               ρ^H_ji = ρ0 ((1 + ρ0 g·x_ji / B)^(1/γ) − 1)
+// over fluid neighbours only (a boundary particle has no density of its own). With
+// ∇W_ij = f_ij x_ij, ψ_ij·∇W_ij = −2 (ρ_j − ρ_i − ρ^H_ji) f_ij, so
+//   D_i = −δ h c m Σ_j (ρ_j − ρ_i − ρ^H_ji) f_ij / ρ_j.
+// Fourtakas' ρ^H_ji removes the hydrostatic density difference, which Molteni's term
+// would otherwise diffuse (at rest it lifts the bottom layers' density, a pressure bias).
+//
+// Under individual stepping the continuity density is the natural state of a sleeping
+// particle: Algorithm 1 already extrapolates ρ_i = ρ_last + (t − t_last) dρ/dt_last for it
+// (line 9). With continuity that extrapolation *is* the model: every particle's ρ is
+// advanced in the Euler step from its last state (ρ_last + Δt'_i dρ/dt_last, beside
+// Eqs. 23–24), the active ones record dρ/dt with their forces, and nothing is summed.
+#pragma once
+
+#include <cmath>
+
+#include "core/params.hpp"
+#include "core/types.hpp"
+
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
+namespace itsph {
+
+/// The constants of the diffusion term D_i, for one pair at a time.
+struct DensityDiffusionTerms {
+    DensityDiffusion kind = DensityDiffusion::None;  ///< None also under the summation model
+    Real scale = 0;          ///< −δ h c m [kg m^2/s]: D_i = scale Σ_j (ρ_j − ρ_i − ρ^H_ji) f_ij / ρ_j
+    Real rest_density = 0;   ///< ρ0 [kg/m^3]
+    Vec3 g_over_b = Vec3::Zero();  ///< ρ0 g / B [1/m]
+    Real inv_gamma = 1;      ///< 1/γ
+
+    bool active() const { return kind != DensityDiffusion::None; }
+
+    /// ρ^H_ji for x_ij = x_i − x_j (Fourtakas et al. 2019); 0 for Molteni's form.
+    Real hydrostatic(Real xx, Real xy, Real xz) const {
+        if (kind != DensityDiffusion::Fourtakas) return 0;
+        const Real gx = -(g_over_b[0] * xx + g_over_b[1] * xy + g_over_b[2] * xz);  // ρ0 g·x_ji / B
+        return rest_density * (std::pow(1 + gx, inv_gamma) - 1);
+    }
+
+    /// The pair's term of the sum: (ρ_j − ρ_i − ρ^H_ji) f_ij / ρ_j.
+    Real pair(Real rho_i, Real rho_j, Real f, const Vec3& xij) const {
+        return (rho_j - rho_i - hydrostatic(xij[0], xij[1], xij[2])) * f / rho_j;
+    }
+
+#ifdef __SSE2__
+    /// The same for two pairs, lane by lane, operation for operation.
+    __m128d pair(__m128d rho_i, __m128d rho_j, __m128d f, __m128d xx, __m128d xy, __m128d xz) const {
+        __m128d diff = _mm_sub_pd(rho_j, rho_i);
+        if (kind == DensityDiffusion::Fourtakas) {
+            alignas(16) double x[2], y[2], z[2];
+            _mm_store_pd(x, xx);
+            _mm_store_pd(y, xy);
+            _mm_store_pd(z, xz);
+            diff = _mm_sub_pd(diff, _mm_set_pd(hydrostatic(x[1], y[1], z[1]), hydrostatic(x[0], y[0], z[0])));
+        }
+        return _mm_div_pd(_mm_mul_pd(diff, f), rho_j);
+    }
+#endif
+};
+
+struct FluidState;
+struct WcsphConstants;
+
+/// The continuity model's state at t = 0 (SimParams::initial_pressure): ρ = ρ0, or p = ρ0 |g| s
+/// with s the depth below the top particle of the particle's column (lattice columns along g,
+/// one spacing wide) plus r, and ρ = ρ0 (1 + p/B)^(1/γ). Sets ρ and p of every particle.
+void initialize_density(FluidState& fluid, const SimParams& params, const WcsphConstants& k);
+
+/// p_i from ρ_i (Tait) for every particle: the continuity model's density stage.
+void update_pressures(FluidState& fluid, const WcsphConstants& k);
+
+}  // namespace itsph

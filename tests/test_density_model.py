@@ -1,0 +1,94 @@
+"""The density models (sph/density_model.hpp): the continuity equation with its boundary
+terms and each density diffusion term against the NumPy references, the hydrostatic start,
+and the continuity density integrated by every scheme."""
+import numpy as np
+import pytest
+
+import reference as ref
+from itsph import Box, _core, make_params
+from test_wcsph import DOMAIN, R, cloud, rel_err
+
+H, RHO0, C = 4 * R, 1000.0, 20.0
+
+
+def stepped_cloud(seed, **settings):
+    """A jittered cloud beside a boundary patch, one step of the global scheme under the
+    continuity model (so that the densities differ), then fresh neighbour lists."""
+    x, v, xb = cloud(seed)
+    params = make_params(particle_radius=R, speed_of_sound=C, density_model="continuity",
+                         initial_pressure="hydrostatic", **settings)
+    w = _core.World(params, DOMAIN, x, v, xb)
+    w.step()
+    w.build_grid()
+    w.find_neighbors()
+    return w
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+@pytest.mark.parametrize("kind", ["none", "molteni", "fourtakas"])
+def test_density_rate_and_diffusion_match_reference(seed, kind):
+    """dρ/dt = Σ_j m v_ij·∇W_ij + Σ_k Ψ_k v_ik·∇W_ik + D_i against the references, to 1e-10,
+    and D_i alone (velocities set to zero). Catches a wrong sign or factor of the diffusion
+    (δ h c against δ (h/2) c), ρ_i where ρ_j belongs, the hydrostatic correction of the wrong
+    sign or missing, diffusion from boundary particles, and a boundary term left out."""
+    delta = 0.1
+    w = stepped_cloud(seed, density_diffusion=kind, delta=delta)
+    x, v, rho = np.array(w.positions), np.array(w.velocities), np.array(w.densities)
+    xb = np.array(w.boundary_positions)
+    psi = ref.boundary_psi(np.array(w.boundary_volumes), RHO0)
+    m = ref.lattice_mass(RHO0, H, 2 * R)
+    assert rho.std() > 1e-3 * RHO0  # the densities differ: the diffusion has something to act on
+    diffusion = np.zeros(len(x)) if kind == "none" else ref.density_diffusion(x, rho, m, H, C, delta, kind)
+    expected = ref.density_rate(x, v, xb, np.zeros_like(xb), psi, m, H) + diffusion
+    assert rel_err(w.compute_density_rates(), expected) < 1e-10
+    if kind != "none":
+        assert np.abs(diffusion).max() > 1e-2 * np.abs(expected).max()
+        w.velocities[:] = 0
+        assert rel_err(w.compute_density_rates(), diffusion) < 1e-10
+
+
+def test_fourtakas_term_vanishes_on_a_hydrostatic_column():
+    """On a lattice column started hydrostatic, Fourtakas' term is small in the interior while
+    Molteni's is not (it diffuses the hydrostatic density difference). ρ^H_ji is taken from
+    p = 0 at the upper particle, so it cancels ρ_j − ρ_i to first order in p/B only: ≤ 0.04
+    here, measured ratio 0.046. Catches a hydrostatic correction that does not cancel
+    (wrong sign: ratio ≈ 2; wrong g or B)."""
+    d = 2 * R
+    g = np.arange(0.03, 0.03 + 6 * d, d)
+    X, Y, Z = np.meshgrid(g, np.arange(0.01, 0.01 + 12 * d, d), g, indexing="ij")
+    x = np.c_[X.ravel(), Y.ravel(), Z.ravel()]
+    rates = {}
+    for kind in ("molteni", "fourtakas"):
+        w = _core.World(make_params(particle_radius=R, speed_of_sound=C, density_model="continuity",
+                                    initial_pressure="hydrostatic", density_diffusion=kind),
+                        Box((-0.1, -0.1, -0.1), (0.4, 0.4, 0.4)), x, np.zeros_like(x), np.zeros((0, 3)))
+        w.build_grid()
+        w.find_neighbors()
+        y = np.array(w.positions)[:, 1]
+        xz = np.array(w.positions)[:, [0, 2]]
+        inner = (y > 0.01 + 2.5 * d) & (y < 0.01 + 8.5 * d) & np.all((xz > 0.03 + 1.5 * d) & (xz < 0.03 + 3.5 * d), axis=1)
+        rates[kind] = np.abs(w.compute_density_rates()[inner]).max()
+    print(f"max |dρ/dt| inside a hydrostatic column at rest: {rates}")
+    assert rates["fourtakas"] < 0.1 * rates["molteni"]
+
+
+def test_hydrostatic_start_matches_reference():
+    """ρ(t = 0) under initial_pressure = hydrostatic against the reference (columns, depth
+    below the top particle + r, inverse Tait), p from Tait, and zero: ρ = ρ0. Catches a depth
+    measured from the wrong end or without r, and the wrong inverse of the equation of state."""
+    x, v, xb = cloud(3, jitter=0.0)
+    for start in ("zero", "hydrostatic"):
+        w = _core.World(make_params(particle_radius=R, speed_of_sound=C, density_model="continuity",
+                                    initial_pressure=start), DOMAIN, x, v, xb)
+        rho = np.array(w.densities)
+        expected = ref.hydrostatic_density(np.array(w.positions), R, RHO0, C) if start == "hydrostatic" \
+            else np.full(len(x), RHO0)
+        assert rel_err(rho, expected) < 1e-12
+        assert rel_err(w.pressures, ref.tait_pressure(rho, RHO0, C)) < 1e-10
+    assert np.ptp(rho) > 1.0  # the columns are deep enough to matter
+
+
+def test_unknown_density_model_names_field_and_value():
+    """Catches a choice setting that accepts a misspelt value silently."""
+    with pytest.raises(ValueError, match="density_diffusion must be 'none', 'molteni' or 'fourtakas', got 'fourtaka'"):
+        make_params(density_diffusion="fourtaka")
