@@ -135,3 +135,33 @@ def test_boundary_density_near_flat_wall_edge_and_corner():
     walls = ((x < 0.015) | (x > 0.185)).sum(axis=1)
     for k in (1, 2, 3):
         assert np.all(rho[walls == k] < 1000.0) and np.all(rho[walls == k] > 985.0), k
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_extrapolated_wall_pressure_matches_reference(seed):
+    """wall_pressure = extrapolated: each static particle's p_k (Adami et al. 2012) and the
+    pressure acceleration with p_k in Eq. 10 against the references, to 1e-10. Catches the
+    mirrored p_i left in the pair term, p_k of the wrong particle (an index off by the
+    static/dynamic split), and the hydrostatic term ρ_i g·(x_k − x_i) of the wrong sign."""
+    x, v, xb = cloud(seed)
+    params = make_params(viscosity=0.0, boundary_friction=0.0, particle_radius=R, speed_of_sound=20.0,
+                         wall_pressure="extrapolated")
+    w = _core.World(params, DOMAIN, x, v, xb)
+    w.build_grid()
+    w.find_neighbors()
+    w.compute_density_pressure()
+    w.compute_body_pressures()
+    w.compute_accelerations()
+    X, _, XB, VB = state(w)
+    h, rho0 = 4 * R, 1000.0
+    m = ref.lattice_mass(rho0, h, 2 * R)
+    psi = ref.boundary_psi(VB, rho0)
+    rho = ref.density(X, XB, psi, m, h)
+    p = ref.tait_pressure(rho, rho0, 20.0)
+    pb = ref.body_pressure(XB, X, rho, p, h, (0, -9.81, 0))
+    assert rel_err(w.wall_pressures, pb) < 1e-10
+    assert (pb > 0).sum() > 10 and np.abs(pb - np.median(p)).max() > 1.0  # p_k differs from a mirror
+    a = ref.pressure_acceleration(X, rho, p, XB, psi, m, h, pb=pb) + np.array([0, -9.81, 0])
+    assert rel_err(w.accelerations, a) < 1e-10
+    mirrored = ref.pressure_acceleration(X, rho, p, XB, psi, m, h) + np.array([0, -9.81, 0])
+    assert rel_err(mirrored, a) > 1e-3

@@ -221,7 +221,11 @@ void register_world(py::module_& m) {
         }, "state of each rigid body after the last step: pose, velocities, fluid force and torque (SI)")
         .def_property_readonly("has_bullet_world", [](const World& w) { return w.rigid_bodies() != nullptr; })
         .def("compute_body_pressures", &World::compute_body_pressures,
-             "with extrapolate_body_pressure, p_k of every body particle (after find_neighbors, before the accelerations)")
+             "with extrapolate_body_pressure, p_k of every body particle, and with wall_pressure = extrapolated, of "
+             "every static one (after find_neighbors, before the accelerations)")
+        .def_property_readonly("wall_pressures", [](py::object self) {
+            return scalar_view(const_cast<std::vector<Real>&>(self.cast<World&>().boundary().wall_pressure), self, false);
+        }, "(static particles,) p_k of each static boundary particle with wall_pressure = extrapolated (empty otherwise) [Pa]")
         .def_property_readonly("boundary_pressures", [](py::object self) {
             return scalar_view(const_cast<std::vector<Real>&>(self.cast<World&>().boundary().pressure), self, false);
         }, "(dynamic particles,) p_k of each particle of a body, extrapolated from the fluid around it [Pa]")

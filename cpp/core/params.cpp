@@ -25,6 +25,12 @@ const std::vector<std::string>& choice_names<InitialPressure>() {
     return names;
 }
 
+template <>
+const std::vector<std::string>& choice_names<WallPressure>() {
+    static const std::vector<std::string> names = {"mirrored", "extrapolated"};
+    return names;
+}
+
 std::string choice_list(const std::vector<std::string>& names) {
     std::string t;
     for (std::size_t k = 0; k < names.size(); ++k)
@@ -138,6 +144,9 @@ const std::vector<ParamInfo>& parameter_table() {
         {"extrapolate_body_pressure", &P::extrapolate_body_pressure, "", none(),
          "a body's boundary particle carries the pressure extrapolated from the fluid around it (Adami et al. "
          "2012); false: the fluid particle's own, mirrored (paper Eq. 10)"},
+        {"wall_pressure", &P::wall_pressure, "", none(),
+         "the pressure a static wall's boundary particle carries into Eq. 10: mirrored (the fluid particle's own "
+         "p_i, the paper's) or extrapolated from the fluid around it (Adami et al. 2012)"},
         {"clamp_negative_pressure", &P::clamp_negative_pressure, "", none(), "set p < 0 to 0 (no tensile state)"},
         {"adhesion", &P::adhesion, "-", within(0, 2),
          "k of paper Eq. 10 for p < 0 at boundaries (with clamp_negative_pressure false)"},

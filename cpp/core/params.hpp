@@ -48,6 +48,12 @@ enum class InitialPressure {
     Hydrostatic,  ///< p = ρ0 |g| (depth below the top of the particle's column), ρ from Tait
 };
 
+/// The pressure a static wall's boundary particles carry into Eq. 10.
+enum class WallPressure {
+    Mirrored,      ///< the fluid particle's own p_i (the paper's Eq. 10)
+    Extrapolated,  ///< p_k extrapolated from the fluid around it (Adami et al. 2012), as the bodies'
+};
+
 /// A choice setting: the names of its values, in the order of its enum (a value is its index).
 template <class E>
 const std::vector<std::string>& choice_names();
@@ -59,6 +65,8 @@ template <>
 const std::vector<std::string>& choice_names<DensityDiffusion>();  ///< "none" | "molteni" | "fourtakas"
 template <>
 const std::vector<std::string>& choice_names<InitialPressure>();  ///< "zero" | "hydrostatic"
+template <>
+const std::vector<std::string>& choice_names<WallPressure>();  ///< "mirrored" | "extrapolated"
 
 template <class E>
 std::string choice_name(E e) {
@@ -111,6 +119,7 @@ struct SimParams {
     /// a floating cube carry 11% of its weight and the draft error grows with the draft;
     /// one p_k per boundary particle gives no such lift (bench/rigid/REPORT.md).
     bool extrapolate_body_pressure = true;
+    WallPressure wall_pressure = WallPressure::Mirrored;
     bool clamp_negative_pressure = true;
     Real adhesion = 0;
     Vec3 gravity = Vec3(0, -9.81, 0);
@@ -154,7 +163,7 @@ struct ParamRule {
 /// neither read nor write a field as the wrong type.
 using ParamMember = std::variant<Real SimParams::*, int SimParams::*, bool SimParams::*, Vec3 SimParams::*,
                                  Scheme SimParams::*, DensityModel SimParams::*, DensityDiffusion SimParams::*,
-                                 InitialPressure SimParams::*>;
+                                 InitialPressure SimParams::*, WallPressure SimParams::*>;
 
 /// The type of the field a member pointer names: MemberType<DensityModel SimParams::*> is DensityModel.
 template <class M>

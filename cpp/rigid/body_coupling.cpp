@@ -5,6 +5,7 @@
 
 #include "core/parallel.hpp"
 #include "sph/akinci_boundary.hpp"
+#include "sph/extrapolated_pressure.hpp"
 
 namespace itsph {
 
@@ -69,17 +70,8 @@ void BodyCoupling::extrapolate_pressures(const FluidState& fluid, BoundarySet& b
     if (!m_constants.extrapolate_body_pressure) return;
     // (The body's own acceleration is left out of Adami's form: it matters only while a
     // body accelerates, when the fluid's dynamic pressure dwarfs ρ g h.)
-    const CubicSplineKernel& W = m_constants.kernel;
     parallel_for(m_rows.size(), [&](std::size_t r) {
-        const Index k = m_rows[r];
-        Real sum_pw = 0, sum_w = 0;
-        for (Index n = m_fluid_nbrs.begin(r); n < m_fluid_nbrs.end(r); ++n) {
-            const Index i = m_fluid_nbrs.indices[n];
-            const Real w = W.w((fluid.x[i] - bs.x[k]).norm());
-            sum_pw += (fluid.p[i] + fluid.rho[i] * m_params.gravity.dot(bs.x[k] - fluid.x[i])) * w;
-            sum_w += w;
-        }
-        bs.pressure[r] = sum_w > 0 ? sum_pw / sum_w : Real(0);
+        bs.pressure[r] = extrapolated_pressure(bs.x[m_rows[r]], fluid, m_fluid_nbrs, r, m_constants.kernel, m_params.gravity);
     });
 }
 

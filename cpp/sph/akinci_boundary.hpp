@@ -8,9 +8,9 @@
 //   Π_ik = −(σ h c / (2 ρ_i)) min(v_ik·x_ik, 0) / (|x_ik|² + ε h²)
 // so every pair obeys Newton's third law. p̃_ik is the pressure the pair carries, chosen
 // by a BoundaryPressure policy: the fluid particle's own p_i mirrored onto the wall (the
-// paper's Eq. 10), or, for the particles of a rigid body with
-// SimParams::extrapolate_body_pressure, the body particle's own p_k extrapolated from
-// the fluid (Adami et al. 2012; rigid/body_coupling.cpp). The fluid's acceleration loop
+// paper's Eq. 10), or the boundary particle's own p_k extrapolated from the fluid (Adami et
+// al. 2012; sph/extrapolated_pressure.hpp): for the particles of a rigid body with
+// SimParams::extrapolate_body_pressure, for the static walls with SimParams::wall_pressure. The fluid's acceleration loop
 // (sph/wcsph.cpp) and the Eq. 12 gather (rigid/body_coupling.cpp) both call
 // akinci_pair_coefficient with the same policy.
 #pragma once
@@ -58,20 +58,22 @@ inline __m128d akinci_pair_coefficient(__m128d pr2, __m128d rho_i, __m128d vdx, 
 /// (pressure p_i, density ρ_i) and boundary particle k.
 class BoundaryPressure {
    public:
-    /// Mirrored everywhere (body_pressure null), or p_k for the body particles
-    /// k ≥ static_count, body_pressure[k − static_count].
-    BoundaryPressure(const Real* body_pressure, std::size_t static_count)
-        : m_body_pressure(body_pressure), m_static_count(static_count) {}
+    /// p_k for the static particles k < static_count from wall_pressure[k] and for the body
+    /// particles k ≥ static_count from body_pressure[k − static_count]; a null array: mirrored there.
+    BoundaryPressure(const Real* wall_pressure, const Real* body_pressure, std::size_t static_count)
+        : m_wall_pressure(wall_pressure), m_body_pressure(body_pressure), m_static_count(static_count) {}
 
-    bool mirrored_everywhere() const { return m_body_pressure == nullptr; }
+    bool mirrored_everywhere() const { return m_wall_pressure == nullptr && m_body_pressure == nullptr; }
 
     /// p̃_ik / ρ_i², given p_i / ρ_i² (the mirror) and ρ_i.
     Real pr2(Index k, Real pi_rho2, Real rho_i) const {
-        if (!m_body_pressure || k < m_static_count) return pi_rho2;  // Eq. 10: p̃ = p_i
-        return m_body_pressure[k - m_static_count] / (rho_i * rho_i);  // p̃ = p_k
+        const Real* own = k < m_static_count ? (m_wall_pressure ? m_wall_pressure + k : nullptr)
+                                             : (m_body_pressure ? m_body_pressure + (k - m_static_count) : nullptr);
+        return own ? *own / (rho_i * rho_i) : pi_rho2;  // p̃ = p_k, or Eq. 10's p̃ = p_i
     }
 
    private:
+    const Real* m_wall_pressure;
     const Real* m_body_pressure;
     std::size_t m_static_count;
 };

@@ -22,6 +22,7 @@ struct BoundarySet {
     std::vector<Real> volume;  ///< Akinci volume V_b [m^3], (B,)
     std::vector<Real> psi;     ///< Ψ_b = γ_b ρ0 V_b [kg], (B,)
     std::vector<Vec3> v;       ///< velocity [m/s], (B,); zero for static solids
+    std::vector<Real> wall_pressure;   ///< p_k extrapolated from the fluid (wall_pressure = extrapolated) [Pa], (static_count,)
     // Particles [static_count, B) belong to dynamic bodies:
     std::size_t static_count = 0;      ///< particles of the static solids, first in the arrays
     std::vector<std::uint32_t> body;   ///< body of each dynamic particle, (B − static_count,)

@@ -31,6 +31,7 @@ WcsphConstants::WcsphConstants(const SimParams& p)
       clamp(p.clamp_negative_pressure),
       adhesion(p.adhesion),
       extrapolate_body_pressure(p.extrapolate_body_pressure),
+      extrapolate_wall_pressure(p.wall_pressure == WallPressure::Extrapolated),
       gravity(p.gravity),
       density_model(p.density_model) {
     if (density_is_state() && p.density_diffusion != DensityDiffusion::None && p.delta > 0) {
@@ -49,8 +50,10 @@ AkinciTerms WcsphConstants::akinci_terms() const {
 }
 
 BoundaryPressure WcsphConstants::boundary_pressure(const BoundarySet& boundary) const {
-    const bool own = extrapolate_body_pressure && boundary.static_count < boundary.size();
-    return BoundaryPressure(own ? boundary.pressure.data() : nullptr, boundary.static_count);
+    const bool body = extrapolate_body_pressure && boundary.static_count < boundary.size();
+    const bool wall = extrapolate_wall_pressure && boundary.static_count > 0;
+    return BoundaryPressure(wall ? boundary.wall_pressure.data() : nullptr, body ? boundary.pressure.data() : nullptr,
+                            boundary.static_count);
 }
 
 Real WcsphConstants::pressure(Real rho) const {

@@ -41,6 +41,7 @@ struct WcsphConstants {
     bool clamp;         ///< clamp p < 0
     Real adhesion;      ///< k for p < 0
     bool extrapolate_body_pressure;  ///< body particles carry their own pressure p_k (BoundarySet::pressure), not the mirrored p_i
+    bool extrapolate_wall_pressure;  ///< static particles carry their own p_k (BoundarySet::wall_pressure)
     Vec3 gravity;       ///< g [m/s^2]
     DensityModel density_model;        ///< summation (Eq. 9) or continuity (Eq. 1, ρ is state)
     DensityDiffusionTerms diffusion;   ///< D_i of dρ/dt (none under summation)
@@ -50,7 +51,8 @@ struct WcsphConstants {
     Real density_of(Real p) const;  ///< its inverse without the clamp, ρ0 (1 + p/B)^(1/γ) [kg/m^3]
     AkinciTerms akinci_terms() const;  ///< the constants of the fluid–boundary pair term
     /// The pressure policy of the pair term for this boundary: p_k at body particles when
-    /// extrapolate_body_pressure and the scene has bodies, the mirrored p_i elsewhere.
+    /// extrapolate_body_pressure and the scene has bodies, at static particles when
+    /// extrapolate_wall_pressure, the mirrored p_i elsewhere.
     BoundaryPressure boundary_pressure(const BoundarySet& boundary) const;
 };
 

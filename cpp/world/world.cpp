@@ -6,6 +6,7 @@
 
 #include "core/format.hpp"
 #include "core/parallel.hpp"
+#include "sph/extrapolated_pressure.hpp"
 #include "stepping/individual_binned_scheme.hpp"
 #include "stepping/individual_scheme.hpp"
 
@@ -101,6 +102,11 @@ void World::init_boundary(std::vector<Vec3> xb) {
         m_boundary.psi[b] = m_params.boundary_volume_factor * m_params.rest_density * m_boundary.volume[b];
     m_boundary.v.assign(m_boundary.size(), Vec3::Zero());
     m_boundary.static_count = m_boundary.size();
+    if (m_constants.extrapolate_wall_pressure) {
+        m_boundary.wall_pressure.assign(m_boundary.static_count, 0);
+        m_wall_rows.resize(m_boundary.static_count);
+        for (std::size_t k = 0; k < m_wall_rows.size(); ++k) m_wall_rows[k] = static_cast<Index>(k);
+    }
     m_scheme = make_scheme(m_params, m_fluid.x, m_fluid.v);
 }
 
@@ -196,6 +202,7 @@ void World::find_neighbors(const std::vector<Index>* rows) {
     m_fluid_grid->find_neighbors(m_fluid.x, m_fluid.x, rows, m_fluid_nbrs);
     m_boundary_grid->find_neighbors(m_fluid.x, m_boundary.x, rows, m_boundary_nbrs);
     if (m_bodies) m_bodies->find_fluid_neighbors(*m_fluid_grid, m_fluid, m_boundary);
+    if (m_constants.extrapolate_wall_pressure) m_fluid_grid->find_neighbors(m_boundary.x, m_fluid.x, &m_wall_rows, m_wall_nbrs);
 }
 
 void World::compute_density_pressure(const std::vector<Index>* rows) {
@@ -205,6 +212,11 @@ void World::compute_density_pressure(const std::vector<Index>* rows) {
 
 void World::compute_body_pressures() {
     if (m_bodies) m_bodies->extrapolate_pressures(m_fluid, m_boundary);
+    if (!m_constants.extrapolate_wall_pressure) return;
+    parallel_for(m_wall_rows.size(), [&](std::size_t k) {  // the static particles are rows 0 .. static_count − 1
+        m_boundary.wall_pressure[k] =
+            extrapolated_pressure(m_boundary.x[k], m_fluid, m_wall_nbrs, k, m_constants.kernel, m_params.gravity);
+    });
 }
 
 void World::compute_accelerations(const std::vector<Index>* rows, std::vector<Real>* drho) {

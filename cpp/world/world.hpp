@@ -97,7 +97,8 @@ class World {
     void compute_density_pressure(const std::vector<Index>* rows = nullptr);
     /// True under the continuity model: ρ is state, and the schemes' Euler step advances it.
     bool density_is_state() const { return m_constants.density_is_state(); }
-    /// 3. p_k of the body particles (with extrapolate_body_pressure; no-op without bodies)
+    /// 3. p_k of the body particles (with extrapolate_body_pressure; no-op without bodies) and
+    ///    of the static walls' (with wall_pressure = extrapolated), Adami et al. 2012
     void compute_body_pressures();
     /// 4. Eqs. 5, 10, 11, viscosity, gravity for `rows`; with drho also dρ/dt (Eq. 1) per row
     void compute_accelerations(const std::vector<Index>* rows = nullptr, std::vector<Real>* drho = nullptr);
@@ -173,6 +174,8 @@ class World {
     std::unique_ptr<NeighborGrid> m_fluid_grid;
     std::unique_ptr<NeighborGrid> m_boundary_grid;
     NeighborList m_fluid_nbrs, m_boundary_nbrs;  ///< rows: all particles (global) or the active ones (individual)
+    std::vector<Index> m_wall_rows;              ///< 0 .. static_count − 1, with wall_pressure = extrapolated
+    NeighborList m_wall_nbrs;                    ///< the fluid neighbours of every static boundary particle
     std::unique_ptr<BodyCoupling> m_bodies;      ///< null without dynamic bodies
     std::unique_ptr<SteppingScheme> m_scheme;
     std::vector<Real> m_body_log;                ///< rows of kBodyLogColumns not yet taken

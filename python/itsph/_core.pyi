@@ -223,6 +223,14 @@ class SimParams:
     @viscosity.setter
     def viscosity(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+    @property
+    def wall_pressure(self) -> str:
+        """
+        the pressure a static wall's boundary particle carries into Eq. 10: mirrored (the fluid particle's own p_i, the paper's) or extrapolated from the fluid around it (Adami et al. 2012)
+        """
+    @wall_pressure.setter
+    def wall_pressure(self, arg1: str) -> None:
+        ...
 class Box:
     """
     Axis-aligned box [lo, hi] in metres
@@ -382,7 +390,7 @@ class World:
         ...
     def compute_body_pressures(self) -> None:
         """
-        with extrapolate_body_pressure, p_k of every body particle (after find_neighbors, before the accelerations)
+        with extrapolate_body_pressure, p_k of every body particle, and with wall_pressure = extrapolated, of every static one (after find_neighbors, before the accelerations)
         """
     def compute_density_pressure(self) -> None:
         ...
@@ -556,6 +564,11 @@ class World:
     @property
     def velocities(self) -> numpy.ndarray:
         ...
+    @property
+    def wall_pressures(self) -> numpy.ndarray:
+        """
+        (static particles,) p_k of each static boundary particle with wall_pressure = extrapolated (empty otherwise) [Pa]
+        """
 class ProbeSettings:
     """
     One probe: kind (height, pressure, front), name and where (SI units)

@@ -1,0 +1,91 @@
+"""The hydrostatic tank under each density model and wall option (issue 15, target 3).
+
+    python bench/validation/tank_study.py [--particles 3000] [--until 3]
+
+A tank of water at rest (the built-in hydrostatic-tank), per option and scheme: the pressure
+averaged over the last second in three depth bins away from the walls against ρ0 g d, with d
+measured from the level that mass conservation gives (N m / (ρ0 A), A the tank's area); and
+the kinetic energy per particle in each 0.5 s window (decaying, or a limit cycle).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+
+import numpy as np
+
+OPTIONS = {
+    "summation": {},
+    "continuity": dict(density_model="continuity", initial_pressure="hydrostatic"),
+    "continuity+fourtakas": dict(density_model="continuity", density_diffusion="fourtakas",
+                                 initial_pressure="hydrostatic"),
+    "continuity+fourtakas, zero start": dict(density_model="continuity", density_diffusion="fourtakas"),
+    "continuity+molteni": dict(density_model="continuity", density_diffusion="molteni",
+                               initial_pressure="hydrostatic"),
+    "summation+adami walls": dict(wall_pressure="extrapolated"),
+    "continuity+fourtakas+adami walls": dict(density_model="continuity", density_diffusion="fourtakas",
+                                             initial_pressure="hydrostatic", wall_pressure="extrapolated"),
+}
+
+
+def run(particles: int, until: float, scheme: str, settings: dict) -> dict:
+    import itsph
+    scene = itsph.Scene.builtin("hydrostatic-tank", particles=particles, scheme=scheme, **settings)
+    sim = itsph.Simulation(scene)
+    p = sim.params
+    h, g = p.support, float(np.linalg.norm(p.gravity))
+    lo, hi = np.array(scene.container.lo), np.array(scene.container.hi)
+    area = (hi[0] - lo[0]) * (hi[2] - lo[2])
+    surface = lo[1] + sim.world.total_mass / (p.rest_density * area)
+    edges = np.linspace(2 * h, surface - lo[1] - 2 * h, 4)
+    sums, refs = np.zeros(3), np.zeros(3)
+    ke, windows = [], []
+    start = time.perf_counter()
+    while sim.time < until - 1e-9:
+        sim.advance(min(until, sim.time + 0.01))
+        x, v = np.array(sim.positions), np.array(sim.velocities)
+        ke.append((sim.time, 0.5 * float(np.mean(np.sum(v * v, axis=1)))))
+        if sim.time > until - 1.0 - 1e-9:
+            depth = surface - x[:, 1]
+            away = np.all((x[:, [0, 2]] > lo[[0, 2]] + 2 * h) & (x[:, [0, 2]] < hi[[0, 2]] - 2 * h), axis=1)
+            pr = np.array(sim.pressures)
+            for k in range(3):
+                sel = away & (depth >= edges[k]) & (depth < edges[k + 1])
+                sums[k] += pr[sel].sum()
+                refs[k] += (p.rest_density * g * depth[sel]).sum()
+    ke = np.array(ke)
+    for a in np.arange(0, until, 0.5):
+        sel = (ke[:, 0] > a) & (ke[:, 0] <= a + 0.5)
+        windows.append(float(ke[sel, 1].mean()))
+    return {"fluid": sim.world.fluid_count, "bins_m": edges.round(4).tolist(),
+            "pressure_error": (sums / refs - 1).round(4).tolist(), "ke_per_particle_J_per_kg": windows,
+            "corrections": int(sim.stats["boundary_corrections"]), "wall_s": time.perf_counter() - start,
+            "steps": int(sim.stats["steps"])}
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--particles", type=int, default=3000)
+    ap.add_argument("--until", type=float, default=3.0)
+    ap.add_argument("--options", nargs="*", default=list(OPTIONS))
+    ap.add_argument("--schemes", nargs="*", default=["global", "individual"])
+    ap.add_argument("--json", help="write the results here")
+    a = ap.parse_args(argv)
+    out = {}
+    for name in a.options:
+        for scheme in a.schemes:
+            r = run(a.particles, a.until, scheme, OPTIONS[name])
+            out[f"{name} / {scheme}"] = r
+            print(f"{name:34s} {scheme:10s} N={r['fluid']} p/(rho0 g d)-1 = {r['pressure_error']}, "
+                  f"KE per 0.5 s [J/kg] = {' '.join(f'{k:.2e}' for k in r['ke_per_particle_J_per_kg'])}, "
+                  f"corrections {r['corrections']}, {r['steps']} steps, {r['wall_s']:.0f} s", flush=True)
+    if a.json:
+        with open(a.json, "w") as f:
+            json.dump(out, f, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
