@@ -62,3 +62,42 @@ def test_tank_at_rest_has_hydrostatic_pressure(scheme):
     assert sim.world.fluid_count == len(np.unique(sim.ids))
     if scheme == "individual":
         assert sim.stats["avg_active_fraction"] < 0.5  # most particles sleep at any step
+
+
+@pytest.mark.xfail(strict=True, reason="continuity + Fourtakas diffusion with the Akinci boundary rings in the tank "
+                   "(measured at 1500 particles to 2 s, hydrostatic start: global +9.9/+14/+19% per depth bin, "
+                   "KE ~5e-3 J/kg not decaying; individual +1/+37/+47%, 16470 guard corrections); see "
+                   "bench/validation/REPORT.md. Strict: when it passes, drop this mark.")
+@pytest.mark.parametrize("scheme", ["global", "individual"])
+def test_continuity_tank_is_hydrostatic_within_1_percent(scheme):
+    """Issue 15's tank target under density_model = continuity (Fourtakas diffusion, hydrostatic
+    start): averaged over the last half second of two, p within 1% of rho0 g d in three depth
+    bins away from the walls, d from the level mass conservation gives, and the kinetic energy of
+    the last half second below half that of the first. Catches a continuity density that drifts
+    from hydrostatic (a non-conservative or mis-signed boundary term, diffusion of the hydrostatic
+    gradient) and a tank that keeps ringing."""
+    scene = itsph.Scene.builtin("hydrostatic-tank", particles=1500, scheme=scheme, density_model="continuity",
+                                density_diffusion="fourtakas", initial_pressure="hydrostatic")
+    sim = itsph.Simulation(scene)
+    p = sim.params
+    h = p.support
+    lo, hi = np.array(scene.container.lo), np.array(scene.container.hi)
+    surface = lo[1] + sim.world.total_mass / (p.rest_density * (hi[0] - lo[0]) * (hi[2] - lo[2]))
+    edges = np.linspace(2 * h, surface - lo[1] - 2 * h, 4)
+    sums, refs, ke = np.zeros(3), np.zeros(3), []
+    while sim.time < 2.0 - 1e-9:
+        sim.advance(min(2.0, sim.time + 0.01))
+        x, v = np.array(sim.positions), np.array(sim.velocities)
+        ke.append(0.5 * np.mean(np.sum(v * v, axis=1)))
+        if sim.time > 1.5 - 1e-9:
+            depth = surface - x[:, 1]
+            away = np.all((x[:, [0, 2]] > lo[[0, 2]] + 2 * h) & (x[:, [0, 2]] < hi[[0, 2]] - 2 * h), axis=1)
+            for k in range(3):
+                sel = away & (depth >= edges[k]) & (depth < edges[k + 1])
+                sums[k] += np.array(sim.pressures)[sel].sum()
+                refs[k] += (p.rest_density * G * depth[sel]).sum()
+    rel = sums / refs - 1
+    print(f"continuity tank, {scheme}: pressure / (rho0 g d) - 1 = {np.round(rel, 4)}, "
+          f"KE first/last half second {np.mean(ke[:50]):.2e} / {np.mean(ke[-50:]):.2e} J/kg")
+    assert np.all(np.abs(rel) < 0.01)
+    assert np.mean(ke[-50:]) < 0.5 * np.mean(ke[:50])
