@@ -67,12 +67,16 @@ def run(scheme, steps, **settings):
     return sim, {k: np.array(getattr(sim, k))[order] for k in ("positions", "velocities", "densities")}
 
 
-def test_a_skin_changes_the_flow_only_by_summation_order():
+@pytest.mark.parametrize("model", [{}, {"density_model": "continuity", "density_diffusion": "fourtakas",
+                                        "wall_pressure": "extrapolated"}], ids=["summation", "continuity-adami"])
+def test_a_skin_changes_the_flow_only_by_summation_order(model):
     """The run without a skin is the oracle: the same pairs, summed in another order.
     Catches a pair missed or one beyond the support (either moves the flow by far more
-    than round-off), and a skin whose lists are never rebuilt."""
-    a_sim, a = run("global", 200, neighbor_skin=0.0)
-    b_sim, b = run("global", 200, neighbor_skin=SKIN)
+    than round-off), and a skin whose lists are never rebuilt; with the extrapolated wall
+    pressure, walls searching a fluid grid left from the last list build (the grid must
+    then be rebuilt every step: the wall rows' neighbours are found on it)."""
+    a_sim, a = run("global", 200, neighbor_skin=0.0, **model)
+    b_sim, b = run("global", 200, neighbor_skin=SKIN, **model)
     assert b_sim.world.list_builds < 200 / 4 and a_sim.time == b_sim.time
     dev = {k: np.abs(a[k] - b[k]).max() / np.abs(a[k]).max() for k in a}
     print("relative deviation with a skin:", dev)

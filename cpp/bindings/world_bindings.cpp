@@ -134,6 +134,13 @@ void register_world(py::module_& m) {
         .def("find_neighbors", [](World& w) { w.find_neighbors(nullptr); })
         .def("compute_density_pressure", [](World& w) { w.compute_density_pressure(nullptr); })
         .def("compute_accelerations", [](World& w) { w.compute_accelerations(nullptr, nullptr); })
+        .def("compute_density_rates", [](World& w) {
+                 std::vector<Real> drho;
+                 w.compute_accelerations(nullptr, &drho);
+                 return py::array_t<Real>(static_cast<py::ssize_t>(drho.size()), drho.data());
+             },
+             "the accelerations stage of every particle with dρ/dt (Eq. 1 and the density diffusion of the "
+             "continuity model), returned as a new (N,) array [kg/m^3/s]")
         .def("reorder", &World::reorder)
         .def_property_readonly("params", &World::params)
         .def_property_readonly("time", &World::time)
@@ -217,7 +224,11 @@ void register_world(py::module_& m) {
         }, "state of each rigid body after the last step: pose, velocities, fluid force and torque (SI)")
         .def_property_readonly("has_bullet_world", [](const World& w) { return w.rigid_bodies() != nullptr; })
         .def("compute_body_pressures", &World::compute_body_pressures,
-             "with extrapolate_body_pressure, p_k of every body particle (after find_neighbors, before the accelerations)")
+             "with extrapolate_body_pressure, p_k of every body particle, and with wall_pressure = extrapolated, of "
+             "every static one (after find_neighbors, before the accelerations)")
+        .def_property_readonly("wall_pressures", [](py::object self) {
+            return scalar_view(const_cast<std::vector<Real>&>(self.cast<World&>().boundary().wall_pressure), self, false);
+        }, "(static particles,) p_k of each static boundary particle with wall_pressure = extrapolated (empty otherwise) [Pa]")
         .def_property_readonly("boundary_pressures", [](py::object self) {
             return scalar_view(const_cast<std::vector<Real>&>(self.cast<World&>().boundary().pressure), self, false);
         }, "(dynamic particles,) p_k of each particle of a body, extrapolated from the fluid around it [Pa]")

@@ -6,6 +6,7 @@
 
 #include "core/format.hpp"
 #include "core/parallel.hpp"
+#include "sph/extrapolated_pressure.hpp"
 #include "stepping/individual_binned_scheme.hpp"
 #include "stepping/individual_scheme.hpp"
 
@@ -55,6 +56,7 @@ World::World(const SimParams& params, const SceneSetup& setup)
         m_bodies = std::make_unique<BodyCoupling>(scene.bodies, m_solids, m_params, m_constants, m_boundary);
         m_boundary_grid->build(m_boundary.x);
     }
+    if (m_constants.density_is_state()) initialize_density(m_fluid, m_params, m_constants);
 }
 
 World::World(const SimParams& params, const Box& domain, const std::vector<Vec3>& x, const std::vector<Vec3>& v,
@@ -78,6 +80,7 @@ World::World(const SimParams& params, const Box& domain, const std::vector<Vec3>
     m_fluid.v = v;
     for (std::size_t i = 0; i < x.size(); ++i) m_fluid.id[i] = static_cast<Index>(i);
     init_boundary(xb);
+    if (m_constants.density_is_state()) initialize_density(m_fluid, m_params, m_constants);
 }
 
 World::~World() = default;
@@ -104,6 +107,11 @@ void World::init_boundary(std::vector<Vec3> xb) {
         m_boundary.psi[b] = m_params.boundary_volume_factor * m_params.rest_density * m_boundary.volume[b];
     m_boundary.v.assign(m_boundary.size(), Vec3::Zero());
     m_boundary.static_count = m_boundary.size();
+    if (m_constants.extrapolate_wall_pressure) {
+        m_boundary.wall_pressure.assign(m_boundary.static_count, 0);
+        m_wall_rows.resize(m_boundary.static_count);
+        for (std::size_t k = 0; k < m_wall_rows.size(); ++k) m_wall_rows[k] = static_cast<Index>(k);
+    }
     m_scheme = make_scheme(m_params, m_fluid.x, m_fluid.v);
 }
 
@@ -177,7 +185,10 @@ bool World::advance_to(Real t_end, const std::function<bool()>& stop, int check_
 void World::build_grid() {
     m_lists_due = verlet_due();  // every step without a skin
     if (m_bodies && m_lists_due) m_boundary_grid->build(m_boundary.x);  // bodies move their boundary particles
-    if (m_lists_due || m_bodies) m_fluid_grid->build(m_fluid.x);        // the bodies search it every step
+    // Between list builds the fluid grid may be stale: a fluid particle has moved less than
+    // the skin since, and cells are h + skin, so a search of radius h (the extrapolated
+    // walls') still finds it among the 27 cells (tests/test_verlet.py, continuity-adami).
+    if (m_lists_due || m_bodies) m_fluid_grid->build(m_fluid.x);  // the bodies search it every step
     if (m_lists_due && reorder_due()) {
         m_fluid.permute(m_fluid_grid->order());
         m_scheme->permute(m_fluid_grid->order());
@@ -228,6 +239,7 @@ void World::find_neighbors(const std::vector<Index>* rows) {
     if (m_lists_due) ++m_list_builds;
     find_fluid_neighbors(rows, m_fluid_nbrs);
     if (m_bodies) m_bodies->find_fluid_neighbors(*m_fluid_grid, m_fluid, m_boundary);
+    if (m_constants.extrapolate_wall_pressure) m_fluid_grid->find_neighbors(m_boundary.x, m_fluid.x, &m_wall_rows, m_wall_nbrs);
 }
 
 void World::find_fluid_neighbors(const std::vector<Index>* rows, NeighborList& out) const {
@@ -242,11 +254,17 @@ std::size_t World::neighbor_bytes() const {
 }
 
 void World::compute_density_pressure(const std::vector<Index>* rows) {
-    itsph::compute_density_pressure(m_fluid, m_boundary, m_fluid_nbrs, m_boundary_nbrs, rows, m_constants);
+    if (m_constants.density_is_state()) update_pressures(m_fluid, m_constants);  // ρ(t) of every particle is current
+    else itsph::compute_density_pressure(m_fluid, m_boundary, m_fluid_nbrs, m_boundary_nbrs, rows, m_constants);
 }
 
 void World::compute_body_pressures() {
     if (m_bodies) m_bodies->extrapolate_pressures(m_fluid, m_boundary);
+    if (!m_constants.extrapolate_wall_pressure) return;
+    parallel_for(m_wall_rows.size(), [&](std::size_t k) {  // the static particles are rows 0 .. static_count − 1
+        m_boundary.wall_pressure[k] =
+            extrapolated_pressure(m_boundary.x[k], m_fluid, m_wall_nbrs, k, m_constants.kernel, m_params.gravity);
+    });
 }
 
 void World::compute_accelerations(const std::vector<Index>* rows, std::vector<Real>* drho) {

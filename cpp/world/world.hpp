@@ -96,9 +96,13 @@ class World {
     void find_neighbors(const std::vector<Index>* rows = nullptr);
     /// Fluid–fluid lists of `rows` (all when null) into `out`, as find_neighbors makes them.
     void find_fluid_neighbors(const std::vector<Index>* rows, NeighborList& out) const;
-    /// 3. Eq. 9 and Tait for `rows` (all when null)
+    /// 3. Eq. 9 and Tait for `rows` (all when null); under the continuity model, where ρ is
+    ///    state, only Tait, for every particle
     void compute_density_pressure(const std::vector<Index>* rows = nullptr);
-    /// 3. p_k of the body particles (with extrapolate_body_pressure; no-op without bodies)
+    /// True under the continuity model: ρ is state, and the schemes' Euler step advances it.
+    bool density_is_state() const { return m_constants.density_is_state(); }
+    /// 3. p_k of the body particles (with extrapolate_body_pressure; no-op without bodies) and
+    ///    of the static walls' (with wall_pressure = extrapolated), Adami et al. 2012
     void compute_body_pressures();
     /// 4. Eqs. 5, 10, 11, viscosity, gravity for `rows`; with drho also dρ/dt (Eq. 1) per row
     void compute_accelerations(const std::vector<Index>* rows = nullptr, std::vector<Real>* drho = nullptr);
@@ -192,6 +196,8 @@ class World {
     std::uint64_t m_reordered_step = kNever;  ///< step of the last reordering under a skin
     std::uint64_t m_list_builds = 0;
     static constexpr std::uint64_t kNever = ~std::uint64_t(0);
+    std::vector<Index> m_wall_rows;              ///< 0 .. static_count − 1, with wall_pressure = extrapolated
+    NeighborList m_wall_nbrs;                    ///< the fluid neighbours of every static boundary particle
     std::unique_ptr<BodyCoupling> m_bodies;      ///< null without dynamic bodies
     std::unique_ptr<SteppingScheme> m_scheme;
     std::vector<Real> m_body_log;                ///< rows of kBodyLogColumns not yet taken
