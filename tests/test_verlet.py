@@ -72,9 +72,10 @@ def run(scheme, steps, **settings):
 def test_a_skin_changes_the_flow_only_by_summation_order(model):
     """The run without a skin is the oracle: the same pairs, summed in another order.
     Catches a pair missed or one beyond the support (either moves the flow by far more
-    than round-off), and a skin whose lists are never rebuilt; with the extrapolated wall
-    pressure, walls searching a fluid grid left from the last list build (the grid must
-    then be rebuilt every step: the wall rows' neighbours are found on it)."""
+    than round-off), and a skin whose lists are never rebuilt; under the continuity model
+    with extrapolated walls also a dρ/dt summed over the unfiltered candidates, and wall
+    neighbours missed on the fluid grid that is reused between list builds (correct only
+    because its cells are h + skin: a moved particle stays within the 27 cells searched)."""
     a_sim, a = run("global", 200, neighbor_skin=0.0, **model)
     b_sim, b = run("global", 200, neighbor_skin=SKIN, **model)
     assert b_sim.world.list_builds < 200 / 4 and a_sim.time == b_sim.time
