@@ -29,6 +29,7 @@ endif()
 # portable and results reproducible.
 add_library(itsph_engine STATIC
   cpp/core/params.cpp
+  cpp/neighbors/distance_filter.cpp
   cpp/neighbors/neighbor_grid.cpp
   cpp/neighbors/verlet_lists.cpp
   cpp/sph/fluid_state.cpp

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "core/parallel.hpp"
+#include "neighbors/distance_filter.hpp"
 #include "scenes/scenes.hpp"
 #include "world/world.hpp"
 
@@ -119,7 +120,7 @@ RunResult run(const BuiltinScene& scene, Real t_end, bool quiet) {
       << ", \"max_density_error\": " << s.max_density_error << ", \"lambda_v\": " << scene.params.lambda_v
       << ", \"lambda_f\": " << scene.params.lambda_f << ", \"lambda_c\": " << scene.params.lambda_c
       << ", \"dt_fixed\": " << scene.params.dt_fixed << ", \"neighbor_skin\": " << scene.params.neighbor_skin
-      << ", \"list_builds\": " << world.list_builds()
+      << ", \"list_builds\": " << world.list_builds() << ", \"simd\": \"" << simd_level() << "\""
       << ", \"neighbor_bytes_per_fluid_particle\": " << (world.fluid().size() ? static_cast<double>(world.neighbor_bytes()) / world.fluid().size() : 0)
       << ", \"stage_s\": {";
     for (int k = 0; k < kStageCount; ++k)

@@ -88,3 +88,33 @@ def test_bad_rows_raise():
     x = np.zeros((3, 3)) + 0.1
     with pytest.raises(ValueError, match="rows"):
         _core.find_neighbors(x, x, H, DOMAIN, [5])
+
+
+@pytest.mark.parametrize("level", ["scalar", "sse2", "avx2"])
+def test_every_simd_level_finds_the_brute_force_pairs(level):
+    """The distance test at each instruction set (run-time choice, neighbors/distance_filter)
+    against brute force, on a random cloud and a binary-exact lattice with pairs at exactly h.
+    Catches a SIMD path that keeps a lane past the end of a run of cells (a pair of the next
+    cell twice or a non-neighbour), drops the tail of a run, or tests <= instead of <."""
+    try:
+        _core.set_simd_level(level)
+    except ValueError as e:
+        assert level in str(e)
+        pytest.skip(f"no {level} on this machine")
+    try:
+        assert _core.simd_level() == level
+        rng = np.random.default_rng(7)
+        x = rng.uniform(0, 1, (1500, 3)) * [1.0, 0.6, 0.4]
+        check(x, x)
+        check(x, x, rows=list(range(0, 1500, 7)))
+        h = 0.125
+        grid = lattice(h / 2, hi=(1.0, 0.625, 0.375))
+        offsets, indices = _core.find_neighbors(grid, grid, h, DOMAIN)
+        assert csr_sets(offsets, indices) == ref.neighbor_sets(grid, grid, h)
+    finally:
+        _core.set_simd_level("auto")
+
+
+def test_unknown_simd_level_is_refused():
+    with pytest.raises(ValueError, match="simd level = 'avx9'"):
+        _core.set_simd_level("avx9")

@@ -36,6 +36,9 @@ void register_kernels(py::module_& m) {
             return out;
         },
         py::arg("x"), py::arg("h"), "cubic spline gradient at offsets x (N, 3)");
+    m.def("simd_level", &simd_level, "the instruction set of the neighbour search's distance test: avx2, sse2 or scalar");
+    m.def("set_simd_level", &set_simd_level, py::arg("level"),
+          "choose it: auto, avx2, sse2 or scalar (the same pairs from each; for tests and measurements)");
     m.def(
         "find_neighbors",
         [](py::handle query, py::handle points, Real h, const Box& domain, std::optional<std::vector<Index>> rows) {

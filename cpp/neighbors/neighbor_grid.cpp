@@ -4,10 +4,6 @@
 #include <limits>
 #include <numeric>
 
-#ifdef __SSE2__
-#include <emmintrin.h>
-#endif
-
 #include "core/format.hpp"
 #include "core/parallel.hpp"
 
@@ -64,42 +60,71 @@ NeighborGrid::NeighborGrid(const Box& domain, Real cell_size, Real radius)
     m_cell_start.assign(cells + 1, 0);
 }
 
-void NeighborGrid::build(const std::vector<Vec3>& x) {
-    const std::size_t n = x.size();
-    const std::size_t cells = m_zrank.size();
-    m_cell_of.resize(n);
-    m_order.resize(n);
-    parallel_for(n, [&](std::size_t i) {
-        const std::array<int, 3> c = cell_coords(x[i]);
-        m_cell_of[i] = m_zrank[linear(c[0], c[1], c[2])];
-    });
-    // Stable parallel counting sort: chunk k counts its own particles per cell;
-    // slots are handed out cell by cell, chunk by chunk, so the result is the
-    // serial stable sort whatever the number of chunks.
+void NeighborGrid::counting_sort(const std::vector<std::uint32_t>& key, std::size_t keys, std::vector<Index>& order,
+                                 std::vector<Index>* start) const {
+    const std::size_t n = key.size();
+    // Stable parallel counting sort: chunk k counts its own points per key; slots are
+    // handed out key by key, chunk by chunk, so the result is the serial stable sort
+    // whatever the number of chunks.
     const int chunks = static_cast<int>(std::max<std::size_t>(1, std::min<std::size_t>(thread_count(), n / 4096 + 1)));
-    m_histogram.assign(static_cast<std::size_t>(chunks) * cells, 0);
+    m_histogram.assign(static_cast<std::size_t>(chunks) * keys, 0);
     parallel_chunks(n, chunks, [&](std::size_t b, std::size_t e, int k) {
-        Index* h = m_histogram.data() + static_cast<std::size_t>(k) * cells;
-        for (std::size_t i = b; i < e; ++i) ++h[m_cell_of[i]];
+        Index* h = m_histogram.data() + static_cast<std::size_t>(k) * keys;
+        for (std::size_t i = b; i < e; ++i) ++h[key[i]];
     });
     Index running = 0;
-    for (std::size_t c = 0; c < cells; ++c) {
-        m_cell_start[c] = running;
+    for (std::size_t c = 0; c < keys; ++c) {
+        if (start) (*start)[c] = running;
         for (int k = 0; k < chunks; ++k) {
-            Index& h = m_histogram[static_cast<std::size_t>(k) * cells + c];
+            Index& h = m_histogram[static_cast<std::size_t>(k) * keys + c];
             const Index count = h;
-            h = running;  // becomes chunk k's next free slot in cell c
+            h = running;  // becomes chunk k's next free slot of key c
             running += count;
         }
     }
-    m_cell_start[cells] = running;
+    if (start) (*start)[keys] = running;
     parallel_chunks(n, chunks, [&](std::size_t b, std::size_t e, int k) {
-        Index* h = m_histogram.data() + static_cast<std::size_t>(k) * cells;
-        for (std::size_t i = b; i < e; ++i) m_order[h[m_cell_of[i]]++] = static_cast<Index>(i);
+        Index* h = m_histogram.data() + static_cast<std::size_t>(k) * keys;
+        for (std::size_t i = b; i < e; ++i) order[h[key[i]]++] = static_cast<Index>(i);
     });
 }
 
-void NeighborGrid::set_sorted() { std::iota(m_order.begin(), m_order.end(), Index(0)); }
+void NeighborGrid::build(const std::vector<Vec3>& x) {
+    const std::size_t n = x.size();
+    m_cell_of.resize(n);
+    parallel_for(n, [&](std::size_t i) {
+        const std::array<int, 3> c = cell_coords(x[i]);
+        m_cell_of[i] = static_cast<std::uint32_t>(linear(c[0], c[1], c[2]));
+    });
+    m_order.assign(n + kFilterPadding, 0);
+    counting_sort(m_cell_of, m_zrank.size(), m_order, &m_cell_start);
+}
+
+std::vector<Index> NeighborGrid::locality_order() const {
+    std::vector<std::uint32_t> rank(m_cell_of.size());
+    parallel_for(rank.size(), [&](std::size_t i) { rank[i] = m_zrank[m_cell_of[i]]; });
+    std::vector<Index> order(rank.size());
+    counting_sort(rank, m_zrank.size(), order, nullptr);
+    return order;
+}
+
+void NeighborGrid::renumber(const std::vector<Index>& order) {
+    const std::size_t n = m_cell_of.size();
+    if (order.size() != n)
+        throw std::invalid_argument("renumber: order has " + std::to_string(order.size()) + " rows, the grid holds " +
+                                    std::to_string(n) + " points");
+    std::vector<Index> new_index(n);
+    std::vector<std::uint32_t> cell_of(n);
+    parallel_for(n, [&](std::size_t k) {
+        new_index[order[k]] = static_cast<Index>(k);
+        cell_of[k] = m_cell_of[order[k]];
+    });
+    // Within a cell the slots stay in increasing index: the new numbering keeps each
+    // cell's points in their old relative order (a stable sort by cell, as from
+    // locality_order), so the grid equals a fresh build on the renumbered points.
+    parallel_for(n, [&](std::size_t s) { m_order[s] = new_index[m_order[s]]; });
+    m_cell_of = std::move(cell_of);
+}
 
 void NeighborGrid::find_neighbors(const std::vector<Vec3>& query, const std::vector<Vec3>& x,
                                   const std::vector<Index>* rows, NeighborList& out, Real radius) const {
@@ -107,17 +132,26 @@ void NeighborGrid::find_neighbors(const std::vector<Vec3>& query, const std::vec
     if (radius <= 0) radius = m_radius;
     if (radius > m_cell_size)
         throw std::invalid_argument("radius = " + to_text(radius) + " m must not exceed the cell size " + to_text(m_cell_size) + " m");
-    const Real h2 = radius * radius;
-    // One pass: each chunk collects its rows' neighbours into its own buffer, then
-    // the buffers are concatenated in chunk order (deterministic CSR).
-    //
-    // Consecutive rows mostly lie in the same cell (the arrays are kept in grid
-    // order), so the candidates of the 27 cells around the current cell are
-    // gathered once into a contiguous structure-of-arrays buffer and reused while
-    // the cell stays the same. The candidates keep the order of for_each_candidate
-    // (cell by cell, then by sorted position), so are the neighbours.
-    // More chunks than threads, handed out dynamically, balance the load (rows near
-    // walls cost more); the result does not depend on the chunks.
+    const std::size_t n = m_cell_of.size();
+    if (x.size() != n)
+        throw std::invalid_argument("find_neighbors: " + std::to_string(x.size()) + " points given, the grid was built on " +
+                                    std::to_string(n));
+    const Real r2 = radius * radius;
+    // The stored points' current positions in slot order (they may have moved since the
+    // build: within a Verlet skin, the cells are wide enough).
+    for (std::vector<Real>* a : {&m_sx, &m_sy, &m_sz}) a->resize(n + kFilterPadding, 0);
+    parallel_for(n, [&](std::size_t s) {
+        const Vec3& xj = x[m_order[s]];
+        m_sx[s] = xj[0];
+        m_sy[s] = xj[1];
+        m_sz[s] = xj[2];
+    });
+    // One pass: each chunk collects its rows' neighbours into its own buffer, then the
+    // buffers are concatenated in chunk order (deterministic CSR). Each row tests the 9
+    // runs of slots around its cell; the candidates come cell by cell (z, then y, then x),
+    // then by index within a cell, and so do the neighbours. More chunks than threads,
+    // handed out dynamically, balance the load (rows near walls cost more); the result
+    // does not depend on the chunks.
     const int chunks = static_cast<int>(std::max<std::size_t>(1, std::min<std::size_t>(8 * thread_count(), n_rows / 1024 + 1)));
     if (m_local.size() < static_cast<std::size_t>(chunks)) m_local.resize(chunks);
     out.offsets.resize(n_rows + 1);
@@ -125,81 +159,34 @@ void NeighborGrid::find_neighbors(const std::vector<Vec3>& query, const std::vec
     parallel_chunks_dynamic(n_rows, chunks, [&](std::size_t b, std::size_t e, int k) {
         Scratch& s = m_local[k];
         std::vector<Index>& buf = s.buf;
-        if (buf.size() < (e - b) * 48) buf.resize((e - b) * 48);
         std::size_t size = 0;
+        // Consecutive rows mostly lie in the same cell (the arrays are kept in locality
+        // order): the non-empty runs around a cell are looked up once for all of them.
         std::size_t cached = std::numeric_limits<std::size_t>::max();
-        std::size_t n_cand = 0;
+        std::array<std::pair<Index, Index>, 9> runs;
+        int n_runs = 0;
+        std::size_t need = 0;
         for (std::size_t r = b; r < e; ++r) {
             const Vec3& p = query[rows ? (*rows)[r] : r];
             const std::array<int, 3> c = cell_coords(p);
             const std::size_t lin = linear(c[0], c[1], c[2]);
             if (lin != cached) {
                 cached = lin;
-                n_cand = 0;
+                n_runs = 0;
+                need = 0;
                 for_each_cell_range(c, [&](Index kb, Index ke) {
-                    const std::size_t need = n_cand + (ke - kb) + 1;
-                    if (s.cx.size() < need) {
-                        const std::size_t cap = std::max<std::size_t>(2 * need, 256);
-                        s.cx.resize(cap);
-                        s.cy.resize(cap);
-                        s.cz.resize(cap);
-                        s.cj.resize(cap);
-                    }
-                    for (Index kk = kb; kk < ke; ++kk) {
-                        const Index j = m_order[kk];
-                        const Vec3& xj = x[j];
-                        s.cx[n_cand] = xj[0];
-                        s.cy[n_cand] = xj[1];
-                        s.cz[n_cand] = xj[2];
-                        s.cj[n_cand] = j;
-                        ++n_cand;
-                    }
+                    if (kb == ke) return;
+                    runs[n_runs++] = {kb, ke};
+                    need += ke - kb;
                 });
             }
-            if (buf.size() < size + n_cand + 4) buf.resize(std::max(2 * buf.size(), size + n_cand + 4));
-            Index* w = buf.data() + size;
-            std::size_t cnt = 0;
-            const Real* cx = s.cx.data();
-            const Real* cy = s.cy.data();
-            const Real* cz = s.cz.data();
-            const Index* cj = s.cj.data();
-            std::size_t t = 0;
-#ifdef __SSE2__
-            {
-                const __m128d px = _mm_set1_pd(p[0]), py = _mm_set1_pd(p[1]), pz = _mm_set1_pd(p[2]);
-                const __m128d vh2 = _mm_set1_pd(h2);
-                // Four candidates per round; a round without a neighbour (the common case
-                // far from the query) writes nothing.
-                for (; t + 4 <= n_cand; t += 4) {
-                    const __m128d dx0 = _mm_sub_pd(px, _mm_loadu_pd(cx + t));
-                    const __m128d dy0 = _mm_sub_pd(py, _mm_loadu_pd(cy + t));
-                    const __m128d dz0 = _mm_sub_pd(pz, _mm_loadu_pd(cz + t));
-                    const __m128d dx1 = _mm_sub_pd(px, _mm_loadu_pd(cx + t + 2));
-                    const __m128d dy1 = _mm_sub_pd(py, _mm_loadu_pd(cy + t + 2));
-                    const __m128d dz1 = _mm_sub_pd(pz, _mm_loadu_pd(cz + t + 2));
-                    // (dx² + dy²) + dz², the order of Vec3::squaredNorm
-                    const __m128d r20 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx0, dx0), _mm_mul_pd(dy0, dy0)), _mm_mul_pd(dz0, dz0));
-                    const __m128d r21 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx1, dx1), _mm_mul_pd(dy1, dy1)), _mm_mul_pd(dz1, dz1));
-                    const int m = _mm_movemask_pd(_mm_cmplt_pd(r20, vh2)) | _mm_movemask_pd(_mm_cmplt_pd(r21, vh2)) << 2;
-                    if (m == 0) continue;
-                    w[cnt] = cj[t];
-                    cnt += static_cast<std::size_t>(m & 1);
-                    w[cnt] = cj[t + 1];
-                    cnt += static_cast<std::size_t>((m >> 1) & 1);
-                    w[cnt] = cj[t + 2];
-                    cnt += static_cast<std::size_t>((m >> 2) & 1);
-                    w[cnt] = cj[t + 3];
-                    cnt += static_cast<std::size_t>(m >> 3);
-                }
+            if (buf.size() < size + need + kFilterPadding) buf.resize(std::max(2 * buf.size(), size + need + kFilterPadding));
+            for (int q = 0; q < n_runs; ++q) {
+                const Index kb = runs[q].first;
+                const CandidateRun run{m_sx.data() + kb, m_sy.data() + kb, m_sz.data() + kb, m_order.data() + kb,
+                                       runs[q].second - kb};
+                size += filter_within(p, r2, run, buf.data() + size);
             }
-#endif
-            for (; t < n_cand; ++t) {
-                const Real dx = p[0] - cx[t], dy = p[1] - cy[t], dz = p[2] - cz[t];
-                const Real r2 = (dx * dx + dy * dy) + dz * dz;
-                w[cnt] = cj[t];
-                cnt += static_cast<std::size_t>(r2 < h2);
-            }
-            size += cnt;
             out.offsets[r + 1] = static_cast<Index>(size);  // local count, fixed below
         }
         s.size = size;

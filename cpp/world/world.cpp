@@ -97,9 +97,10 @@ void World::init_boundary(std::vector<Vec3> xb) {
     // outside the domain fall into its border cells, which keeps the search exact.)
     m_boundary_grid = std::make_unique<NeighborGrid>(m_domain, h + skin, h);
     m_boundary_grid->build(xb);
+    const std::vector<Index> order = m_boundary_grid->locality_order();
     std::vector<Vec3> sorted(xb.size());
-    for (std::size_t s = 0; s < xb.size(); ++s) sorted[s] = xb[m_boundary_grid->order()[s]];
-    m_boundary_grid->set_sorted();
+    for (std::size_t s = 0; s < xb.size(); ++s) sorted[s] = xb[order[s]];
+    m_boundary_grid->renumber(order);
     m_boundary.x = std::move(sorted);
     m_boundary.volume = akinci_volumes(m_boundary.x, m_constants.kernel);
     m_boundary.psi.resize(m_boundary.size());
@@ -190,11 +191,16 @@ void World::build_grid() {
     // walls') still finds it among the 27 cells (tests/test_verlet.py, continuity-adami).
     if (m_lists_due || m_bodies) m_fluid_grid->build(m_fluid.x);  // the bodies search it every step
     if (m_lists_due && reorder_due()) {
-        m_fluid.permute(m_fluid_grid->order());
-        m_scheme->permute(m_fluid_grid->order());
-        m_fluid_grid->set_sorted();
+        permute_fluid();
         m_reordered_step = m_stats.steps;
     }
+}
+
+void World::permute_fluid() {
+    const std::vector<Index> order = m_fluid_grid->locality_order();
+    m_fluid.permute(order);
+    m_scheme->permute(order);
+    m_fluid_grid->renumber(order);
 }
 
 bool World::reorder_due() const {
@@ -222,9 +228,7 @@ void World::build_verlet_lists() {
 
 void World::reorder() {
     m_fluid_grid->build(m_fluid.x);
-    m_fluid.permute(m_fluid_grid->order());
-    m_scheme->permute(m_fluid_grid->order());
-    m_fluid_grid->set_sorted();
+    permute_fluid();
     m_fluid_verlet.clear();  // the candidates hold the old indices
     m_boundary_verlet.clear();
 }

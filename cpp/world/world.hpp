@@ -171,6 +171,8 @@ class World {
     void init_boundary(std::vector<Vec3> xb);
     void log_bodies();
     [[noreturn]] void report_blow_up(std::size_t i, Real dt) const;
+    /// Permute the fluid arrays (and the scheme's) into the grid's locality order.
+    void permute_fluid();
     bool reorder_due() const;
     /// With a skin: no lists yet, or some particle moved half the skin since they were built.
     bool verlet_due() const;

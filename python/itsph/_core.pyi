@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BlowUpError', 'Box', 'BuiltinScene', 'MeshShape', 'ProbeSet', 'ProbeSettings', 'RigidBodySettings', 'SceneSetup', 'SimParams', 'World', 'akinci_volumes', 'builtin_scene', 'builtin_scene_names', 'check_scene', 'default_speed_of_sound', 'find_neighbors', 'kernel_grad_w', 'kernel_w', 'lattice_kernel_sum', 'parameter_table', 'sample_box_surface']
+__all__: list[str] = ['BlowUpError', 'Box', 'BuiltinScene', 'MeshShape', 'ProbeSet', 'ProbeSettings', 'RigidBodySettings', 'SceneSetup', 'SimParams', 'World', 'akinci_volumes', 'builtin_scene', 'builtin_scene_names', 'check_scene', 'default_speed_of_sound', 'find_neighbors', 'kernel_grad_w', 'kernel_w', 'lattice_kernel_sum', 'parameter_table', 'sample_box_surface', 'set_simd_level', 'simd_level']
 class SimParams:
     """
     Simulation settings; SI units. Each property's doc, unit and valid range: itsph.PARAMETERS, _core.parameter_table().
@@ -788,3 +788,11 @@ def parameter_table() -> list:
     """
 def sample_box_surface(box: Box, spacing: typing.SupportsFloat | typing.SupportsIndex, open_top: bool = False) -> numpy.typing.NDArray[numpy.float64]:
     ...
+def set_simd_level(level: str) -> None:
+    """
+    choose it: auto, avx2, sse2 or scalar (the same pairs from each; for tests and measurements)
+    """
+def simd_level() -> str:
+    """
+    the instruction set of the neighbour search's distance test: avx2, sse2 or scalar
+    """

@@ -89,7 +89,7 @@ void random_points_all_rows() {
     }
 }
 
-/// order() is a stable sort by cell: a permutation of 0..N−1 in which each cell's points are
+/// locality_order() is a stable sort by cell: a permutation of 0..N−1 in which each cell's points are
 /// contiguous and ascending. Catches an unstable or non-contiguous counting sort (a chunk's
 /// slots handed out after the next cell's, say).
 void order_is_a_stable_sort_by_cell() {
@@ -98,7 +98,7 @@ void order_is_a_stable_sort_by_cell() {
     const std::vector<Vec3> x = random_points(3000, domain, 2);
     NeighborGrid grid(domain, h);
     grid.build(x);
-    const std::vector<Index>& order = grid.order();
+    const std::vector<Index> order = grid.locality_order();
     std::vector<Index> sorted(order);
     std::sort(sorted.begin(), sorted.end());
     bool permutation = sorted.size() == x.size();
@@ -212,7 +212,7 @@ void order_independent_of_thread_count() {
         omp_set_num_threads(t + 1);
         NeighborGrid grid(domain, h);
         grid.build(x);
-        order[t] = grid.order();
+        order[t] = grid.locality_order();
         grid.find_neighbors(x, x, nullptr, all[t]);
         grid.find_neighbors(x, x, &rows, subset[t]);
     }
@@ -258,6 +258,79 @@ void merge_rows() {
 
 }  // namespace
 
+/// Every SIMD level of the distance filter gives the same lists, entry for entry, and the
+/// brute-force neighbours, on points a cell apart and on exact-distance pairs (a lattice
+/// of spacing h/2, binary-exact). Catches a level that keeps a lane past a run's end (a
+/// neighbour of the next cell counted twice), drops one, or tests ≤ instead of <.
+void simd_levels_agree() {
+    const Box domain{Vec3(0, 0, 0), Vec3(1.0, 0.5, 0.375)};
+    const Real h = 0.125;
+    std::vector<Vec3> x = random_points(4000, domain, 11);
+    for (int i = 0; i <= 8; ++i)
+        for (int j = 0; j <= 4; ++j)
+            for (int k = 0; k <= 3; ++k) x.push_back(Vec3(i * h / 2, j * h / 2, k * h / 2));
+    std::vector<Index> rows;
+    for (Index i = 0; i < x.size(); i += 3) rows.push_back(i);
+    NeighborGrid grid(domain, h);
+    grid.build(x);
+    NeighborList want_all, want_rows;
+    set_simd_level("scalar");
+    grid.find_neighbors(x, x, nullptr, want_all);
+    grid.find_neighbors(x, x, &rows, want_rows);
+    CHECK_EQ(compare_with_brute_force(grid, x, x, nullptr, want_all), 0);
+    int levels = 0;
+    for (const char* level : {"sse2", "avx2"}) {
+        try {
+            set_simd_level(level);
+        } catch (const std::invalid_argument&) {
+            std::printf("(no %s here)\n", level);
+            continue;
+        }
+        ++levels;
+        NeighborList all, subset;
+        grid.find_neighbors(x, x, nullptr, all);
+        grid.find_neighbors(x, x, &rows, subset);
+        CHECK(all.offsets == want_all.offsets && all.indices == want_all.indices);
+        CHECK(subset.offsets == want_rows.offsets && subset.indices == want_rows.indices);
+    }
+    set_simd_level("auto");
+    CHECK(levels > 0);
+    bool refused = false;
+    try {
+        set_simd_level("avx9");
+    } catch (const std::invalid_argument&) {
+        refused = true;
+    }
+    CHECK(refused);
+}
+
+/// A grid renumbered with its locality order gives the lists of a fresh build on the
+/// renumbered points, entry for entry (World::reorder relies on it). Catches a renumbering
+/// that leaves a cell's slots out of index order or maps an index the wrong way.
+void renumber_equals_a_fresh_build() {
+    const Box domain{Vec3(0, 0, 0), Vec3(1, 0.5, 0.5)};
+    const Real h = 0.05;
+    const std::vector<Vec3> x = random_points(8000, domain, 5);
+    NeighborGrid grid(domain, h);
+    grid.build(x);
+    const std::vector<Index> order = grid.locality_order();
+    std::vector<Vec3> y(x.size());
+    for (std::size_t k = 0; k < x.size(); ++k) y[k] = x[order[k]];
+    grid.renumber(order);
+    NeighborGrid fresh(domain, h);
+    fresh.build(y);
+    NeighborList a, b;
+    grid.find_neighbors(y, y, nullptr, a);
+    fresh.find_neighbors(y, y, nullptr, b);
+    CHECK(a.offsets == b.offsets && a.indices == b.indices);
+    CHECK(fresh.locality_order() == grid.locality_order());
+    bool identity = true;  // sorted points stay sorted
+    const std::vector<Index> again = fresh.locality_order();
+    for (std::size_t k = 0; k < again.size(); ++k) identity = identity && again[k] == k;
+    CHECK(identity);
+    CHECK(a.indices.size() > 5 * x.size());
+}
+
 int main() {
     return itsph_test::run_tests({
         {"random_points_all_rows", random_points_all_rows},
@@ -267,5 +340,7 @@ int main() {
         {"points_outside_the_domain_are_clamped", points_outside_the_domain_are_clamped},
         {"order_independent_of_thread_count", order_independent_of_thread_count},
         {"merge_rows", merge_rows},
+        {"simd_levels_agree", simd_levels_agree},
+        {"renumber_equals_a_fresh_build", renumber_equals_a_fresh_build},
     });
 }
