@@ -21,6 +21,17 @@ std::size_t filter_scalar(const Vec3& p, Real r2, const CandidateRun& c, Index* 
     return cnt;
 }
 
+std::size_t filter_indexed_scalar(const Vec3& p, Real r2, const Vec3* x, const Index* cand, std::size_t n, Index* out) {
+    std::size_t cnt = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+        const Vec3& xj = x[cand[k]];
+        const Real dx = p[0] - xj[0], dy = p[1] - xj[1], dz = p[2] - xj[2];
+        out[cnt] = cand[k];
+        cnt += static_cast<std::size_t>((dx * dx + dy * dy) + dz * dz < r2);
+    }
+    return cnt;
+}
+
 /// out[cnt] = index[k], cnt += bit k of mask, for the `lanes` low bits: branch-free.
 inline std::size_t compress(int mask, const Index* index, int lanes, Index* out) {
     std::size_t cnt = 0;
@@ -67,21 +78,65 @@ __attribute__((target("avx2"))) std::size_t filter_avx2(const Vec3& p, Real r2, 
     }
     return cnt;
 }
+
+std::size_t filter_indexed_sse2(const Vec3& p, Real r2, const Vec3* x, const Index* cand, std::size_t n, Index* out) {
+    const __m128d px = _mm_set1_pd(p[0]), py = _mm_set1_pd(p[1]), pz = _mm_set1_pd(p[2]), vr2 = _mm_set1_pd(r2);
+    std::size_t cnt = 0;
+    std::size_t k = 0;
+    for (; k + 2 <= n; k += 2) {  // two per round: (x, y) of each in one load, z beside
+        const double* a = x[cand[k]].data();
+        const double* b = x[cand[k + 1]].data();
+        const __m128d ab_x = _mm_loadu_pd(a), ab_y = _mm_loadu_pd(b);
+        const __m128d dx = _mm_sub_pd(px, _mm_unpacklo_pd(ab_x, ab_y));
+        const __m128d dy = _mm_sub_pd(py, _mm_unpackhi_pd(ab_x, ab_y));
+        const __m128d dz = _mm_sub_pd(pz, _mm_loadh_pd(_mm_load_sd(a + 2), b + 2));
+        const __m128d d = _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), _mm_mul_pd(dz, dz));
+        const int m = _mm_movemask_pd(_mm_cmplt_pd(d, vr2));
+        out[cnt] = cand[k];
+        cnt += static_cast<std::size_t>(m & 1);
+        out[cnt] = cand[k + 1];
+        cnt += static_cast<std::size_t>(m >> 1);
+    }
+    return cnt + filter_indexed_scalar(p, r2, x, cand + k, n - k, out + cnt);
+}
+
+__attribute__((target("avx2"))) std::size_t filter_indexed_avx2(const Vec3& p, Real r2, const Vec3* x, const Index* cand,
+                                                                 std::size_t n, Index* out) {
+    const __m256d px = _mm256_set1_pd(p[0]), py = _mm256_set1_pd(p[1]), pz = _mm256_set1_pd(p[2]);
+    const __m256d vr2 = _mm256_set1_pd(r2);
+    const __m128i three = _mm_set1_epi32(3);
+    const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1)), zero = _mm256_setzero_pd();
+    const double* base = x[0].data();
+    std::size_t cnt = 0;
+    std::size_t k = 0;
+    for (; k + 4 <= n; k += 4) {  // four per round by hardware gathers
+        const __m128i j3 = _mm_mullo_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(cand + k)), three);
+        const __m256d dx = _mm256_sub_pd(px, _mm256_mask_i32gather_pd(zero, base, j3, all, 8));
+        const __m256d dy = _mm256_sub_pd(py, _mm256_mask_i32gather_pd(zero, base + 1, j3, all, 8));
+        const __m256d dz = _mm256_sub_pd(pz, _mm256_mask_i32gather_pd(zero, base + 2, j3, all, 8));
+        const __m256d d = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(dz, dz));
+        const int m = _mm256_movemask_pd(_mm256_cmp_pd(d, vr2, _CMP_LT_OQ));
+        if (m) cnt += compress(m, cand + k, 4, out + cnt);
+    }
+    return cnt + filter_indexed_scalar(p, r2, x, cand + k, n - k, out + cnt);
+}
 #endif
 
 using Filter = std::size_t (*)(const Vec3&, Real, const CandidateRun&, Index*);
+using IndexedFilter = std::size_t (*)(const Vec3&, Real, const Vec3*, const Index*, std::size_t, Index*);
 
 struct Level {
     const char* name;
     Filter filter;
+    IndexedFilter indexed;
 };
 
 Level best_level() {
 #ifdef ITSPH_X86
-    if (__builtin_cpu_supports("avx2")) return {"avx2", filter_avx2};
-    return {"sse2", filter_sse2};  // every x86-64 CPU has SSE2
+    if (__builtin_cpu_supports("avx2")) return {"avx2", filter_avx2, filter_indexed_avx2};
+    return {"sse2", filter_sse2, filter_indexed_sse2};  // every x86-64 CPU has SSE2
 #else
-    return {"scalar", filter_scalar};
+    return {"scalar", filter_scalar, filter_indexed_scalar};
 #endif
 }
 
@@ -96,14 +151,18 @@ std::size_t filter_within(const Vec3& p, Real r2, const CandidateRun& run, Index
     return current().filter(p, r2, run, out);
 }
 
+std::size_t filter_indexed(const Vec3& p, Real r2, const Vec3* x, const Index* candidate, std::size_t n, Index* out) {
+    return current().indexed(p, r2, x, candidate, n, out);
+}
+
 std::string simd_level() { return current().name; }
 
 void set_simd_level(const std::string& level) {
     if (level == "auto") current() = best_level();
-    else if (level == "scalar") current() = {"scalar", filter_scalar};
+    else if (level == "scalar") current() = {"scalar", filter_scalar, filter_indexed_scalar};
 #ifdef ITSPH_X86
-    else if (level == "sse2") current() = {"sse2", filter_sse2};
-    else if (level == "avx2" && __builtin_cpu_supports("avx2")) current() = {"avx2", filter_avx2};
+    else if (level == "sse2") current() = {"sse2", filter_sse2, filter_indexed_sse2};
+    else if (level == "avx2" && __builtin_cpu_supports("avx2")) current() = {"avx2", filter_avx2, filter_indexed_avx2};
 #endif
     else {
         std::string have = "auto, scalar";

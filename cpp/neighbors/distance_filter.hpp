@@ -1,7 +1,7 @@
 // itsph — the distance test of the neighbour search, at the machine's SIMD width.
 //
 // Both searches (the grid's runs of cells, the Verlet lists' candidates) end in the
-// same loop: keep the candidates k with |p − s_k|² < r², in their order. That loop is
+// same test: keep the candidates k with |p − s_k|² < r², in their order. That loop is
 // the inner loop of every list build, so it is written once per instruction set:
 // AVX2 (4 doubles per register) where the CPU has it, SSE2 (2) as the fallback, plain
 // C++ elsewhere, chosen once at run time (no -march flag: the wheel stays portable).
@@ -30,6 +30,11 @@ constexpr std::size_t kFilterPadding = 8;
 /// Writes index[k] of every candidate with |p − s_k|² < r2 to out (in candidate order;
 /// out must hold n + kFilterPadding entries) and returns how many.
 std::size_t filter_within(const Vec3& p, Real r2, const CandidateRun& run, Index* out);
+
+/// The same test for candidates given by index into positions x (AoS): writes
+/// candidate[k] of every k in [0, n) with |p − x[candidate[k]]|² < r2, in order (out must
+/// hold n + kFilterPadding entries; indices below 2^31 / 3).
+std::size_t filter_indexed(const Vec3& p, Real r2, const Vec3* x, const Index* candidate, std::size_t n, Index* out);
 
 /// The instruction set filter_within uses: "avx2", "sse2" or "scalar".
 std::string simd_level();

@@ -4,10 +4,13 @@
 #include <cmath>
 
 #include "core/parallel.hpp"
+#include "neighbors/distance_filter.hpp"
 
 namespace itsph {
 
 void VerletLists::build(const NeighborGrid& grid, const std::vector<Vec3>& query, const std::vector<Vec3>& x) {
+    if (x.size() >= (std::size_t(1) << 31) / 3)  // filter_indexed's gathers address 3 j as a 32-bit integer
+        throw std::length_error("Verlet lists hold at most 715,827,882 points, got " + std::to_string(x.size()));
     grid.find_neighbors(query, x, nullptr, m_candidates, m_radius + m_skin);
     m_built = true;
 }
@@ -16,26 +19,22 @@ void VerletLists::find_neighbors(const std::vector<Vec3>& query, const std::vect
                                  const std::vector<Index>* rows, NeighborList& out) const {
     const std::size_t n_rows = rows ? rows->size() : query.size();
     auto row = [&](std::size_t r) -> std::size_t { return rows ? (*rows)[r] : r; };
-    // Each row is filtered into slots at its candidates' capacity, then packed.
+    // Each row is filtered into slots at its candidates' capacity (filter_indexed writes
+    // only within them), then packed.
     m_first.resize(n_rows + 1);
     m_first[0] = 0;
     for (std::size_t r = 0; r < n_rows; ++r)
         m_first[r + 1] = m_first[r] + (m_candidates.end(row(r)) - m_candidates.begin(row(r)));
-    if (m_slots.size() < m_first[n_rows]) m_slots.resize(m_first[n_rows]);
+    if (m_slots.size() < m_first[n_rows] + kFilterPadding) m_slots.resize(m_first[n_rows] + kFilterPadding);
     out.offsets.resize(n_rows + 1);
     out.offsets[0] = 0;
     const Real r2_max = m_radius * m_radius;
     parallel_for(n_rows, [&](std::size_t r) {
         const std::size_t i = row(r);
         const Vec3& p = query[i];
-        Index* w = m_slots.data() + m_first[r];
-        Index cnt = 0;
-        for (Index k = m_candidates.begin(i); k < m_candidates.end(i); ++k) {
-            const Index j = m_candidates.indices[k];
-            const Real dx = p[0] - x[j][0], dy = p[1] - x[j][1], dz = p[2] - x[j][2];
-            w[cnt] = j;
-            cnt += static_cast<Index>((dx * dx + dy * dy) + dz * dz < r2_max);  // the grid search's test
-        }
+        const Index* first = m_candidates.indices.data() + m_candidates.begin(i);
+        const Index cnt = static_cast<Index>(
+            filter_indexed(p, r2_max, x.data(), first, m_candidates.end(i) - m_candidates.begin(i), m_slots.data() + m_first[r]));
         out.offsets[r + 1] = cnt;
     });
     for (std::size_t r = 0; r < n_rows; ++r) out.offsets[r + 1] += out.offsets[r];

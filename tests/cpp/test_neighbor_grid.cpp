@@ -14,6 +14,7 @@
 
 #include "check.hpp"
 #include "neighbors/neighbor_grid.hpp"
+#include "neighbors/verlet_lists.hpp"
 
 using namespace itsph;
 
@@ -273,10 +274,17 @@ void simd_levels_agree() {
     for (Index i = 0; i < x.size(); i += 3) rows.push_back(i);
     NeighborGrid grid(domain, h);
     grid.build(x);
-    NeighborList want_all, want_rows;
+    NeighborList want_all, want_rows, want_verlet;
     set_simd_level("scalar");
     grid.find_neighbors(x, x, nullptr, want_all);
     grid.find_neighbors(x, x, &rows, want_rows);
+    // Verlet candidates within h from a wider grid: filter_indexed at each level.
+    NeighborGrid wide(domain, 1.25 * h, h);
+    wide.build(x);
+    VerletLists verlet(h, 0.25 * h);
+    verlet.build(wide, x, x);
+    verlet.find_neighbors(x, x, &rows, want_verlet);
+    CHECK(want_verlet.indices.size() == want_rows.indices.size());
     CHECK_EQ(compare_with_brute_force(grid, x, x, nullptr, want_all), 0);
     int levels = 0;
     for (const char* level : {"sse2", "avx2"}) {
@@ -287,9 +295,11 @@ void simd_levels_agree() {
             continue;
         }
         ++levels;
-        NeighborList all, subset;
+        NeighborList all, subset, from_verlet;
         grid.find_neighbors(x, x, nullptr, all);
         grid.find_neighbors(x, x, &rows, subset);
+        verlet.find_neighbors(x, x, &rows, from_verlet);
+        CHECK(from_verlet.offsets == want_verlet.offsets && from_verlet.indices == want_verlet.indices);
         CHECK(all.offsets == want_all.offsets && all.indices == want_all.indices);
         CHECK(subset.offsets == want_rows.offsets && subset.indices == want_rows.indices);
     }
