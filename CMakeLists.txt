@@ -31,6 +31,7 @@ add_library(itsph_engine STATIC
   cpp/core/params.cpp
   cpp/neighbors/distance_filter.cpp
   cpp/neighbors/neighbor_grid.cpp
+  cpp/neighbors/persistent_lists.cpp
   cpp/neighbors/verlet_lists.cpp
   cpp/sph/fluid_state.cpp
   cpp/sph/boundary.cpp

@@ -79,20 +79,43 @@ def test_restored_floating_box_is_bit_exact(scheme):
 
 def test_one_ulp_in_one_position_changes_the_result():
     # under the individual scheme x is integrated from x_last (Algorithm 1 line 26): that is the state
-    # (a 1-ulp change of a velocity may vanish below the ulp of x + dt v)
+    # (a 1-ulp change of a velocity may vanish below the ulp of x + dt v). Every particle's x_last is
+    # nudged: a particle active in the next step overwrites its x_last with x (line 13) before using it,
+    # so one nudged particle tests nothing when it happens to be active then; the sleeping ones carry it.
     def nudge(state):
-        state["x_last"][7, 1] = np.nextafter(state["x_last"][7, 1], 1.0)
+        state["x_last"][:, 1] = np.nextafter(state["x_last"][:, 1], 1.0)
     a, b, _ = halves(itsph.Scene.builtin("dam-break", 1000, scheme="individual"), 0.2, nudge)
     assert not equal(a, b)
 
 
 def test_individual_scheme_needs_its_saved_neighbour_lists():
-    """Sleeping particles keep the lists of their last update; rebuilding them all changes the run."""
+    """Sleeping particles keep the lists of their last update (Algorithm 1 line 16), and their
+    Delta t_i = min_j Delta t'_j is taken over them: restored with the lists dropped (so rebuilt from
+    the positions), the next step gives some particle another Delta t_i; restored with them, the
+    same. Catches a checkpoint without the lists or a restore that searches them again (the run
+    would then match only where no sleeping particle's neighbours changed since its update)."""
     def drop_lists(state):
         state["lists_valid"] = np.array(0, dtype=np.uint8)
         state["nbr_offsets"], state["nbr_indices"] = state["nbr_offsets"][:0], state["nbr_indices"][:0]
-    a, b, _ = halves(itsph.Scene.builtin("dam-break", 1000, scheme="individual"), 0.2, drop_lists)
-    assert not equal(a, b)
+    scene = itsph.Scene.builtin("dam-break", 1000, scheme="individual")
+    a = itsph.Simulation(scene)
+    a.advance(0.1)
+    state = a.world.save_checkpoint()
+    a.world.step()
+    steps = []
+    for change in (None, drop_lists):
+        b = itsph.Simulation(scene)
+        s = dict(state)
+        if change is not None:
+            change(s)
+        b.world.restore_checkpoint(s)
+        b.world.step()
+        steps.append(np.asarray(b.world.individual_dt))
+    kept, dropped = steps
+    want = np.asarray(a.world.individual_dt)
+    print(f"Delta t_i after one step: {np.sum(dropped != want)} of {len(want)} differ with the lists rebuilt")
+    assert np.array_equal(kept, want)
+    assert np.any(dropped != want)
 
 
 def test_contact_at_the_checkpoint_limits_exactness():

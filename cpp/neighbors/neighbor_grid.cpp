@@ -202,24 +202,4 @@ void NeighborGrid::find_neighbors(const std::vector<Vec3>& query, const std::vec
     });
 }
 
-std::size_t merged_offsets(const NeighborList& old, const NeighborList& fresh, const std::vector<Index>& row_of,
-                           std::vector<Index>& offsets) {
-    const std::size_t n = row_of.size();
-    offsets.resize(n + 1);
-    offsets[0] = 0;
-    std::size_t total = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-        const Index r = row_of[i];
-        total += r != kNoRow ? fresh.end(r) - fresh.begin(r) : old.end(i) - old.begin(i);
-        if (total >= (std::size_t(1) << 32)) throw std::length_error("neighbour list exceeds 2^32 entries");
-        offsets[i + 1] = static_cast<Index>(total);
-    }
-    return total;
-}
-
-void merge_neighbor_rows(const NeighborList& old, const NeighborList& fresh, const std::vector<Index>& row_of,
-                         NeighborList& out) {
-    merge_neighbor_rows(old, fresh, row_of, out, [](std::size_t, const Index*, const Index*) {});
-}
-
 }  // namespace itsph

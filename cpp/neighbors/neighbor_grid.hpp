@@ -15,7 +15,7 @@
 //
 // Neighbour lists are kept in CSR form (offsets + indices), for every particle or
 // for a given subset of query points only: individual time stepping rebuilds the
-// lists of its active particles alone. Inside a list, neighbours come in a fixed
+// lists of its active particles alone (neighbors/persistent_lists keeps everyone's). Inside a list, neighbours come in a fixed
 // order (cell by cell, then by sorted position), independent of the thread count.
 #pragma once
 
@@ -38,19 +38,6 @@ struct NeighborList {
     Index begin(std::size_t r) const { return offsets[r]; }
     Index end(std::size_t r) const { return offsets[r + 1]; }
 };
-
-/// The lists of all particles after some of them were searched again: row i of `out`
-/// is row row_of[i] of `fresh` when row_of[i] != kNoRow, else row i of `old`. Then, in
-/// the same parallel pass (the row is in cache), on_row(i, first, last) for every row.
-constexpr Index kNoRow = ~Index(0);
-template <class OnRow>
-void merge_neighbor_rows(const NeighborList& old, const NeighborList& fresh, const std::vector<Index>& row_of,
-                         NeighborList& out, OnRow&& on_row);
-void merge_neighbor_rows(const NeighborList& old, const NeighborList& fresh, const std::vector<Index>& row_of,
-                         NeighborList& out);
-/// The offsets of merge_neighbor_rows' `out` (total entries returned; std::length_error past 2^32).
-std::size_t merged_offsets(const NeighborList& old, const NeighborList& fresh, const std::vector<Index>& row_of,
-                           std::vector<Index>& offsets);
 
 class NeighborGrid {
    public:
@@ -143,19 +130,5 @@ class NeighborGrid {
     };
     mutable std::vector<Scratch> m_local;
 };
-
-template <class OnRow>
-void merge_neighbor_rows(const NeighborList& old, const NeighborList& fresh, const std::vector<Index>& row_of,
-                         NeighborList& out, OnRow&& on_row) {
-    out.indices.resize(merged_offsets(old, fresh, row_of, out.offsets));
-    parallel_for(row_of.size(), [&](std::size_t i) {
-        const Index r = row_of[i];
-        const NeighborList& src = r != kNoRow ? fresh : old;
-        const std::size_t row = r != kNoRow ? r : i;
-        Index* first = out.indices.data() + out.offsets[i];
-        std::copy(src.indices.begin() + src.begin(row), src.indices.begin() + src.end(row), first);
-        on_row(i, static_cast<const Index*>(first), static_cast<const Index*>(out.indices.data() + out.offsets[i + 1]));
-    });
-}
 
 }  // namespace itsph

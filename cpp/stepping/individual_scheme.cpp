@@ -54,19 +54,15 @@ Real IndividualScheme::system_step(World& w, Real max_dt) {
 }
 
 void IndividualScheme::update_lists_and_dt(World& w) {
-    if (m_all_lists_valid) {  // the fresh rows merged in, Δt_i taken in the same pass over each row
-        m_row_of.assign(w.fluid().size(), kNoRow);
-        for (std::size_t r = 0; r < m_active.size(); ++r) m_row_of[m_active[r]] = static_cast<Index>(r);
-        merge_neighbor_rows(m_all_nbrs, w.fluid_neighbors(), m_row_of, m_merge_scratch,
-                            [&](std::size_t i, const Index* first, const Index* last) {
-                                m_state.individual_dt[i] = individual_dt_of(m_state, first, last);
-                            });
-        std::swap(m_all_nbrs, m_merge_scratch);
+    if (m_all_lists_valid) {
+        m_all_nbrs.replace_rows(m_active, w.fluid_neighbors());  // the active rows, in place
     } else {
-        w.find_fluid_neighbors(nullptr, m_all_nbrs);
+        NeighborList all;
+        w.find_fluid_neighbors(nullptr, all);
+        m_all_nbrs.assign(all);
         m_all_lists_valid = true;
-        compute_individual_dt(m_state, m_all_nbrs);
     }
+    compute_individual_dt(m_state, m_all_nbrs);
 }
 
 void IndividualScheme::integrate(World& w, Real dt) {
@@ -94,20 +90,18 @@ void IndividualScheme::restart(std::size_t i, Real t_next) {
 
 void IndividualScheme::permute(const std::vector<Index>& order) {
     IndividualState::for_each_field(m_state, [&](const FieldInfo&, auto& array) { permute_array(array, order); });
-    m_all_lists_valid = false;  // the lists hold the old indices
+    if (m_all_lists_valid) m_all_nbrs.renumber(order);  // the rows keep their entries, renumbered
 }
 
-std::size_t IndividualScheme::neighbor_bytes() const {
-    std::size_t n = 0;
-    for (const NeighborList* l : {&m_all_nbrs, &m_merge_scratch}) n += l->offsets.capacity() + l->indices.capacity();
-    return sizeof(Index) * (n + m_row_of.capacity());
-}
+std::size_t IndividualScheme::neighbor_bytes() const { return m_all_nbrs.bytes(); }
 
 void IndividualScheme::save(FieldSet& out) const {
     save_fields(m_state, out);
+    NeighborList csr;
+    if (m_all_lists_valid) csr = m_all_nbrs.to_csr();
     out.push_back(NamedField{"lists_valid", std::vector<std::uint8_t>{m_all_lists_valid}, true});
-    out.push_back(NamedField{"nbr_offsets", m_all_lists_valid ? m_all_nbrs.offsets : std::vector<Index>{}});
-    out.push_back(NamedField{"nbr_indices", m_all_lists_valid ? m_all_nbrs.indices : std::vector<Index>{}});
+    out.push_back(NamedField{"nbr_offsets", m_all_lists_valid ? std::move(csr.offsets) : std::vector<Index>{}});
+    out.push_back(NamedField{"nbr_indices", m_all_lists_valid ? std::move(csr.indices) : std::vector<Index>{}});
 }
 
 void IndividualScheme::check(const FieldSet& in, std::size_t n) const {
@@ -131,10 +125,12 @@ void IndividualScheme::check(const FieldSet& in, std::size_t n) const {
 void IndividualScheme::restore(const FieldSet& in) {
     restore_fields(m_state, in);
     m_all_lists_valid = field_of<std::uint8_t>(in, "lists_valid")[0] != 0;
-    m_all_nbrs = NeighborList{};
+    m_all_nbrs = PersistentLists{};
     if (m_all_lists_valid) {
-        m_all_nbrs.offsets = field_of<Index>(in, "nbr_offsets");
-        m_all_nbrs.indices = field_of<Index>(in, "nbr_indices");
+        NeighborList csr;
+        csr.offsets = field_of<Index>(in, "nbr_offsets");
+        csr.indices = field_of<Index>(in, "nbr_indices");
+        m_all_nbrs.assign(csr);
     }
 }
 

@@ -9,10 +9,11 @@
 // global scheme's, bit for bit (tests/test_individual.py).
 //
 // The scheme owns the per-particle state (IndividualState) and the persistent lists
-// of every particle's fluid neighbours (rows refreshed for the active particles).
+// of every particle's fluid neighbours (rows replaced in place for the active particles,
+// renumbered when the World reorders the arrays).
 #pragma once
 
-#include "neighbors/neighbor_grid.hpp"
+#include "neighbors/persistent_lists.hpp"
 #include "stepping/individual_state.hpp"
 #include "stepping/scheme.hpp"
 
@@ -43,7 +44,7 @@ class IndividualScheme : public SteppingScheme {
     IndividualState m_state;
     std::vector<Index> m_active;  ///< indices of the active particles
     bool m_force_all;             ///< SimParams::force_all_active
-    NeighborList m_all_nbrs;      ///< every particle's fluid neighbours, from its last update
+    PersistentLists m_all_nbrs;   ///< every particle's fluid neighbours, from its last update
 
    private:
     /// Every particle's fluid neighbours (fresh rows for the active) and Δt_i over them (lines 16–17).
@@ -51,9 +52,7 @@ class IndividualScheme : public SteppingScheme {
     void integrate(World& world, Real dt);  ///< lines 23–26
 
     std::vector<Real> m_drho;      ///< dρ/dt of the active rows (line 11)
-    NeighborList m_merge_scratch;
-    std::vector<Index> m_row_of;   ///< particle -> its row in the active lists, or kNoRow
-    bool m_all_lists_valid = false;  ///< m_all_nbrs matches the current particle order
+    bool m_all_lists_valid = false;  ///< m_all_nbrs holds every particle's list
 };
 
 }  // namespace itsph

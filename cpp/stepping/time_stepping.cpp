@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "neighbors/neighbor_grid.hpp"
+#include "neighbors/persistent_lists.hpp"
 #include "core/parallel.hpp"
 
 namespace itsph {
@@ -56,9 +56,9 @@ void record_active(IndividualState& s, const FluidState& f, const std::vector<In
     });
 }
 
-void compute_individual_dt(IndividualState& s, const NeighborList& nbrs) {
+void compute_individual_dt(IndividualState& s, const PersistentLists& nbrs) {
     parallel_for(s.size(), [&](std::size_t i) {
-        s.individual_dt[i] = individual_dt_of(s, nbrs.indices.data() + nbrs.begin(i), nbrs.indices.data() + nbrs.end(i));
+        s.individual_dt[i] = individual_dt_of(s, nbrs.begin(i), nbrs.end(i));
     });
 }
 
@@ -86,7 +86,7 @@ int bin_of(Real dt, Real dt_max) {
 
 }  // namespace
 
-void assign_bins(IndividualState& f, BinState& bins, const NeighborList& nbrs, std::uint64_t tick, Real dt_max,
+void assign_bins(IndividualState& f, BinState& bins, const PersistentLists& nbrs, std::uint64_t tick, Real dt_max,
                  std::vector<std::uint8_t>& wanted) {
     const std::size_t n = f.size();
     wanted.resize(n);
@@ -98,7 +98,7 @@ void assign_bins(IndividualState& f, BinState& bins, const NeighborList& nbrs, s
     });
     parallel_for(n, [&](std::size_t i) {
         int b = wanted[i];
-        for (Index k = nbrs.begin(i); k < nbrs.end(i); ++k) b = std::max(b, wanted[nbrs.indices[k]] - 2);  // ≤ 4×
+        for (const Index* j = nbrs.begin(i); j != nbrs.end(i); ++j) b = std::max(b, wanted[*j] - 2);  // ≤ 4×
         const std::uint64_t step = bin_ticks(b);
         const std::uint64_t next = (tick / step + 1) * step;  // the next synchronisation point of the bin
         bins.due_tick[i] = f.active[i] ? next : std::min(bins.due_tick[i], next);

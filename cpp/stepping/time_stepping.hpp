@@ -35,7 +35,7 @@ Real system_dt(const SimParams& p, const StateExtrema& e);
 Real capped_condition_dt(const SimParams& p, Real v, Real a);
 
 // ---- Individual time stepping (paper Section V, Algorithm 1) -------------------
-struct NeighborList;
+class PersistentLists;
 
 /// Line 2, Eq. 22: particle i is active when its step has run out, t_last + Δt_i ≤ t
 /// (or always, with force_all_active). Fills `rows` with the active indices; returns their count.
@@ -56,7 +56,7 @@ void record_active(IndividualState& s, const FluidState& f, const std::vector<In
                    const std::vector<Real>& drho, Real t, const SimParams& p);
 
 /// Line 17: Δt_i = min over i's fluid neighbours j (itself included) of Δt'_j, for every particle.
-void compute_individual_dt(IndividualState& s, const NeighborList& all_neighbors);
+void compute_individual_dt(IndividualState& s, const PersistentLists& all_neighbors);
 /// Eq. 20, Δt_i = min over the neighbours [first, last) of Δt'_j (infinite without any).
 inline Real individual_dt_of(const IndividualState& s, const Index* first, const Index* last) {
     Real dt = std::numeric_limits<Real>::infinity();
@@ -84,7 +84,7 @@ std::size_t select_due(IndividualState& s, const BinState& b, std::uint64_t tick
 /// grown step; a sleeping particle's step never grows; and no step exceeds 4× the
 /// smallest step of the particle's neighbours. A particle whose bin shrank while asleep
 /// is woken at the next multiple of its new step. Δt_i becomes the step of its bin.
-void assign_bins(IndividualState& s, BinState& b, const NeighborList& all_neighbors, std::uint64_t tick, Real dt_max,
+void assign_bins(IndividualState& s, BinState& b, const PersistentLists& all_neighbors, std::uint64_t tick, Real dt_max,
                  std::vector<std::uint8_t>& scratch);
 
 /// Line 18 with bins: the earliest due tick (UINT64_MAX without particles).

@@ -2,7 +2,7 @@
 // every stored j with |q − x_j|² < h² (the grid's own formula, (dx² + dy²) + dz², so that
 // pairs at exactly h are decided the same way), for all rows and a row subset, on cell
 // borders, outside the domain; the fixed neighbour order whatever the thread count; and
-// merge_neighbor_rows.
+// PersistentLists.
 #include <algorithm>
 #include <map>
 #include <random>
@@ -14,6 +14,7 @@
 
 #include "check.hpp"
 #include "neighbors/neighbor_grid.hpp"
+#include "neighbors/persistent_lists.hpp"
 #include "neighbors/verlet_lists.hpp"
 
 using namespace itsph;
@@ -238,23 +239,36 @@ NeighborList csr(const std::vector<std::vector<Index>>& rows) {
     return l;
 }
 
-/// merge_neighbor_rows: row i is row row_of[i] of the fresh lists where given, else row i of
-/// the old ones, with rows of different lengths (empty ones too). Catches the old offsets
-/// kept (rows changed length), fresh row i taken instead of row_of[i], and the fresh and old
-/// sources swapped.
-void merge_rows() {
-    const NeighborList old = csr({{0, 1}, {1}, {2, 0, 1}, {}, {4, 3}});
-    const NeighborList fresh = csr({{3, 4, 2, 1}, {}, {0, 2}});  // rows of particles 3, 1, 2
-    const std::vector<Index> row_of = {kNoRow, 1, 2, 0, kNoRow};
-    NeighborList out;
-    merge_neighbor_rows(old, fresh, row_of, out);
-    const NeighborList expected = csr({{0, 1}, {}, {0, 2}, {3, 4, 2, 1}, {4, 3}});
-    CHECK(out.offsets == expected.offsets);
-    CHECK(out.indices == expected.indices);
-    // nothing fresh: the old lists unchanged
-    merge_neighbor_rows(old, NeighborList{}, std::vector<Index>(5, kNoRow), out);
-    CHECK(out.offsets == old.offsets);
-    CHECK(out.indices == old.indices);
+/// PersistentLists: rows replaced in place, a row that outgrows its room (the whole laid out
+/// again, the other rows kept), a renumbering, and the CSR round trip, against the lists
+/// written out by hand. Catches a replaced row written over its neighbour's room, a
+/// re-layout that loses the untouched rows, and a renumbering that maps rows or entries the
+/// wrong way.
+void persistent_rows() {
+    auto rows_of = [](const PersistentLists& l) {
+        std::vector<std::vector<Index>> r;
+        for (std::size_t i = 0; i < l.rows(); ++i) r.emplace_back(l.begin(i), l.end(i));
+        return r;
+    };
+    using Rows = std::vector<std::vector<Index>>;
+    PersistentLists l;
+    l.assign(csr({{0, 1}, {1}, {2, 0, 1}, {}, {4, 3}}));
+    l.replace_rows({3, 1, 2}, csr({{3, 4, 2, 1}, {}, {0, 2}}));  // row 3 fits its room of 4
+    CHECK(rows_of(l) == (Rows{{0, 1}, {}, {0, 2}, {3, 4, 2, 1}, {4, 3}}));
+    std::vector<Index> big(40);
+    for (Index k = 0; k < big.size(); ++k) big[k] = k % 5;
+    l.replace_rows({0, 4}, csr({big, {0}}));  // row 0 outgrows its room: laid out again
+    CHECK(rows_of(l) == (Rows{big, {}, {0, 2}, {3, 4, 2, 1}, {0}}));
+    l.renumber({4, 0, 1, 2, 3});  // particle k is old particle order[k]: old 4 is now 0, old 0 is 1, ...
+    std::vector<Index> big_renumbered(big.size());
+    const Index new_of_old[5] = {1, 2, 3, 4, 0};
+    for (std::size_t k = 0; k < big.size(); ++k) big_renumbered[k] = new_of_old[big[k]];
+    CHECK(rows_of(l) == (Rows{{1}, big_renumbered, {}, {1, 3}, {4, 0, 3, 2}}));
+    const NeighborList c = l.to_csr();
+    PersistentLists again;
+    again.assign(c);
+    CHECK(rows_of(again) == rows_of(l));
+    CHECK(c.offsets.back() == c.indices.size() && c.indices.size() == 47);
 }
 
 }  // namespace
@@ -349,7 +363,7 @@ int main() {
         {"points_on_cell_borders", points_on_cell_borders},
         {"points_outside_the_domain_are_clamped", points_outside_the_domain_are_clamped},
         {"order_independent_of_thread_count", order_independent_of_thread_count},
-        {"merge_rows", merge_rows},
+        {"persistent_rows", persistent_rows},
         {"simd_levels_agree", simd_levels_agree},
         {"renumber_equals_a_fresh_build", renumber_equals_a_fresh_build},
     });
