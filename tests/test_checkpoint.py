@@ -89,20 +89,24 @@ def test_one_ulp_in_one_position_changes_the_result():
 
 
 def test_individual_scheme_needs_its_saved_neighbour_lists():
-    """Sleeping particles keep the lists of their last update (Algorithm 1 line 16), and their
-    Delta t_i = min_j Delta t'_j is taken over them: restored with the lists dropped (so rebuilt from
-    the positions), the next step gives some particle another Delta t_i; restored with them, the
-    same. Catches a checkpoint without the lists or a restore that searches them again (the run
-    would then match only where no sleeping particle's neighbours changed since its update)."""
+    """Sleeping particles keep the lists of their last update (Algorithm 1 line 16; Delta t_i is the
+    min over them and over the active newcomers): the lists are state. Restored with them, the next
+    step's lists and Delta t_i are the uninterrupted run's, bit for bit; restored with them dropped
+    (so rebuilt from the positions), the sleeping particles' lists differ. Catches a checkpoint
+    without the lists, or a restore that searches them again."""
     def drop_lists(state):
         state["lists_valid"] = np.array(0, dtype=np.uint8)
         state["nbr_offsets"], state["nbr_indices"] = state["nbr_offsets"][:0], state["nbr_indices"][:0]
+
+    def lists(world):
+        s = world.save_checkpoint()
+        return [set(s["nbr_indices"][a:b].tolist()) for a, b in zip(s["nbr_offsets"][:-1], s["nbr_offsets"][1:])]
     scene = itsph.Scene.builtin("dam-break", 1000, scheme="individual")
     a = itsph.Simulation(scene)
     a.advance(0.1)
     state = a.world.save_checkpoint()
     a.world.step()
-    steps = []
+    after = []
     for change in (None, drop_lists):
         b = itsph.Simulation(scene)
         s = dict(state)
@@ -110,12 +114,13 @@ def test_individual_scheme_needs_its_saved_neighbour_lists():
             change(s)
         b.world.restore_checkpoint(s)
         b.world.step()
-        steps.append(np.asarray(b.world.individual_dt))
-    kept, dropped = steps
-    want = np.asarray(a.world.individual_dt)
-    print(f"Delta t_i after one step: {np.sum(dropped != want)} of {len(want)} differ with the lists rebuilt")
-    assert np.array_equal(kept, want)
-    assert np.any(dropped != want)
+        after.append((lists(b.world), np.asarray(b.world.individual_dt)))
+    (kept, kept_dt), (rebuilt, _) = after
+    want = lists(a.world)
+    differ = sum(x != y for x, y in zip(rebuilt, want))
+    print(f"after one step, {differ} of {len(want)} lists differ with the lists rebuilt at the restore")
+    assert kept == want and np.array_equal(kept_dt, np.asarray(a.world.individual_dt))
+    assert differ > 0
 
 
 def test_contact_at_the_checkpoint_limits_exactness():

@@ -69,30 +69,6 @@ void PersistentLists::replace_rows(const std::vector<Index>& rows, const Neighbo
     });
 }
 
-void PersistentLists::renumber(const std::vector<Index>& order) {
-    const std::size_t n = m_count.size();
-    if (order.size() != n)
-        throw std::invalid_argument("renumber: order has " + std::to_string(order.size()) + " rows, the lists " +
-                                    std::to_string(n));
-    std::vector<Index> new_index(n), count(n), start(n + 1);
-    parallel_for(n, [&](std::size_t k) {
-        new_index[order[k]] = static_cast<Index>(k);
-        count[k] = m_count[order[k]];
-    });
-    // Each row keeps its room; rows and entries get the new numbers.
-    start[0] = 0;
-    for (std::size_t k = 0; k < n; ++k) start[k + 1] = start[k] + (m_start[order[k] + 1] - m_start[order[k]]);
-    m_scratch.resize(m_indices.size());
-    parallel_for(n, [&](std::size_t k) {
-        const Index* src = m_indices.data() + m_start[order[k]];
-        Index* dst = m_scratch.data() + start[k];
-        for (Index e = 0; e < count[k]; ++e) dst[e] = new_index[src[e]];
-    });
-    m_indices.swap(m_scratch);
-    m_start.swap(start);
-    m_count.swap(count);
-}
-
 NeighborList PersistentLists::to_csr() const {
     NeighborList out;
     const std::size_t n = rows();

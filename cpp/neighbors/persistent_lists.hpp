@@ -4,10 +4,7 @@
 // update (Algorithm 1 line 16) and searches again for the active ones only. Each row
 // has room for a few more neighbours than it had when laid out, so a step writes the
 // active rows over their old ones and leaves the others untouched; only a row that
-// outgrows its room makes the whole structure be laid out again. A renumbering of the
-// particles (World::reorder) maps the rows and their entries instead of searching again.
-// A row's entries are a set: the consumers (Δt_i = min_j Δt'_j, the bins' neighbour
-// rule) do not depend on their order.
+// outgrows its room makes the whole structure be laid out again.
 #pragma once
 
 #include "neighbors/neighbor_grid.hpp"
@@ -25,8 +22,6 @@ class PersistentLists {
     void assign(const NeighborList& all);
     /// Row rows[r] becomes row r of `fresh`, for every r (the rows distinct).
     void replace_rows(const std::vector<Index>& rows, const NeighborList& fresh);
-    /// The particles were renumbered: particle k is old particle order[k] (a permutation).
-    void renumber(const std::vector<Index>& order);
     /// The rows as compact CSR lists.
     NeighborList to_csr() const;
     /// Bytes held.

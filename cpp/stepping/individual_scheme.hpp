@@ -9,8 +9,7 @@
 // global scheme's, bit for bit (tests/test_individual.py).
 //
 // The scheme owns the per-particle state (IndividualState) and the persistent lists
-// of every particle's fluid neighbours (rows replaced in place for the active particles,
-// renumbered when the World reorders the arrays).
+// of every particle's fluid neighbours (rows replaced in place for the active particles).
 #pragma once
 
 #include "neighbors/persistent_lists.hpp"

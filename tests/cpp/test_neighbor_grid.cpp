@@ -240,10 +240,9 @@ NeighborList csr(const std::vector<std::vector<Index>>& rows) {
 }
 
 /// PersistentLists: rows replaced in place, a row that outgrows its room (the whole laid out
-/// again, the other rows kept), a renumbering, and the CSR round trip, against the lists
-/// written out by hand. Catches a replaced row written over its neighbour's room, a
-/// re-layout that loses the untouched rows, and a renumbering that maps rows or entries the
-/// wrong way.
+/// again, the other rows kept), and the CSR round trip, against the lists written out by
+/// hand. Catches a replaced row written over its neighbour's room and a re-layout that
+/// loses the untouched rows.
 void persistent_rows() {
     auto rows_of = [](const PersistentLists& l) {
         std::vector<std::vector<Index>> r;
@@ -259,11 +258,6 @@ void persistent_rows() {
     for (Index k = 0; k < big.size(); ++k) big[k] = k % 5;
     l.replace_rows({0, 4}, csr({big, {0}}));  // row 0 outgrows its room: laid out again
     CHECK(rows_of(l) == (Rows{big, {}, {0, 2}, {3, 4, 2, 1}, {0}}));
-    l.renumber({4, 0, 1, 2, 3});  // particle k is old particle order[k]: old 4 is now 0, old 0 is 1, ...
-    std::vector<Index> big_renumbered(big.size());
-    const Index new_of_old[5] = {1, 2, 3, 4, 0};
-    for (std::size_t k = 0; k < big.size(); ++k) big_renumbered[k] = new_of_old[big[k]];
-    CHECK(rows_of(l) == (Rows{{1}, big_renumbered, {}, {1, 3}, {4, 0, 3, 2}}));
     const NeighborList c = l.to_csr();
     PersistentLists again;
     again.assign(c);
