@@ -64,10 +64,9 @@ def test_tank_at_rest_has_hydrostatic_pressure(scheme):
         assert sim.stats["avg_active_fraction"] < 0.5  # most particles sleep at any step
 
 
-@pytest.mark.xfail(strict=True, reason="continuity + Fourtakas diffusion with the Akinci boundary rings in the tank "
-                   "(measured at 1500 particles to 2 s, hydrostatic start: global +9.9/+14/+19% per depth bin, "
-                   "KE ~5e-3 J/kg not decaying; individual +1/+37/+47%, 16470 guard corrections); see "
-                   "bench/validation/REPORT.md. Strict: when it passes, drop this mark.")
+@pytest.mark.xfail(strict=True, reason="continuity + Fourtakas diffusion reads p 5.6% above rho0 g d in every bin "
+                   "(1500 particles to 2 s, global; it rang at +10...+47% before dρ/dt took the step's new "
+                   "velocities); see bench/validation/REPORT.md. Strict: when it passes, drop this mark.")
 @pytest.mark.parametrize("scheme", ["global", "individual"])
 def test_continuity_tank_is_hydrostatic_within_1_percent(scheme):
     """Issue 15's tank target under density_model = continuity (Fourtakas diffusion, hydrostatic

@@ -86,7 +86,7 @@ def test_step_and_activity_rules_match_reference():
     a0 = np.array(w.accelerations)
     psi = ref.boundary_psi(np.array(w.boundary_volumes), 1000.0)
     rate = ref.density_rate(x, v, np.array(w.boundary_positions), np.zeros_like(xb), psi, w.mass, h)
-    assert np.max(np.abs(np.array(w.density_rate) - rate)) < 1e-10 * np.abs(rate).max()  # Eq. 1, fused in the force pass
+    assert np.max(np.abs(np.array(w.density_rate) - rate)) < 1e-10 * np.abs(rate).max()  # Eq. 1 from v(0) (summation: line 11, beside the forces)
     cond = np.minimum.reduce([params.lambda_v * h / np.linalg.norm(v, axis=1),
                               params.lambda_f * np.sqrt(h / np.linalg.norm(a0, axis=1)),
                               np.full(len(x), params.dt_max)])

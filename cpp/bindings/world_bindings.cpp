@@ -133,14 +133,14 @@ void register_world(py::module_& m) {
         .def("build_grid", &World::build_grid)
         .def("find_neighbors", [](World& w) { w.find_neighbors(nullptr); })
         .def("compute_density_pressure", [](World& w) { w.compute_density_pressure(nullptr); })
-        .def("compute_accelerations", [](World& w) { w.compute_accelerations(nullptr, nullptr); })
+        .def("compute_accelerations", [](World& w) { w.compute_accelerations(nullptr); })
         .def("compute_density_rates", [](World& w) {
                  std::vector<Real> drho;
-                 w.compute_accelerations(nullptr, &drho);
+                 w.compute_density_rates(nullptr, drho);
                  return py::array_t<Real>(static_cast<py::ssize_t>(drho.size()), drho.data());
              },
-             "the accelerations stage of every particle with dρ/dt (Eq. 1 and the density diffusion of the "
-             "continuity model), returned as a new (N,) array [kg/m^3/s]")
+             "dρ/dt of every particle (Eq. 1 and the density diffusion of the continuity model) from the "
+             "current positions, velocities and densities, returned as a new (N,) array [kg/m^3/s]")
         .def("reorder", &World::reorder)
         .def_property_readonly("params", &World::params)
         .def_property_readonly("time", &World::time)

@@ -5,8 +5,16 @@
 // Continuity (Eq. 1): ρ is state like x and v, advanced by each scheme's Euler step,
 //   ρ_i(t + Δt) = ρ_i(t) + Δt dρ_i/dt,
 //   dρ_i/dt = Σ_j m v_ij·∇W_ij + Σ_k Ψ_k v_ik·∇W_ik + D_i     (v_ik with the body's velocity)
-// (the sums in sph/wcsph.cpp, in the pass that computes dv/dt), with the density diffusion
-//   D_i = δ ℓ c Σ_j ψ_ij·∇W_ij m/ρ_j,  ℓ = h/2 the smoothing length (h our support),
+// taken with the velocities v(t + Δt) of the step, the ones that move x (sph/wcsph.cpp's
+// compute_density_rates, called by the schemes after their velocity update). The order matters:
+// ρ and v form an oscillator (p from ρ accelerates v, v compresses ρ); with dρ/dt from v(t),
+// as the acceleration pass would give it, the pair is stepped by forward Euler, whose every
+// acoustic mode grows by (1 + ω²Δt²) per step — the tank rang at +10…+47% of ρ0 g d with a
+// kinetic energy that never decayed (bench/validation/REPORT.md). From v(t + Δt) it is the
+// symplectic Euler that x and v already use, and (as under summation, where ρ follows x) the
+// acoustic energy stays bounded and the viscosity damps it. The same holds per particle under
+// individual stepping (the rate recorded for the coming interval). With the density diffusion
+// D_i = δ ℓ c Σ_j ψ_ij·∇W_ij m/ρ_j,  ℓ = h/2 the smoothing length (h our support),
 //   Molteni & Colagrossi 2009:  ψ_ij = 2 (ρ_j − ρ_i) x_ji / |x_ij|²
 //   Fourtakas et al. 2019:      ψ_ij = 2 (ρ_j − ρ_i − ρ^H_ji) x_ji / |x_ij|²,
 //                               ρ^H_ji = ρ0 ((1 + ρ0 g·x_ji / B)^(1/γ) − 1)
@@ -20,7 +28,7 @@
 // particle: Algorithm 1 already extrapolates ρ_i = ρ_last + (t − t_last) dρ/dt_last for it
 // (line 9). With continuity that extrapolation *is* the model: every particle's ρ is
 // advanced in the Euler step from its last state (ρ_last + Δt'_i dρ/dt_last, beside
-// Eqs. 23–24), the active ones record dρ/dt with their forces, and nothing is summed.
+// Eqs. 23–24), the active ones record dρ/dt in it, and nothing is summed.
 #pragma once
 
 #include <cmath>

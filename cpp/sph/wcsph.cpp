@@ -243,12 +243,31 @@ void compute_density_pressure(FluidState& fluid, const BoundarySet& boundary, co
 
 namespace {
 
-/// The acceleration loop; pr2(j) gives p_j / ρ_j². With drho, also dρ/dt per row (Eq. 1):
-/// the same pairs, (v_i − v_j)·∇W_ij = f (v_ij·x_ij) with ∇W_ij = f x_ij.
+/// Row r of a neighbour list: its particle i, x_i, v_i, ρ_i, the range of its neighbours and
+/// (with SSE2) x_i, v_i broadcast to both lanes.
+struct RowStart {
+    RowStart(const FluidState& fluid, const NeighborList& nbrs, const std::vector<Index>* rows, std::size_t r)
+        : i(rows ? (*rows)[r] : static_cast<Index>(r)), xi(fluid.x[i]), vi(fluid.v[i]), rhoi(fluid.rho[i]),
+          begin(nbrs.begin(r)), end(nbrs.end(r)) {
+#ifdef __SSE2__
+        px = _mm_set1_pd(xi[0]), py = _mm_set1_pd(xi[1]), pz = _mm_set1_pd(xi[2]);
+        ux = _mm_set1_pd(vi[0]), uy = _mm_set1_pd(vi[1]), uz = _mm_set1_pd(vi[2]);
+#endif
+    }
+    Index i;
+    Vec3 xi, vi;
+    Real rhoi;
+    Index begin, end;
+#ifdef __SSE2__
+    __m128d px, py, pz, ux, uy, uz;
+#endif
+};
+
+/// The acceleration loop; pr2(j) gives p_j / ρ_j².
 template <class PRho2>
 void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
                         const NeighborList& boundary_nbrs, const std::vector<Index>* rows, const WcsphConstants& k,
-                        PRho2&& pr2, Real* drho) {
+                        PRho2&& pr2) {
     const CubicSplineKernel& W = k.kernel;
     const KernelTerms K(W);
     (void)K;
@@ -257,23 +276,18 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
     const Real visc = 2 * k.alpha * h * k.sound_speed;   // ν (ρ_i + ρ_j)
     const AkinciTerms akinci = k.akinci_terms();
     const BoundaryPressure boundary_pressure = k.boundary_pressure(boundary);
-    const DensityDiffusionTerms& diffusion = k.diffusion;
-    const bool diffuse = drho && diffusion.active();
     parallel_for_dynamic(fluid_nbrs.rows(), 512, [&](std::size_t r) {
-        const Index i = rows ? (*rows)[r] : static_cast<Index>(r);
-        const Vec3 xi = fluid.x[i];
-        const Vec3 vi = fluid.v[i];
-        const Real rhoi = fluid.rho[i];
+        const RowStart row(fluid, fluid_nbrs, rows, r);
+        const Index i = row.i;
+        const Vec3 xi = row.xi, vi = row.vi;
+        const Real rhoi = row.rhoi;
         const Real pi_rho2 = fluid.p[i] / (rhoi * rhoi);
         Vec3 a_fluid = Vec3::Zero();  // Σ_j (...) ∇W_ij, times −m below
-        Real rate_fluid = 0, rate_boundary = 0;  // Σ_j v_ij·∇W_ij, Σ_k Ψ_k v_ik·∇W_ik
-        Real diffusion_sum = 0;                  // Σ_j (ρ_j − ρ_i − ρ^H_ji) f_ij / ρ_j (D_i / scale)
-        Index n = fluid_nbrs.begin(r);
-        const Index fe = fluid_nbrs.end(r);
+        Index n = row.begin;
+        const Index fe = row.end;
         const Index* fidx = fluid_nbrs.indices.data();
 #ifdef __SSE2__
-        const __m128d px = _mm_set1_pd(xi[0]), py = _mm_set1_pd(xi[1]), pz = _mm_set1_pd(xi[2]);
-        const __m128d ux = _mm_set1_pd(vi[0]), uy = _mm_set1_pd(vi[1]), uz = _mm_set1_pd(vi[2]);
+        const __m128d px = row.px, py = row.py, pz = row.pz, ux = row.ux, uy = row.uy, uz = row.uz;
         const __m128d sign = _mm_set1_pd(-0.0);
         const __m128d eps = _mm_set1_pd(eps_h2);
         __m128d acc_xy = _mm_setzero_pd();  // (Σx, Σy), the same additions as a_fluid[0], a_fluid[1]
@@ -283,7 +297,7 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
             for (; n + 2 <= fe; n += 2) {
                 const Index j0 = fidx[n], j1 = fidx[n + 1];
                 const PairTerms t = pair_terms(fluid.x.data(), fluid.v.data(), j0, j1, px, py, pz, ux, uy, uz, K);
-                const __m128d r2 = t.r2, f = t.f, gx = t.gx, gy = t.gy, gz = t.gz, vdx = t.vdx;
+                const __m128d r2 = t.r2, gx = t.gx, gy = t.gy, gz = t.gz, vdx = t.vdx;
                 const __m128d rhoj = gather1(fluid.rho.data(), j0, j1);
                 __m128d coeff = _mm_add_pd(vpi, _mm_set_pd(pr2(j1), pr2(j0)));
                 // coeff += −(visc / (ρ_i + ρ_j)) · vx / (|x|² + εh²) where vx < 0
@@ -291,8 +305,6 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
                 const __m128d pi = _mm_div_pd(_mm_mul_pd(nu, vdx), _mm_add_pd(r2, eps));
                 coeff = select(_mm_cmplt_pd(vdx, _mm_setzero_pd()), _mm_add_pd(coeff, pi), coeff);
                 add_lanes(coeff, gx, gy, gz, acc_xy, acc_z);
-                if (drho) add_lanes(_mm_mul_pd(f, vdx), rate_fluid);
-                if (diffuse) add_lanes(diffusion.pair(vrhoi, rhoj, f, t.xx, t.xy, t.xz), diffusion_sum);
             }
         }
         a_fluid = Vec3(lane0(acc_xy), lane1(acc_xy), acc_z);
@@ -303,8 +315,6 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
             Real coeff = pi_rho2 + pr2(j);
             if (t.vdx < 0) coeff += -(visc / (rhoi + fluid.rho[j])) * t.vdx / (t.r2 + eps_h2);
             a_fluid += coeff * t.grad;
-            if (drho) rate_fluid += t.rate();
-            if (diffuse) diffusion_sum += diffusion.pair(rhoi, fluid.rho[j], t.f, t.xij);
         }
         // Eqs. 10–11 with every boundary neighbour k: −Ψ_k c_ik ∇W_ik (sph/akinci_boundary.hpp)
         Vec3 a_boundary = Vec3::Zero();  // Σ_k Ψ_k c_ik ∇W_ik, times −1 below
@@ -326,7 +336,6 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
                 const __m128d coeff = akinci_pair_coefficient(pr2, vrhoi, t.vdx, t.r2, akinci);
                 const __m128d psi = gather1(boundary.psi.data(), b0, b1);
                 add_lanes(_mm_mul_pd(psi, coeff), t.gx, t.gy, t.gz, bacc_xy, bacc_z);
-                if (drho) add_lanes(_mm_mul_pd(psi, _mm_mul_pd(t.f, t.vdx)), rate_boundary);
             }
             a_boundary = Vec3(lane0(bacc_xy), lane1(bacc_xy), bacc_z);
         }
@@ -336,11 +345,8 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
             const ScalarPair t(xi, vi, boundary.x[b], boundary.v[b], W);
             const Real coeff = akinci_pair_coefficient(boundary_pressure.pr2(b, pi_rho2, rhoi), rhoi, t.vdx, t.r2, akinci);
             a_boundary += (boundary.psi[b] * coeff) * t.grad;
-            if (drho) rate_boundary += boundary.psi[b] * t.rate();
         }
         fluid.a[i] = k.gravity - k.mass * a_fluid - a_boundary;
-        if (drho) drho[r] = k.mass * rate_fluid + rate_boundary;
-        if (diffuse) drho[r] += diffusion.scale * diffusion_sum;
     });
 }
 
@@ -348,14 +354,66 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
 
 void compute_accelerations(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
                            const NeighborList& boundary_nbrs, const std::vector<Index>* rows,
-                           const WcsphConstants& k, std::vector<Real>* drho) {
+                           const WcsphConstants& k) {
     // p_j / ρ_j² once per particle instead of once per pair (the same value); O(N)
     // divisions, against some 40 per evaluated row.
     std::vector<Real> p_rho2(fluid.size());
     parallel_for(fluid.size(), [&](std::size_t j) { p_rho2[j] = fluid.p[j] / (fluid.rho[j] * fluid.rho[j]); });
-    if (drho) drho->resize(fluid_nbrs.rows());
-    accelerations_impl(fluid, boundary, fluid_nbrs, boundary_nbrs, rows, k, [&](Index j) { return p_rho2[j]; },
-                       drho ? drho->data() : nullptr);
+    accelerations_impl(fluid, boundary, fluid_nbrs, boundary_nbrs, rows, k, [&](Index j) { return p_rho2[j]; });
+}
+
+void compute_density_rates(const FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
+                           const NeighborList& boundary_nbrs, const std::vector<Index>* rows,
+                           const WcsphConstants& k, std::vector<Real>& drho) {
+    const CubicSplineKernel& W = k.kernel;
+    const KernelTerms K(W);
+    (void)K;
+    const DensityDiffusionTerms& diffusion = k.diffusion;
+    const bool diffuse = diffusion.active();
+    drho.resize(fluid_nbrs.rows());
+    parallel_for_dynamic(fluid_nbrs.rows(), 512, [&](std::size_t r) {
+        const RowStart row(fluid, fluid_nbrs, rows, r);
+        const Vec3 xi = row.xi, vi = row.vi;
+        const Real rhoi = row.rhoi;
+        Real rate_fluid = 0, rate_boundary = 0;  // Σ_j v_ij·∇W_ij, Σ_k Ψ_k v_ik·∇W_ik
+        Real diffusion_sum = 0;                  // Σ_j (ρ_j − ρ_i − ρ^H_ji) f_ij / ρ_j (D_i / scale)
+        Index n = row.begin;
+        const Index fe = row.end;
+        const Index* fidx = fluid_nbrs.indices.data();
+#ifdef __SSE2__
+        const __m128d px = row.px, py = row.py, pz = row.pz, ux = row.ux, uy = row.uy, uz = row.uz;
+        const __m128d vrhoi = _mm_set1_pd(rhoi);
+        for (; n + 2 <= fe; n += 2) {
+            const Index j0 = fidx[n], j1 = fidx[n + 1];
+            const PairTerms t = pair_terms(fluid.x.data(), fluid.v.data(), j0, j1, px, py, pz, ux, uy, uz, K);
+            add_lanes(_mm_mul_pd(t.f, t.vdx), rate_fluid);
+            if (diffuse)
+                add_lanes(diffusion.pair(vrhoi, gather1(fluid.rho.data(), j0, j1), t.f, t.xx, t.xy, t.xz), diffusion_sum);
+        }
+#endif
+        for (; n < fe; ++n) {
+            const Index j = fidx[n];
+            const ScalarPair t(xi, vi, fluid.x[j], fluid.v[j], W);
+            rate_fluid += t.rate();
+            if (diffuse) diffusion_sum += diffusion.pair(rhoi, fluid.rho[j], t.f, t.xij);
+        }
+        n = boundary_nbrs.begin(r);
+        const Index be = boundary_nbrs.end(r);
+        const Index* bidx = boundary_nbrs.indices.data();
+#ifdef __SSE2__
+        for (; n + 2 <= be; n += 2) {
+            const Index b0 = bidx[n], b1 = bidx[n + 1];
+            const PairTerms t = pair_terms(boundary.x.data(), boundary.v.data(), b0, b1, px, py, pz, ux, uy, uz, K);
+            add_lanes(_mm_mul_pd(gather1(boundary.psi.data(), b0, b1), _mm_mul_pd(t.f, t.vdx)), rate_boundary);
+        }
+#endif
+        for (; n < be; ++n) {
+            const Index b = bidx[n];
+            rate_boundary += boundary.psi[b] * ScalarPair(xi, vi, boundary.x[b], boundary.v[b], W).rate();
+        }
+        drho[r] = k.mass * rate_fluid + rate_boundary;
+        if (diffuse) drho[r] += diffusion.scale * diffusion_sum;
+    });
 }
 
 }  // namespace itsph

@@ -65,13 +65,18 @@ void compute_density_pressure(FluidState& fluid, const BoundarySet& boundary, co
                               const WcsphConstants& k);
 
 /// a of the particles in `rows` (all when null), Eqs. 5, 10, 11, viscosity, gravity.
-/// With `drho`, also the continuity equation (Eq. 1) in the same pass, row r to (*drho)[r]:
-///   dρ_i/dt = Σ_j m (v_i − v_j)·∇W_ij + Σ_k Ψ_k (v_i − v_k)·∇W_ik + D_i
-/// with the density diffusion D_i of sph/density_model.hpp (continuity model only). The
-/// continuity model integrates ρ with it; individual stepping extrapolates the densities of
-/// sleeping particles with it under either model.
 void compute_accelerations(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
                            const NeighborList& boundary_nbrs, const std::vector<Index>* rows,
-                           const WcsphConstants& k, std::vector<Real>* drho = nullptr);
+                           const WcsphConstants& k);
+
+/// The continuity equation (Eq. 1) of the particles in `rows` (all when null), row r to drho[r]:
+///   dρ_i/dt = Σ_j m (v_i − v_j)·∇W_ij + Σ_k Ψ_k (v_i − v_k)·∇W_ik + D_i
+/// with the density diffusion D_i of sph/density_model.hpp (continuity model only), from the
+/// current x, v and ρ. The schemes call it with the velocities of the step, after their
+/// velocity update (sph/density_model.hpp says why); the continuity model integrates ρ with
+/// it, individual stepping also extrapolates the densities of sleeping particles with it.
+void compute_density_rates(const FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
+                           const NeighborList& boundary_nbrs, const std::vector<Index>* rows,
+                           const WcsphConstants& k, std::vector<Real>& drho);
 
 }  // namespace itsph

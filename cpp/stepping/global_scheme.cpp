@@ -1,5 +1,6 @@
 #include "stepping/global_scheme.hpp"
 
+#include "core/parallel.hpp"
 #include "world/world.hpp"
 
 namespace itsph {
@@ -12,9 +13,8 @@ Real GlobalScheme::step(World& w, Real max_dt) {
         w.compute_density_pressure(nullptr);
         w.compute_body_pressures();
     });
-    std::vector<Real>* drho = w.density_is_state() ? &m_drho : nullptr;
-    w.timed(Stage::Accelerations, [&] {                                // 4. dv/dt (Eqs. 5, 10, 11), dρ/dt, Eq. 12
-        w.compute_accelerations(nullptr, drho);
+    w.timed(Stage::Accelerations, [&] {                                // 4. dv/dt (Eqs. 5, 10, 11), Eq. 12
+        w.compute_accelerations(nullptr);
         w.compute_body_forces();
     });
     w.timed(Stage::TimeStep, [&] {                                     // 5. Δt (constant or Eq. 19)
@@ -22,12 +22,14 @@ Real GlobalScheme::step(World& w, Real max_dt) {
         dt = choose_dt(w, max_dt);
     });
     w.timed(Stage::RigidBodies, [&] { w.advance_bodies(dt); });         // 6. Eqs. 13–14, Bullet by Δt
-    w.timed(Stage::Integrate, [&] {                                    // 7. v, x (Eqs. 23–24, Δt' = Δt), ρ
+    w.timed(Stage::Integrate, [&] {                                    // 7. v, ρ, x (Eqs. 23, 1, 24; Δt' = Δt)
         FluidState& f = w.fluid();
+        parallel_for(f.size(), [&](std::size_t i) { f.v[i] += dt * f.a[i]; });  // Eq. 23
+        const bool continuity = w.density_is_state();
+        if (continuity) w.compute_density_rates(nullptr, m_drho);  // Eq. 1 with v(t + Δt): symplectic
         w.integrate(dt, [&](std::size_t i) {
-            f.v[i] += dt * f.a[i];  // Eq. 23
-            f.x[i] += dt * f.v[i];  // Eq. 24
-            if (drho) f.rho[i] += dt * m_drho[i];  // Eq. 1, continuity model
+            if (continuity) f.rho[i] += dt * m_drho[i];  // Eq. 1, continuity model
+            f.x[i] += dt * f.v[i];                       // Eq. 24
         }, [](std::size_t) {});
     });
     w.set_active_count(w.fluid().size());

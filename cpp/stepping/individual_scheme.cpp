@@ -30,8 +30,9 @@ Real IndividualScheme::step(World& w, Real max_dt) {
         w.compute_body_pressures();                                         //    p_k from the fluid at t
     });
     w.timed(Stage::Accelerations, [&] {
-        w.compute_accelerations(&m_active, &m_drho);                        // 10–11. dv_i/dt, dρ_i/dt
-        record_active(m_state, f, m_active, m_drho, t, w.params());         // 12–13. Δt'_i, t_last = t
+        w.compute_accelerations(&m_active);                                 // 10. dv_i/dt
+        if (!w.density_is_state()) record_density_rates(w);                 // 11. dρ_i/dt (continuity: in 25)
+        record_active(m_state, f, m_active, t, w.params());                 // 12–13. Δt'_i, t_last = t
         w.compute_body_forces();                                            // 14–15. Eq. 12
     });
     w.timed(Stage::TimeStep, [&] {
@@ -74,9 +75,13 @@ void IndividualScheme::integrate(World& w, Real dt) {
     IndividualState& s = m_state;
     const Real t = w.time();
     const bool continuity = w.density_is_state();
+    auto dt_of = [&](std::size_t i) { return (t - s.t_last[i]) + dt; };  // line 24: Δt' = t + Δt − t_last (Δt when active)
+    parallel_for(f.size(), [&](std::size_t i) { f.v[i] = s.v_last[i] + dt_of(i) * s.a_last[i]; });  // line 25, Eq. 23
+    // Under the continuity model line 11's dρ_i/dt of the active comes here, from the velocities
+    // just updated (the symplectic order, sph/density_model.hpp): the rate of the coming interval.
+    if (continuity) record_density_rates(w);
     w.integrate(dt, [&](std::size_t i) {
-        const Real dt_i = (t - s.t_last[i]) + dt;  // line 24: Δt' = t + Δt − t_last (exactly Δt when active)
-        f.v[i] = s.v_last[i] + dt_i * s.a_last[i];   // line 25, Eq. 23
+        const Real dt_i = dt_of(i);
         f.x[i] = s.x_last[i] + dt_i * f.v[i];        // line 26, Eq. 24
         if (continuity) f.rho[i] = s.rho_last[i] + dt_i * s.drho_last[i];  // Eq. 1 (line 9's extrapolation)
     }, [&](std::size_t i) {  // put back on a wall by the guard: restart from there
@@ -85,6 +90,11 @@ void IndividualScheme::integrate(World& w, Real dt) {
         s.rho_last[i] = f.rho[i];
         restart(i, t + dt);
     });
+}
+
+void IndividualScheme::record_density_rates(World& w) {
+    w.compute_density_rates(&m_active, m_drho);
+    parallel_for(m_active.size(), [&](std::size_t r) { m_state.drho_last[m_active[r]] = m_drho[r]; });
 }
 
 void IndividualScheme::restart(std::size_t i, Real t_next) {

@@ -39,6 +39,8 @@ class IndividualScheme : public SteppingScheme {
     /// A particle the guard put back on a wall (x_last, v_last already set there) restarts
     /// at t_next and is woken next step.
     virtual void restart(std::size_t i, Real t_next);
+    /// Line 11: dρ_i/dt of the active rows from the current x, v, ρ into dρ/dt_last.
+    void record_density_rates(World& world);
 
     IndividualState m_state;
     std::vector<Index> m_active;  ///< indices of the active particles

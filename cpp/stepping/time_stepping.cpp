@@ -42,8 +42,8 @@ std::size_t select_active(IndividualState& s, Real t, bool force_all, std::vecto
     return select_rows(s, force_all, rows, [&](std::size_t i) { return s.t_last[i] + s.individual_dt[i] <= t; });
 }
 
-void record_active(IndividualState& s, const FluidState& f, const std::vector<Index>& rows,
-                   const std::vector<Real>& drho, Real t, const SimParams& p) {
+void record_active(IndividualState& s, const FluidState& f, const std::vector<Index>& rows, Real t,
+                   const SimParams& p) {
     parallel_for(rows.size(), [&](std::size_t r) {
         const Index i = rows[r];
         s.condition_dt[i] = capped_condition_dt(p, f.v[i].norm(), f.a[i].norm());  // line 12
@@ -51,7 +51,6 @@ void record_active(IndividualState& s, const FluidState& f, const std::vector<In
         s.v_last[i] = f.v[i];
         s.a_last[i] = f.a[i];
         s.rho_last[i] = f.rho[i];
-        s.drho_last[i] = drho[r];
         s.t_last[i] = t;
     });
 }

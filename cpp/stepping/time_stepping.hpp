@@ -52,8 +52,9 @@ void interpolate_inactive_density(FluidState& f, const IndividualState& s, Real 
 }
 
 /// Lines 12–13 for the active rows: Δt'_i, and the current state becomes the last one.
-void record_active(IndividualState& s, const FluidState& f, const std::vector<Index>& rows,
-                   const std::vector<Real>& drho, Real t, const SimParams& p);
+/// (dρ/dt_last is recorded by the Euler step, from the velocities it computes.)
+void record_active(IndividualState& s, const FluidState& f, const std::vector<Index>& rows, Real t,
+                   const SimParams& p);
 
 /// Line 17: Δt_i = min over i's fluid neighbours j (itself included) of Δt'_j, for every particle.
 void compute_individual_dt(IndividualState& s, const NeighborList& all_neighbors);

@@ -99,13 +99,17 @@ class World {
     /// 3. Eq. 9 and Tait for `rows` (all when null); under the continuity model, where ρ is
     ///    state, only Tait, for every particle
     void compute_density_pressure(const std::vector<Index>* rows = nullptr);
-    /// True under the continuity model: ρ is state, and the schemes' Euler step advances it.
+    /// True under the continuity model: ρ is state, and the schemes' Euler step advances it
+    /// with dρ/dt from the step's new velocities.
     bool density_is_state() const { return m_constants.density_is_state(); }
     /// 3. p_k of the body particles (with extrapolate_body_pressure; no-op without bodies) and
     ///    of the static walls' (with wall_pressure = extrapolated), Adami et al. 2012
     void compute_body_pressures();
-    /// 4. Eqs. 5, 10, 11, viscosity, gravity for `rows`; with drho also dρ/dt (Eq. 1) per row
-    void compute_accelerations(const std::vector<Index>* rows = nullptr, std::vector<Real>* drho = nullptr);
+    /// 4. Eqs. 5, 10, 11, viscosity, gravity for `rows`
+    void compute_accelerations(const std::vector<Index>* rows = nullptr);
+    /// 7. dρ/dt (Eq. 1 and the density diffusion) of `rows` (all when null) from the current
+    ///    x, v, ρ over this step's lists; the schemes call it after their velocity update
+    void compute_density_rates(const std::vector<Index>* rows, std::vector<Real>& drho) const;
     /// 4. Eq. 12 on every body particle (no-op without bodies)
     void compute_body_forces();
     /// 5. v_max, a_max and the largest compression into the step's report
