@@ -1,7 +1,7 @@
 """Brute-force NumPy references of the engine's formulas, O(N^2), written from the
 paper and the design notes, independently of the C++ code.
 
-Conventions: support h = 4r; x_ij = x_i - x_j; neighbours are the points with
+Conventions: support h (4r unless a test says otherwise); x_ij = x_i - x_j; neighbours are the points with
 |x_ij|^2 < h^2 (the particle itself included among fluid neighbours).
 """
 import numpy as np
@@ -9,21 +9,33 @@ import numpy as np
 EPSILON = 0.01  # viscosity denominator |x|^2 + eps h^2
 
 
-def kernel_w(r, h):
-    """Cubic spline W(r), support h, normalised in 3D."""
+# The kernel of every sum below: "cubic" or "wendland" (a test of a Wendland world sets it,
+# e.g. with monkeypatch.setattr(reference, "KERNEL", "wendland")).
+KERNEL = "cubic"
+
+
+def kernel_w(r, h, kind=None):
+    """W(r), support h, normalised in 3D: the cubic spline (Monaghan 1992) or Wendland C2,
+    sigma (1 - q)^4 (1 + 4q) with sigma = 21 / (2 pi h^3)."""
     q = np.asarray(r, dtype=float) / h
+    if (kind or KERNEL) == "wendland":
+        s = np.clip(1.0 - q, 0.0, None)
+        return 21.0 / (2.0 * np.pi * h**3) * s**4 * (1.0 + 4.0 * q)
     sigma = 8.0 / (np.pi * h**3)
     w = np.where(q <= 0.5, 6.0 * q**3 - 6.0 * q**2 + 1.0, 2.0 * np.clip(1.0 - q, 0.0, None) ** 3)
     return sigma * np.where(q <= 1.0, w, 0.0)
 
 
-def kernel_grad_w(x, h):
+def kernel_grad_w(x, h, kind=None):
     """Gradient of W at offsets x (N, 3)."""
     x = np.asarray(x, dtype=float).reshape(-1, 3)
     r = np.sqrt(np.sum(x * x, axis=1))
     q = r / h
-    sigma = 8.0 / (np.pi * h**3)
-    dwdq = np.where(q <= 0.5, 6.0 * sigma * q * (3.0 * q - 2.0), -6.0 * sigma * (1.0 - q) ** 2)
+    if (kind or KERNEL) == "wendland":
+        dwdq = -20.0 * 21.0 / (2.0 * np.pi * h**3) * q * np.clip(1.0 - q, 0.0, None) ** 3
+    else:
+        sigma = 8.0 / (np.pi * h**3)
+        dwdq = np.where(q <= 0.5, 6.0 * sigma * q * (3.0 * q - 2.0), -6.0 * sigma * (1.0 - q) ** 2)
     ok = (r > 0) & (q < 1.0)
     factor = np.zeros_like(r)
     factor[ok] = dwdq[ok] / (r[ok] * h)

@@ -165,3 +165,45 @@ def test_extrapolated_wall_pressure_matches_reference(seed):
     assert rel_err(w.accelerations, a) < 1e-10
     mirrored = ref.pressure_acceleration(X, rho, p, XB, psi, m, h) + np.array([0, -9.81, 0])
     assert rel_err(mirrored, a) > 1e-3
+
+
+@pytest.mark.parametrize("support_factor", [2, 3])
+def test_wendland_density_accelerations_and_rate_match_reference(support_factor, monkeypatch):
+    """kernel = wendland: Akinci volumes, ρ (Eq. 9), the pressure + viscosity + friction
+    acceleration and dρ/dt (Eq. 1, continuity with Fourtakas diffusion) of a jittered cloud
+    against the references to 1e-10, at the cubic's support 2d and a wider 3d. Catches a pair
+    loop (the SSE lanes or the scalar tail) that still evaluates the cubic spline, a neighbour
+    search that does not follow the wider support (pairs between 2d and 3d missing), and a
+    lattice mass of the wrong kernel."""
+    monkeypatch.setattr(ref, "KERNEL", "wendland")
+    x, v, xb = cloud(4)
+    rho0, c = 1000.0, 20.0
+    h = support_factor * 2 * R
+    params = make_params(particle_radius=R, speed_of_sound=c, kernel="wendland", support_factor=support_factor,
+                         viscosity=0.1, boundary_friction=0.5)
+    assert params.support == pytest.approx(h)
+    w = world(params, x, v, xb)
+    X, V, XB, VB = state(w)
+    m = ref.lattice_mass(rho0, h, 2 * R)
+    assert w.mass == pytest.approx(m, rel=1e-13)
+    assert rel_err(VB, ref.akinci_volumes(XB, h)) < 1e-12
+    psi = ref.boundary_psi(VB, rho0)
+    rho = ref.density(X, XB, psi, m, h)
+    p = ref.tait_pressure(rho, rho0, c)
+    assert rel_err(w.densities, rho) < 1e-12
+    a = (ref.pressure_acceleration(X, rho, p, XB, psi, m, h) + ref.viscosity_acceleration(X, V, rho, m, h, c, 0.1)
+         + ref.friction_acceleration(X, V, rho, XB, np.zeros_like(XB), psi, h, c, 0.5) + np.array([0, -9.81, 0]))
+    assert rel_err(w.accelerations, a) < 1e-10
+    # the pairs beyond the cubic's support matter: ρ without them differs
+    far = np.linalg.norm(ref.pair_offsets(X, X), axis=2) >= 4 * R
+    assert support_factor == 2 or np.abs(m * (ref.kernel_w(np.linalg.norm(ref.pair_offsets(X, X), axis=2), h)
+                                              * far).sum(axis=1)).max() > 1e-2 * rho0
+    cw = _core.World(make_params(particle_radius=R, speed_of_sound=c, kernel="wendland", support_factor=support_factor,
+                                 density_model="continuity", density_diffusion="fourtakas",
+                                 initial_pressure="hydrostatic"), DOMAIN, x, v, xb)
+    cw.build_grid()
+    cw.find_neighbors()
+    Xc, Vc, rc = np.array(cw.positions), np.array(cw.velocities), np.array(cw.densities)
+    rate = (ref.density_rate(Xc, Vc, np.array(cw.boundary_positions), np.zeros_like(xb), psi, m, h)
+            + ref.density_diffusion(Xc, rc, m, h, c, 0.1, "fourtakas"))
+    assert rel_err(cw.compute_density_rates(), rate) < 1e-10

@@ -14,19 +14,20 @@ using namespace itsph::bindings;
 void register_kernels(py::module_& m) {
     m.def(
         "kernel_w",
-        [](py::array_t<Real, py::array::c_style | py::array::forcecast> r, Real h) {
-            const CubicSplineKernel k(h);
+        [](py::array_t<Real, py::array::c_style | py::array::forcecast> r, Real h, const std::string& kernel) {
+            const SmoothingKernel k(h, parse_choice<KernelKind>("kernel", kernel));
             py::array_t<Real> out(r.size());
             const Real* in = r.data();
             Real* o = out.mutable_data();
             for (py::ssize_t i = 0; i < r.size(); ++i) o[i] = k.w(in[i]);
             return out;
         },
-        py::arg("r"), py::arg("h"), "cubic spline W(r) for distances r (flattened)");
+        py::arg("r"), py::arg("h"), py::arg("kernel") = "cubic",
+        "W(r) for distances r (flattened), kernel 'cubic' or 'wendland' of support h");
     m.def(
         "kernel_grad_w",
-        [](py::handle x, Real h) {
-            const CubicSplineKernel k(h);
+        [](py::handle x, Real h, const std::string& kernel) {
+            const SmoothingKernel k(h, parse_choice<KernelKind>("kernel", kernel));
             std::vector<Vec3> xs = to_vec3s(x, "x");
             for (Vec3& v : xs) v = k.grad_w(v);
             py::array_t<Real> out({static_cast<py::ssize_t>(xs.size()), py::ssize_t(3)});
@@ -35,7 +36,8 @@ void register_kernels(py::module_& m) {
                 for (int a = 0; a < 3; ++a) o(i, a) = xs[i][a];
             return out;
         },
-        py::arg("x"), py::arg("h"), "cubic spline gradient at offsets x (N, 3)");
+        py::arg("x"), py::arg("h"), py::arg("kernel") = "cubic",
+        "∇W at offsets x (N, 3), kernel 'cubic' or 'wendland' of support h");
     m.def(
         "find_neighbors",
         [](py::handle query, py::handle points, Real h, const Box& domain, std::optional<std::vector<Index>> rows) {
@@ -55,7 +57,7 @@ void register_kernels(py::module_& m) {
     m.def(
         "akinci_volumes",
         [](py::handle x, Real h) {
-            const std::vector<Real> v = akinci_volumes(to_vec3s(x, "x"), CubicSplineKernel(h));
+            const std::vector<Real> v = akinci_volumes(to_vec3s(x, "x"), SmoothingKernel(h));
             return py::array_t<Real>(v.size(), v.data());
         },
         py::arg("x"), py::arg("h"));
@@ -71,6 +73,9 @@ void register_kernels(py::module_& m) {
         },
         py::arg("box"), py::arg("spacing"), py::arg("open_top") = false);
     m.def(
-        "lattice_kernel_sum", [](Real h, Real spacing) { return lattice_kernel_sum(CubicSplineKernel(h), spacing); },
-        py::arg("h"), py::arg("spacing"));
+        "lattice_kernel_sum",
+        [](Real h, Real spacing, const std::string& kernel) {
+            return lattice_kernel_sum(SmoothingKernel(h, parse_choice<KernelKind>("kernel", kernel)), spacing);
+        },
+        py::arg("h"), py::arg("spacing"), py::arg("kernel") = "cubic");
 }

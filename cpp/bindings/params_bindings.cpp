@@ -99,7 +99,7 @@ void register_params(py::module_& m) {
         .def("apply_scheme_defaults", [](SimParams& p, const std::string& s) { apply_scheme_defaults(p, parse_scheme(s)); },
              py::arg("scheme"), "set the scheme and its step-size defaults (lambda_v, lambda_f, lambda_c)")
         .def_property_readonly("spacing", &SimParams::spacing, "d = 2r [m]")
-        .def_property_readonly("support", &SimParams::support, "h = 4r [m]")
+        .def_property_readonly("support", &SimParams::support, "h = support_factor · 2r [m]")
         .def("validate", [](const SimParams& p) { validate(p); },
              "raise ValueError naming the first field out of its rule, its value and the rule");
 

@@ -1,40 +1,58 @@
-// itsph — the cubic spline kernel (Monaghan 1992), normalised in 3D.
+// itsph — the smoothing kernel W (paper Eqs. 2–4), normalised in 3D, of support h
+// (SimParams::support(): h = support_factor · d, d the spacing; 2d = 4r by default).
+// With q = |x|/h:
 //
-// Support radius h = 4r = 2d (r particle radius, d spacing). With q = |x|/h:
+// Cubic spline (Monaghan 1992), SimParams::kernel = cubic:
 //   W(q) = σ (6q³ − 6q² + 1)   0 ≤ q ≤ 1/2
-//   W(q) = σ 2(1 − q)³         1/2 < q ≤ 1
-//   W(q) = 0                   q > 1,       σ = 8/(π h³)
-// and ∇W(x) = W'(q) x / (|x| h) with W'(q) = 6σ q(3q − 2), resp. −6σ(1 − q)².
-// The gradient at |x| = 0 is 0 (the kernel is flat there).
+//   W(q) = σ 2(1 − q)³         1/2 < q ≤ 1,      σ = 8/(π h³)
+//   W'(q) = 6σ q(3q − 2), resp. −6σ(1 − q)²
+// Wendland C2 (Wendland 1995; Dehnen & Aly 2012), SimParams::kernel = wendland:
+//   W(q) = σ (1 − q)⁴ (1 + 4q)  0 ≤ q ≤ 1,       σ = 21/(2π h³)
+//   W'(q) = −20σ q (1 − q)³
+// and W = 0 for q > 1; ∇W(x) = W'(q) x / (|x| h). The gradient at |x| = 0 is 0 (both kernels
+// are flat there). The Wendland kernel has no pairing instability and a positive Fourier
+// transform (Dehnen & Aly 2012), so its support may be widened (support_factor > 2) to take
+// more neighbours; the cubic spline's is kept at 2d.
 #pragma once
 
+#include "core/params.hpp"
 #include "core/types.hpp"
 
 namespace itsph {
 
-class CubicSplineKernel {
+class SmoothingKernel {
    public:
-    explicit CubicSplineKernel(Real h) : m_h(h), m_inv_h(1 / h), m_h2(h * h) {
+    explicit SmoothingKernel(Real h, KernelKind kind = KernelKind::Cubic)
+        : m_kind(kind), m_h(h), m_inv_h(1 / h), m_h2(h * h) {
         const Real pi = 3.14159265358979323846;
-        m_sigma = 8 / (pi * h * h * h);
-        m_grad_sigma = 6 * m_sigma;
+        if (kind == KernelKind::Wendland) {
+            m_sigma = 21 / (2 * pi * h * h * h);
+            m_grad_sigma = 20 * m_sigma;
+        } else {
+            m_sigma = 8 / (pi * h * h * h);
+            m_grad_sigma = 6 * m_sigma;
+        }
     }
 
+    KernelKind kind() const { return m_kind; }
+    bool wendland() const { return m_kind == KernelKind::Wendland; }
     Real h() const { return m_h; }
     Real h2() const { return m_h2; }
     Real inv_h() const { return m_inv_h; }          ///< 1/h
-    Real sigma() const { return m_sigma; }          ///< σ = 8/(π h³)
-    Real grad_sigma() const { return m_grad_sigma; }  ///< 6σ
+    Real sigma() const { return m_sigma; }          ///< σ: 8/(π h³) (cubic), 21/(2π h³) (Wendland)
+    Real grad_sigma() const { return m_grad_sigma; }  ///< 6σ (cubic), 20σ (Wendland)
 
     /// W(r) for a distance r ≥ 0 [1/m³]
     Real w(Real r) const {
         const Real q = r * m_inv_h;
-        if (q <= Real(0.5)) return m_sigma * (6 * q * q * (q - 1) + 1);
-        if (q <= 1) {
-            const Real s = 1 - q;
-            return m_sigma * 2 * s * s * s;
+        if (q > 1) return 0;
+        if (wendland()) {
+            const Real s = 1 - q, s2 = s * s;
+            return m_sigma * (s2 * s2 * (1 + 4 * q));
         }
-        return 0;
+        if (q <= Real(0.5)) return m_sigma * (6 * q * q * (q - 1) + 1);
+        const Real s = 1 - q;
+        return m_sigma * 2 * s * s * s;
     }
 
     /// ∇W(x) for x = x_i − x_j [1/m⁴]
@@ -46,7 +64,10 @@ class CubicSplineKernel {
         const Real r = std::sqrt(r2);
         const Real q = r * m_inv_h;
         Real dwdq;
-        if (q <= Real(0.5)) {
+        if (wendland()) {
+            const Real s = 1 - q;
+            dwdq = -m_grad_sigma * q * (s * s * s);
+        } else if (q <= Real(0.5)) {
             dwdq = m_grad_sigma * q * (3 * q - 2);
         } else {
             const Real s = 1 - q;
@@ -56,6 +77,7 @@ class CubicSplineKernel {
     }
 
    private:
+    KernelKind m_kind;
     Real m_h, m_inv_h, m_h2, m_sigma, m_grad_sigma;
 };
 

@@ -31,6 +31,12 @@ const std::vector<std::string>& choice_names<WallPressure>() {
     return names;
 }
 
+template <>
+const std::vector<std::string>& choice_names<KernelKind>() {
+    static const std::vector<std::string> names = {"cubic", "wendland"};
+    return names;
+}
+
 std::string choice_list(const std::vector<std::string>& names) {
     std::string t;
     for (std::size_t k = 0; k < names.size(); ++k)
@@ -128,7 +134,8 @@ const std::vector<ParamInfo>& parameter_table() {
     using P = SimParams;
     static const std::vector<ParamInfo> table = {
         {"particle_radius", &P::particle_radius, "m", above(0),
-         "particle radius r; spacing d = 2r, kernel support h = 4r (a scene sets it from its particle count)"},
+         "particle radius r; spacing d = 2r, kernel support h = support_factor d (a scene sets it from its particle "
+         "count)"},
         {"rest_density", &P::rest_density, "kg/m^3", above(0), "rest density ρ0"},
         {"speed_of_sound", &P::speed_of_sound, "m/s", above(0),
          "c of the Tait equation p = B((ρ/ρ0)^γ − 1), B = ρ0 c²/γ; a scene with fluid sets it to 10 √(2gH), "
@@ -183,6 +190,11 @@ const std::vector<ParamInfo>& parameter_table() {
         {"initial_pressure", &P::initial_pressure, "", none(),
          "continuity only: the state at t = 0, zero (ρ = ρ0) or hydrostatic (p = ρ0 |g| times the depth below the "
          "top particle of the column + r, ρ from Tait)"},
+        {"kernel", &P::kernel, "", none(),
+         "the smoothing kernel W: cubic (the cubic spline, Monaghan 1992) or wendland (Wendland C2)"},
+        {"support_factor", &P::support_factor, "d", within(1.5, 4),
+         "kernel support h in spacings d = 2r (2: h = 4r); the neighbour search, the time-step conditions "
+         "(λ h) and the viscosity (α h c) follow h"},
     };
     return table;
 }

@@ -54,6 +54,12 @@ enum class WallPressure {
     Extrapolated,  ///< p_k extrapolated from the fluid around it (Adami et al. 2012), as the bodies'
 };
 
+/// The smoothing kernel W (core/kernel.hpp).
+enum class KernelKind {
+    Cubic,     ///< the cubic spline (Monaghan 1992)
+    Wendland,  ///< Wendland C2 (Wendland 1995)
+};
+
 /// A choice setting: the names of its values, in the order of its enum (a value is its index).
 template <class E>
 const std::vector<std::string>& choice_names();
@@ -67,6 +73,8 @@ template <>
 const std::vector<std::string>& choice_names<InitialPressure>();  ///< "zero" | "hydrostatic"
 template <>
 const std::vector<std::string>& choice_names<WallPressure>();  ///< "mirrored" | "extrapolated"
+template <>
+const std::vector<std::string>& choice_names<KernelKind>();  ///< "cubic" | "wendland"
 
 template <class E>
 std::string choice_name(E e) {
@@ -140,9 +148,12 @@ struct SimParams {
     /// δ of the diffusion term: 0.1, as Molteni & Colagrossi, Fourtakas et al. and DualSPHysics.
     Real delta = 0.1;
     InitialPressure initial_pressure = InitialPressure::Zero;
+    KernelKind kernel = KernelKind::Cubic;
+    /// h/d: 2 (h = 4r), the cubic spline's; the Wendland kernel may take a wider support.
+    Real support_factor = 2;
 
     Real spacing() const { return 2 * particle_radius; }        ///< d [m]
-    Real support() const { return 4 * particle_radius; }        ///< h [m]
+    Real support() const { return support_factor * spacing(); }  ///< h [m]
     Real tait_stiffness() const { return rest_density * speed_of_sound * speed_of_sound / gamma; }  ///< B [Pa]
 };
 
@@ -165,7 +176,7 @@ struct ParamRule {
 /// neither read nor write a field as the wrong type.
 using ParamMember = std::variant<Real SimParams::*, int SimParams::*, bool SimParams::*, Vec3 SimParams::*,
                                  Scheme SimParams::*, DensityModel SimParams::*, DensityDiffusion SimParams::*,
-                                 InitialPressure SimParams::*, WallPressure SimParams::*>;
+                                 InitialPressure SimParams::*, WallPressure SimParams::*, KernelKind SimParams::*>;
 
 /// The type of the field a member pointer names: MemberType<DensityModel SimParams::*> is DensityModel.
 template <class M>

@@ -93,7 +93,7 @@ class ProbeSet {
     std::vector<ProbeSettings> m_probes;
     Box m_domain;
     Real m_radius;
-    CubicSplineKernel m_kernel;
+    SmoothingKernel m_kernel;
     std::unique_ptr<NeighborGrid> m_grid;  ///< over the sampled positions, rebuilt by every sample()
 };
 

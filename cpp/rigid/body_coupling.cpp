@@ -88,7 +88,7 @@ void BodyCoupling::extrapolate_pressures(const FluidState& fluid, BoundarySet& b
 }
 
 void BodyCoupling::compute_forces(const FluidState& fluid, BoundarySet& bs) const {
-    const CubicSplineKernel& W = m_constants.kernel;
+    const SmoothingKernel& W = m_constants.kernel;
     const AkinciTerms akinci = m_constants.akinci_terms();
     const BoundaryPressure pressure = m_constants.boundary_pressure(bs);
     const Real m = m_constants.mass;

@@ -109,7 +109,7 @@ bool MovingBox::enforce(Vec3& x, Vec3& v) const {
     return true;
 }
 
-std::vector<Real> akinci_volumes(const std::vector<Vec3>& x, const CubicSplineKernel& kernel) {
+std::vector<Real> akinci_volumes(const std::vector<Vec3>& x, const SmoothingKernel& kernel) {
     std::vector<Real> volume(x.size(), 0);
     if (x.empty()) return volume;
     Box bounds{x[0], x[0]};

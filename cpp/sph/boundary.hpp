@@ -86,6 +86,6 @@ struct MovingHull {
 std::vector<Vec3> sample_box_surface(const Box& box, Real spacing, bool open_top);
 
 /// Akinci volumes V_b = 1 / Σ_k W(|x_b − x_k|) over all the points `x` (B,).
-std::vector<Real> akinci_volumes(const std::vector<Vec3>& x, const CubicSplineKernel& kernel);
+std::vector<Real> akinci_volumes(const std::vector<Vec3>& x, const SmoothingKernel& kernel);
 
 }  // namespace itsph

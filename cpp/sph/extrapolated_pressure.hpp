@@ -15,7 +15,7 @@ namespace itsph {
 
 /// p_k of boundary particle k at xk, over its fluid neighbours (row `row` of `nbrs`).
 inline Real extrapolated_pressure(const Vec3& xk, const FluidState& fluid, const NeighborList& nbrs, std::size_t row,
-                                  const CubicSplineKernel& W, const Vec3& gravity) {
+                                  const SmoothingKernel& W, const Vec3& gravity) {
     Real sum_pw = 0, sum_w = 0;
     for (Index n = nbrs.begin(row); n < nbrs.end(row); ++n) {
         const Index i = nbrs.indices[n];

@@ -10,7 +10,7 @@
 namespace itsph {
 
 
-Real lattice_kernel_sum(const CubicSplineKernel& kernel, Real spacing) {
+Real lattice_kernel_sum(const SmoothingKernel& kernel, Real spacing) {
     const int n = static_cast<int>(std::ceil(kernel.h() / spacing)) + 1;
     Real sum = 0;
     for (int i = -n; i <= n; ++i)
@@ -20,7 +20,7 @@ Real lattice_kernel_sum(const CubicSplineKernel& kernel, Real spacing) {
 }
 
 WcsphConstants::WcsphConstants(const SimParams& p)
-    : kernel(p.support()),
+    : kernel(p.support(), p.kernel),
       mass(p.rest_density / lattice_kernel_sum(kernel, p.spacing())),
       rest_density(p.rest_density),
       stiffness(p.tait_stiffness()),
@@ -85,11 +85,12 @@ inline __m128d select(__m128d mask, __m128d a, __m128d b) {  // mask ? a : b
 #endif
 
 /// The kernel constants, spelled out so that the vector code below evaluates
-/// CubicSplineKernel::w and ::grad_w operation for operation (same results, bit for bit).
+/// SmoothingKernel::w and ::grad_w operation for operation (same results, bit for bit).
 struct KernelTerms {
-    explicit KernelTerms(const CubicSplineKernel& W)
-        : h(W.h()), inv_h(W.inv_h()), h2(W.h2()), sigma(W.sigma()), sigma2(sigma * 2), grad_sigma(W.grad_sigma()),
-          neg_grad_sigma(-grad_sigma) {}
+    explicit KernelTerms(const SmoothingKernel& W)
+        : wendland(W.wendland()), h(W.h()), inv_h(W.inv_h()), h2(W.h2()), sigma(W.sigma()), sigma2(sigma * 2),
+          grad_sigma(W.grad_sigma()), neg_grad_sigma(-grad_sigma) {}
+    bool wendland;
     Real h, inv_h, h2, sigma, sigma2, grad_sigma, neg_grad_sigma;
 
 #ifdef __SSE2__
@@ -97,6 +98,12 @@ struct KernelTerms {
     __m128d w(__m128d r2) const {
         const __m128d q = _mm_mul_pd(_mm_sqrt_pd(r2), _mm_set1_pd(inv_h));
         const __m128d one = _mm_set1_pd(1);
+        if (wendland) {  // σ (s2·s2·(1 + 4q)), s = 1 − q, s2 = s·s
+            const __m128d s = _mm_sub_pd(one, q), s2 = _mm_mul_pd(s, s);
+            const __m128d wq = _mm_mul_pd(_mm_set1_pd(sigma),
+                                          _mm_mul_pd(_mm_mul_pd(s2, s2), _mm_add_pd(one, _mm_mul_pd(_mm_set1_pd(4), q))));
+            return _mm_and_pd(_mm_cmple_pd(q, one), wq);
+        }
         // σ (6q·q·(q − 1) + 1)
         const __m128d wa = _mm_mul_pd(_mm_set1_pd(sigma),
                                       _mm_add_pd(_mm_mul_pd(_mm_mul_pd(_mm_mul_pd(_mm_set1_pd(6), q), q), _mm_sub_pd(q, one)), one));
@@ -111,10 +118,16 @@ struct KernelTerms {
     __m128d grad_factor(__m128d r2) const {
         const __m128d r = _mm_sqrt_pd(r2);
         const __m128d q = _mm_mul_pd(r, _mm_set1_pd(inv_h));
-        const __m128d da = _mm_mul_pd(_mm_mul_pd(_mm_set1_pd(grad_sigma), q), _mm_sub_pd(_mm_mul_pd(_mm_set1_pd(3), q), _mm_set1_pd(2)));
         const __m128d sq = _mm_sub_pd(_mm_set1_pd(1), q);
-        const __m128d db = _mm_mul_pd(_mm_mul_pd(_mm_set1_pd(neg_grad_sigma), sq), sq);
-        const __m128d dwdq = select(_mm_cmple_pd(q, _mm_set1_pd(0.5)), da, db);
+        __m128d dwdq;
+        if (wendland) {  // −20σ·q·(s·s·s)
+            dwdq = _mm_mul_pd(_mm_mul_pd(_mm_set1_pd(neg_grad_sigma), q), _mm_mul_pd(_mm_mul_pd(sq, sq), sq));
+        } else {
+            const __m128d da =
+                _mm_mul_pd(_mm_mul_pd(_mm_set1_pd(grad_sigma), q), _mm_sub_pd(_mm_mul_pd(_mm_set1_pd(3), q), _mm_set1_pd(2)));
+            const __m128d db = _mm_mul_pd(_mm_mul_pd(_mm_set1_pd(neg_grad_sigma), sq), sq);
+            dwdq = select(_mm_cmple_pd(q, _mm_set1_pd(0.5)), da, db);
+        }
         const __m128d factor = _mm_div_pd(dwdq, _mm_mul_pd(r, _mm_set1_pd(h)));
         const __m128d ok = _mm_and_pd(_mm_cmplt_pd(r2, _mm_set1_pd(h2)), _mm_cmpneq_pd(r2, _mm_setzero_pd()));
         return _mm_and_pd(ok, factor);
@@ -132,7 +145,7 @@ inline __m128d dot3(__m128d ax, __m128d ay, __m128d az, __m128d bx, __m128d by, 
 
 /// The terms of one pair (i, j) shared by the scalar loops: ∇W_ij, v_ij, v_ij·x_ij and |x_ij|².
 struct ScalarPair {
-    ScalarPair(const Vec3& xi, const Vec3& vi, const Vec3& xj, const Vec3& vj, const CubicSplineKernel& W)
+    ScalarPair(const Vec3& xi, const Vec3& vi, const Vec3& xj, const Vec3& vj, const SmoothingKernel& W)
         : xij(xi - xj), vij(vi - vj), r2(xij.squaredNorm()), f(W.grad_factor(r2)), grad(xij * f), vdx(vij.dot(xij)) {}
     Real rate() const { return vij.dot(grad); }  ///< v_ij·∇W_ij, the pair's term of Eq. 1
     Vec3 xij, vij;
@@ -190,7 +203,7 @@ inline PairTerms pair_terms(const Vec3* xs, const Vec3* vs, Index j0, Index j1, 
 void compute_density_pressure(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
                               const NeighborList& boundary_nbrs, const std::vector<Index>* rows,
                               const WcsphConstants& k) {
-    const CubicSplineKernel& W = k.kernel;
+    const SmoothingKernel& W = k.kernel;
     const KernelTerms K(W);
     (void)K;
     parallel_for_dynamic(fluid_nbrs.rows(), 512, [&](std::size_t r) {
@@ -268,7 +281,7 @@ template <class PRho2>
 void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
                         const NeighborList& boundary_nbrs, const std::vector<Index>* rows, const WcsphConstants& k,
                         PRho2&& pr2) {
-    const CubicSplineKernel& W = k.kernel;
+    const SmoothingKernel& W = k.kernel;
     const KernelTerms K(W);
     (void)K;
     const Real h = W.h();
@@ -365,7 +378,7 @@ void compute_accelerations(FluidState& fluid, const BoundarySet& boundary, const
 void compute_density_rates(const FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
                            const NeighborList& boundary_nbrs, const std::vector<Index>* rows,
                            const WcsphConstants& k, std::vector<Real>& drho) {
-    const CubicSplineKernel& W = k.kernel;
+    const SmoothingKernel& W = k.kernel;
     const KernelTerms K(W);
     (void)K;
     const DensityDiffusionTerms& diffusion = k.diffusion;

@@ -30,7 +30,7 @@ namespace itsph {
 struct WcsphConstants {
     explicit WcsphConstants(const SimParams& p);
 
-    CubicSplineKernel kernel;
+    SmoothingKernel kernel;
     Real mass;          ///< fluid particle mass m = ρ0 / Σ W on the initial lattice [kg]
     Real rest_density;  ///< ρ0 [kg/m^3]
     Real stiffness;     ///< B [Pa]
@@ -57,7 +57,7 @@ struct WcsphConstants {
 };
 
 /// Σ_j W(|x_j|) over an infinite cubic lattice of spacing d with support h.
-Real lattice_kernel_sum(const CubicSplineKernel& kernel, Real spacing);
+Real lattice_kernel_sum(const SmoothingKernel& kernel, Real spacing);
 
 /// ρ and p of the particles in `rows` (all when null), Eq. 9 and Tait.
 void compute_density_pressure(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,

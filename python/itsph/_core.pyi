@@ -142,6 +142,14 @@ class SimParams:
     def initial_pressure(self, arg1: str) -> None:
         ...
     @property
+    def kernel(self) -> str:
+        """
+        the smoothing kernel W: cubic (the cubic spline, Monaghan 1992) or wendland (Wendland C2)
+        """
+    @kernel.setter
+    def kernel(self, arg1: str) -> None:
+        ...
+    @property
     def lambda_c(self) -> float:
         """
         acoustic factor λ_c: Δt ≤ λ_c h/c; its default depends on the scheme [-]
@@ -176,7 +184,7 @@ class SimParams:
     @property
     def particle_radius(self) -> float:
         """
-        particle radius r; spacing d = 2r, kernel support h = 4r (a scene sets it from its particle count) [m]
+        particle radius r; spacing d = 2r, kernel support h = support_factor d (a scene sets it from its particle count) [m]
         """
     @particle_radius.setter
     def particle_radius(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -221,8 +229,16 @@ class SimParams:
     @property
     def support(self) -> float:
         """
-        h = 4r [m]
+        h = support_factor · 2r [m]
         """
+    @property
+    def support_factor(self) -> float:
+        """
+        kernel support h in spacings d = 2r (2: h = 4r); the neighbour search, the time-step conditions (λ h) and the viscosity (α h c) follow h [d]
+        """
+    @support_factor.setter
+    def support_factor(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
     @property
     def viscosity(self) -> float:
         """
@@ -462,7 +478,7 @@ class World:
         ...
     def compute_density_rates(self) -> numpy.typing.NDArray[numpy.float64]:
         """
-        the accelerations stage of every particle with dρ/dt (Eq. 1 and the density diffusion of the continuity model), returned as a new (N,) array [kg/m^3/s]
+        dρ/dt of every particle (Eq. 1 and the density diffusion of the continuity model) from the current positions, velocities and densities, returned as a new (N,) array [kg/m^3/s]
         """
     def find_neighbors(self) -> None:
         ...
@@ -772,15 +788,15 @@ def find_neighbors(query: typing.Any, points: typing.Any, h: typing.SupportsFloa
     """
     CSR neighbour lists of query points (or the subset `rows`) among points, |x_ij| < h
     """
-def kernel_grad_w(x: typing.Any, h: typing.SupportsFloat | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
+def kernel_grad_w(x: typing.Any, h: typing.SupportsFloat | typing.SupportsIndex, kernel: str = 'cubic') -> numpy.typing.NDArray[numpy.float64]:
     """
-    cubic spline gradient at offsets x (N, 3)
+    ∇W at offsets x (N, 3), kernel 'cubic' or 'wendland' of support h
     """
-def kernel_w(r: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], h: typing.SupportsFloat | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
+def kernel_w(r: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], h: typing.SupportsFloat | typing.SupportsIndex, kernel: str = 'cubic') -> numpy.typing.NDArray[numpy.float64]:
     """
-    cubic spline W(r) for distances r (flattened)
+    W(r) for distances r (flattened), kernel 'cubic' or 'wendland' of support h
     """
-def lattice_kernel_sum(h: typing.SupportsFloat | typing.SupportsIndex, spacing: typing.SupportsFloat | typing.SupportsIndex) -> float:
+def lattice_kernel_sum(h: typing.SupportsFloat | typing.SupportsIndex, spacing: typing.SupportsFloat | typing.SupportsIndex, kernel: str = 'cubic') -> float:
     ...
 def parameter_table() -> list:
     """
