@@ -1,4 +1,6 @@
 """A tank of water at rest: hydrostatic pressure, no leakage, exact mass (analytic oracle)."""
+import functools
+
 import numpy as np
 import pytest
 
@@ -64,19 +66,17 @@ def test_tank_at_rest_has_hydrostatic_pressure(scheme):
         assert sim.stats["avg_active_fraction"] < 0.5  # most particles sleep at any step
 
 
-@pytest.mark.xfail(strict=True, reason="continuity + Fourtakas diffusion reads p 5.6% above rho0 g d in every bin "
-                   "(1500 particles to 2 s, global; it rang at +10...+47% before dρ/dt took the step's new "
-                   "velocities); see bench/validation/REPORT.md. Strict: when it passes, drop this mark.")
-@pytest.mark.parametrize("scheme", ["global", "individual"])
-def test_continuity_tank_is_hydrostatic_within_1_percent(scheme):
-    """Issue 15's tank target under density_model = continuity (Fourtakas diffusion, hydrostatic
-    start): averaged over the last half second of two, p within 1% of rho0 g d in three depth
-    bins away from the walls, d from the level mass conservation gives, and the kinetic energy of
-    the last half second below half that of the first. Catches a continuity density that drifts
-    from hydrostatic (a non-conservative or mis-signed boundary term, diffusion of the hydrostatic
-    gradient) and a tank that keeps ringing."""
+@functools.lru_cache(maxsize=None)
+def continuity_tank(scheme):
+    """The tank under density_model = continuity (Fourtakas diffusion, hydrostatic start), 1500
+    particles to 2 s: p/(rho0 g d) - 1 averaged over the last half second in three depth bins away
+    from the walls (d from the level mass conservation gives), the kinetic energy per unit mass
+    every 0.01 s, and the guard's corrections. The individual scheme with the acoustic cap
+    lambda_c = 0.2 (the global scheme's; its own default 0 lets a particle at rest step dt_max,
+    c dt / h = 2.5, and the tank rings: measured KE 3.8e-3 J/kg, p -3...-4%)."""
+    extra = dict(lambda_c=0.2) if scheme == "individual" else {}
     scene = itsph.Scene.builtin("hydrostatic-tank", particles=1500, scheme=scheme, density_model="continuity",
-                                density_diffusion="fourtakas", initial_pressure="hydrostatic")
+                                density_diffusion="fourtakas", initial_pressure="hydrostatic", **extra)
     sim = itsph.Simulation(scene)
     p = sim.params
     h = p.support
@@ -96,7 +96,38 @@ def test_continuity_tank_is_hydrostatic_within_1_percent(scheme):
                 sums[k] += np.array(sim.pressures)[sel].sum()
                 refs[k] += (p.rest_density * G * depth[sel]).sum()
     rel = sums / refs - 1
-    print(f"continuity tank, {scheme}: pressure / (rho0 g d) - 1 = {np.round(rel, 4)}, "
-          f"KE first/last half second {np.mean(ke[:50]):.2e} / {np.mean(ke[-50:]):.2e} J/kg")
+    print(f"continuity tank, {scheme}: pressure / (rho0 g d) - 1 = {np.round(rel, 4)}, KE per 0.5 s "
+          f"{[f'{np.mean(ke[k:k + 50]):.2e}' for k in range(0, len(ke), 50)]} J/kg, "
+          f"corrections {sim.stats['boundary_corrections']}")
+    return rel, np.array(ke), sim.stats["boundary_corrections"]
+
+
+@pytest.mark.parametrize("scheme", ["global", "individual"])
+def test_continuity_tank_settles_near_hydrostatic(scheme):
+    """Under the continuity model the tank stays near hydrostatic and its kinetic energy stays
+    low: p within 10% of rho0 g d in every bin (measured +5.8...+6.9% global, +6.3...+7.6%
+    individual), KE over the last half second below 1e-3 J/kg (measured 3.1e-4 and 3.3e-4), no guard
+    correction. Catches dρ/dt taken from v(t) instead of the step's new velocities (forward
+    Euler for ρ and v, every acoustic mode amplified: measured +10...+19% and KE 5.8e-3 global,
+    +47% and 1.7e-2 with 16,470 corrections individual), and a non-conservative or mis-signed
+    boundary term of dρ/dt (the column sinks into the floor or lifts off it)."""
+    rel, ke, corrections = continuity_tank(scheme)
+    assert np.all(np.abs(rel) < 0.10)
+    assert np.mean(ke[-50:]) < 1e-3
+    assert corrections == 0
+
+
+@pytest.mark.xfail(strict=True, reason="continuity + Fourtakas diffusion reads p +5.8...+6.9% (global) and "
+                   "+6.3...+7.6% (individual) of rho0 g d, and its KE does not halve (3.5e-4 -> 3.1e-4 J/kg); "
+                   "it rang at +10...+47% before dρ/dt took the step's new velocities; see "
+                   "bench/validation/REPORT.md. Strict: when it passes, drop this mark.")
+@pytest.mark.parametrize("scheme", ["global", "individual"])
+def test_continuity_tank_is_hydrostatic_within_1_percent(scheme):
+    """Issue 15's tank target under density_model = continuity (the run of continuity_tank): p
+    within 1% of rho0 g d in three depth bins away from the walls, d from the level mass
+    conservation gives, and the kinetic energy of the last half second below half that of the
+    first. Catches a continuity density that drifts from hydrostatic (a non-conservative or
+    mis-signed boundary term, diffusion of the hydrostatic gradient) and a tank that keeps ringing."""
+    rel, ke, _ = continuity_tank(scheme)
     assert np.all(np.abs(rel) < 0.01)
     assert np.mean(ke[-50:]) < 0.5 * np.mean(ke[:50])

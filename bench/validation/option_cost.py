@@ -21,6 +21,10 @@ OPTIONS = {
     "summation+adami walls": dict(wall_pressure="extrapolated"),
     "continuity+fourtakas+adami walls": dict(density_model="continuity", density_diffusion="fourtakas",
                                              wall_pressure="extrapolated"),
+    "wendland": dict(kernel="wendland"),
+    "wendland, support 3d": dict(kernel="wendland", support_factor=3),
+    "continuity+fourtakas, wendland": dict(density_model="continuity", density_diffusion="fourtakas",
+                                           kernel="wendland"),
 }
 
 

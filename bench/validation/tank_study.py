@@ -27,6 +27,12 @@ OPTIONS = {
     "summation+adami walls": dict(wall_pressure="extrapolated"),
     "continuity+fourtakas+adami walls": dict(density_model="continuity", density_diffusion="fourtakas",
                                              initial_pressure="hydrostatic", wall_pressure="extrapolated"),
+    "wendland": dict(kernel="wendland"),
+    "continuity+fourtakas, wendland": dict(density_model="continuity", density_diffusion="fourtakas",
+                                           initial_pressure="hydrostatic", kernel="wendland"),
+    "continuity+fourtakas, individual acoustic cap": dict(density_model="continuity", density_diffusion="fourtakas",
+                                                          initial_pressure="hydrostatic", lambda_c=0.2),
+    "summation, individual acoustic cap": dict(lambda_c=0.2),
 }
 
 
