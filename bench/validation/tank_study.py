@@ -1,6 +1,6 @@
 """The hydrostatic tank under each density model and wall option (issue 15, target 3).
 
-    python bench/validation/tank_study.py [--particles 3000] [--until 3]
+    python bench/validation/tank_study.py [--particles 3000] [--until 3] [--window 1] [--margin-spacings M]
 
 A tank of water at rest (the built-in hydrostatic-tank), per option and scheme: the pressure
 averaged over the last second in three depth bins away from the walls against ρ0 g d, with d
@@ -33,10 +33,21 @@ OPTIONS = {
     "continuity+fourtakas, individual acoustic cap": dict(density_model="continuity", density_diffusion="fourtakas",
                                                           initial_pressure="hydrostatic", lambda_c=0.2),
     "summation, individual acoustic cap": dict(lambda_c=0.2),
+    "wendland, support 3d": dict(kernel="wendland", support_factor=3),
+    "continuity+fourtakas, wendland, support 3d": dict(density_model="continuity", density_diffusion="fourtakas",
+                                                       initial_pressure="hydrostatic", kernel="wendland",
+                                                       support_factor=3),
+    "continuity+fourtakas, gamma_b 1.0": dict(density_model="continuity", density_diffusion="fourtakas",
+                                              initial_pressure="hydrostatic", boundary_volume_factor=1.0),
+    "continuity+fourtakas, gamma_b 0.5": dict(density_model="continuity", density_diffusion="fourtakas",
+                                              initial_pressure="hydrostatic", boundary_volume_factor=0.5),
 }
 
 
-def run(particles: int, until: float, scheme: str, settings: dict) -> dict:
+def run(particles: int, until: float, scheme: str, settings: dict, window: float = 1.0,
+        margin_spacings: float | None = None) -> dict:
+    """The pressure is averaged over the last `window` seconds, in bins `margin` from the walls,
+    the floor and the surface: 2h, or margin_spacings d (for kernels of another support)."""
     import itsph
     scene = itsph.Scene.builtin("hydrostatic-tank", particles=particles, scheme=scheme, **settings)
     sim = itsph.Simulation(scene)
@@ -45,7 +56,8 @@ def run(particles: int, until: float, scheme: str, settings: dict) -> dict:
     lo, hi = np.array(scene.container.lo), np.array(scene.container.hi)
     area = (hi[0] - lo[0]) * (hi[2] - lo[2])
     surface = lo[1] + sim.world.total_mass / (p.rest_density * area)
-    edges = np.linspace(2 * h, surface - lo[1] - 2 * h, 4)
+    margin = 2 * h if margin_spacings is None else margin_spacings * 2 * p.particle_radius
+    edges = np.linspace(margin, surface - lo[1] - margin, 4)
     sums, refs = np.zeros(3), np.zeros(3)
     ke, windows = [], []
     start = time.perf_counter()
@@ -53,9 +65,9 @@ def run(particles: int, until: float, scheme: str, settings: dict) -> dict:
         sim.advance(min(until, sim.time + 0.01))
         x, v = np.array(sim.positions), np.array(sim.velocities)
         ke.append((sim.time, 0.5 * float(np.mean(np.sum(v * v, axis=1)))))
-        if sim.time > until - 1.0 - 1e-9:
+        if sim.time > until - window - 1e-9:
             depth = surface - x[:, 1]
-            away = np.all((x[:, [0, 2]] > lo[[0, 2]] + 2 * h) & (x[:, [0, 2]] < hi[[0, 2]] - 2 * h), axis=1)
+            away = np.all((x[:, [0, 2]] > lo[[0, 2]] + margin) & (x[:, [0, 2]] < hi[[0, 2]] - margin), axis=1)
             pr = np.array(sim.pressures)
             for k in range(3):
                 sel = away & (depth >= edges[k]) & (depth < edges[k + 1])
@@ -77,12 +89,15 @@ def main(argv=None) -> int:
     ap.add_argument("--until", type=float, default=3.0)
     ap.add_argument("--options", nargs="*", default=list(OPTIONS))
     ap.add_argument("--schemes", nargs="*", default=["global", "individual"])
+    ap.add_argument("--window", type=float, default=1.0, help="seconds at the end the pressure is averaged over")
+    ap.add_argument("--margin-spacings", type=float, help="bins this many spacings d from walls, floor and "
+                    "surface (default 2h)")
     ap.add_argument("--json", help="write the results here")
     a = ap.parse_args(argv)
     out = {}
     for name in a.options:
         for scheme in a.schemes:
-            r = run(a.particles, a.until, scheme, OPTIONS[name])
+            r = run(a.particles, a.until, scheme, OPTIONS[name], a.window, a.margin_spacings)
             out[f"{name} / {scheme}"] = r
             print(f"{name:34s} {scheme:10s} N={r['fluid']} p/(rho0 g d)-1 = {r['pressure_error']}, "
                   f"KE per 0.5 s [J/kg] = {' '.join(f'{k:.2e}' for k in r['ke_per_particle_J_per_kg'])}, "
