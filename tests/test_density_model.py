@@ -92,3 +92,35 @@ def test_unknown_density_model_names_field_and_value():
     """Catches a choice setting that accepts a misspelt value silently."""
     with pytest.raises(ValueError, match="density_diffusion must be 'none', 'molteni' or 'fourtakas', got 'fourtaka'"):
         make_params(density_diffusion="fourtaka")
+
+
+@pytest.mark.parametrize("scheme", ["global", "individual"])
+def test_continuity_step_takes_the_rate_from_the_new_velocities(scheme):
+    """One step under the continuity model: ρ(t + Δt) = ρ(t) + Δt dρ/dt with dρ/dt (Eq. 1 and
+    Fourtakas' diffusion) at x(t) but with v(t + Δt) = v(t) + Δt a(t), against the references to
+    1e-10 (the first step: every particle active, Δt' = Δt, under both schemes). Catches the
+    forward-Euler order, dρ/dt from v(t), which amplifies every acoustic mode and made the tank
+    ring (measured here: it misses the reference by 0.046-0.051 of the largest density change)."""
+    x, v, xb = cloud(6)
+    c, delta = 20.0, 0.1
+    params = make_params(particle_radius=R, speed_of_sound=c, density_model="continuity", scheme=scheme,
+                         density_diffusion="fourtakas", initial_pressure="hydrostatic", reorder_every=0)
+    w = _core.World(params, DOMAIN, x, v, xb)
+    rho0 = np.array(w.densities)
+    w.build_grid()
+    w.find_neighbors()
+    w.compute_density_pressure()
+    w.compute_accelerations()
+    a = np.array(w.accelerations)
+    w.step()
+    dt = w.time
+    psi = ref.boundary_psi(np.array(w.boundary_volumes), 1000.0)
+    m = ref.lattice_mass(1000.0, H, 2 * R)
+    xb_ = np.array(w.boundary_positions)
+    diffusion = ref.density_diffusion(x, rho0, m, H, c, delta, "fourtakas")
+    new = ref.density_rate(x, v + dt * a, xb_, np.zeros_like(xb_), psi, m, H) + diffusion
+    old = ref.density_rate(x, v, xb_, np.zeros_like(xb_), psi, m, H) + diffusion
+    change = np.array(w.densities) - rho0
+    assert rel_err(change, dt * new) < 1e-10
+    print(f"{scheme}: forward-Euler order off by {rel_err(dt * old, dt * new):.3g} of the change")
+    assert rel_err(dt * old, dt * new) > 1e-3  # the two orders differ here
