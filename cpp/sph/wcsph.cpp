@@ -10,7 +10,7 @@
 namespace itsph {
 
 
-Real lattice_kernel_sum(const CubicSplineKernel& kernel, Real spacing) {
+Real lattice_kernel_sum(const SmoothingKernel& kernel, Real spacing) {
     const int n = static_cast<int>(std::ceil(kernel.h() / spacing)) + 1;
     Real sum = 0;
     for (int i = -n; i <= n; ++i)
@@ -20,7 +20,7 @@ Real lattice_kernel_sum(const CubicSplineKernel& kernel, Real spacing) {
 }
 
 WcsphConstants::WcsphConstants(const SimParams& p)
-    : kernel(p.support()),
+    : kernel(p.support(), p.kernel),
       mass(p.rest_density / lattice_kernel_sum(kernel, p.spacing())),
       rest_density(p.rest_density),
       stiffness(p.tait_stiffness()),
@@ -85,11 +85,12 @@ inline __m128d select(__m128d mask, __m128d a, __m128d b) {  // mask ? a : b
 #endif
 
 /// The kernel constants, spelled out so that the vector code below evaluates
-/// CubicSplineKernel::w and ::grad_w operation for operation (same results, bit for bit).
+/// SmoothingKernel::w and ::grad_w operation for operation (same results, bit for bit).
 struct KernelTerms {
-    explicit KernelTerms(const CubicSplineKernel& W)
-        : h(W.h()), inv_h(W.inv_h()), h2(W.h2()), sigma(W.sigma()), sigma2(sigma * 2), grad_sigma(W.grad_sigma()),
-          neg_grad_sigma(-grad_sigma) {}
+    explicit KernelTerms(const SmoothingKernel& W)
+        : wendland(W.wendland()), h(W.h()), inv_h(W.inv_h()), h2(W.h2()), sigma(W.sigma()), sigma2(sigma * 2),
+          grad_sigma(W.grad_sigma()), neg_grad_sigma(-grad_sigma) {}
+    bool wendland;
     Real h, inv_h, h2, sigma, sigma2, grad_sigma, neg_grad_sigma;
 
 #ifdef __SSE2__
@@ -97,6 +98,12 @@ struct KernelTerms {
     __m128d w(__m128d r2) const {
         const __m128d q = _mm_mul_pd(_mm_sqrt_pd(r2), _mm_set1_pd(inv_h));
         const __m128d one = _mm_set1_pd(1);
+        if (wendland) {  // σ (s2·s2·(1 + 4q)), s = 1 − q, s2 = s·s
+            const __m128d s = _mm_sub_pd(one, q), s2 = _mm_mul_pd(s, s);
+            const __m128d wq = _mm_mul_pd(_mm_set1_pd(sigma),
+                                          _mm_mul_pd(_mm_mul_pd(s2, s2), _mm_add_pd(one, _mm_mul_pd(_mm_set1_pd(4), q))));
+            return _mm_and_pd(_mm_cmple_pd(q, one), wq);
+        }
         // σ (6q·q·(q − 1) + 1)
         const __m128d wa = _mm_mul_pd(_mm_set1_pd(sigma),
                                       _mm_add_pd(_mm_mul_pd(_mm_mul_pd(_mm_mul_pd(_mm_set1_pd(6), q), q), _mm_sub_pd(q, one)), one));
@@ -111,10 +118,16 @@ struct KernelTerms {
     __m128d grad_factor(__m128d r2) const {
         const __m128d r = _mm_sqrt_pd(r2);
         const __m128d q = _mm_mul_pd(r, _mm_set1_pd(inv_h));
-        const __m128d da = _mm_mul_pd(_mm_mul_pd(_mm_set1_pd(grad_sigma), q), _mm_sub_pd(_mm_mul_pd(_mm_set1_pd(3), q), _mm_set1_pd(2)));
         const __m128d sq = _mm_sub_pd(_mm_set1_pd(1), q);
-        const __m128d db = _mm_mul_pd(_mm_mul_pd(_mm_set1_pd(neg_grad_sigma), sq), sq);
-        const __m128d dwdq = select(_mm_cmple_pd(q, _mm_set1_pd(0.5)), da, db);
+        __m128d dwdq;
+        if (wendland) {  // −20σ·q·(s·s·s)
+            dwdq = _mm_mul_pd(_mm_mul_pd(_mm_set1_pd(neg_grad_sigma), q), _mm_mul_pd(_mm_mul_pd(sq, sq), sq));
+        } else {
+            const __m128d da =
+                _mm_mul_pd(_mm_mul_pd(_mm_set1_pd(grad_sigma), q), _mm_sub_pd(_mm_mul_pd(_mm_set1_pd(3), q), _mm_set1_pd(2)));
+            const __m128d db = _mm_mul_pd(_mm_mul_pd(_mm_set1_pd(neg_grad_sigma), sq), sq);
+            dwdq = select(_mm_cmple_pd(q, _mm_set1_pd(0.5)), da, db);
+        }
         const __m128d factor = _mm_div_pd(dwdq, _mm_mul_pd(r, _mm_set1_pd(h)));
         const __m128d ok = _mm_and_pd(_mm_cmplt_pd(r2, _mm_set1_pd(h2)), _mm_cmpneq_pd(r2, _mm_setzero_pd()));
         return _mm_and_pd(ok, factor);
@@ -132,7 +145,7 @@ inline __m128d dot3(__m128d ax, __m128d ay, __m128d az, __m128d bx, __m128d by, 
 
 /// The terms of one pair (i, j) shared by the scalar loops: ∇W_ij, v_ij, v_ij·x_ij and |x_ij|².
 struct ScalarPair {
-    ScalarPair(const Vec3& xi, const Vec3& vi, const Vec3& xj, const Vec3& vj, const CubicSplineKernel& W)
+    ScalarPair(const Vec3& xi, const Vec3& vi, const Vec3& xj, const Vec3& vj, const SmoothingKernel& W)
         : xij(xi - xj), vij(vi - vj), r2(xij.squaredNorm()), f(W.grad_factor(r2)), grad(xij * f), vdx(vij.dot(xij)) {}
     Real rate() const { return vij.dot(grad); }  ///< v_ij·∇W_ij, the pair's term of Eq. 1
     Vec3 xij, vij;
@@ -190,7 +203,7 @@ inline PairTerms pair_terms(const Vec3* xs, const Vec3* vs, Index j0, Index j1, 
 void compute_density_pressure(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
                               const NeighborList& boundary_nbrs, const std::vector<Index>* rows,
                               const WcsphConstants& k) {
-    const CubicSplineKernel& W = k.kernel;
+    const SmoothingKernel& W = k.kernel;
     const KernelTerms K(W);
     (void)K;
     parallel_for_dynamic(fluid_nbrs.rows(), 512, [&](std::size_t r) {
@@ -243,13 +256,32 @@ void compute_density_pressure(FluidState& fluid, const BoundarySet& boundary, co
 
 namespace {
 
-/// The acceleration loop; pr2(j) gives p_j / ρ_j². With drho, also dρ/dt per row (Eq. 1):
-/// the same pairs, (v_i − v_j)·∇W_ij = f (v_ij·x_ij) with ∇W_ij = f x_ij.
+/// Row r of a neighbour list: its particle i, x_i, v_i, ρ_i, the range of its neighbours and
+/// (with SSE2) x_i, v_i broadcast to both lanes.
+struct RowStart {
+    RowStart(const FluidState& fluid, const NeighborList& nbrs, const std::vector<Index>* rows, std::size_t r)
+        : i(rows ? (*rows)[r] : static_cast<Index>(r)), xi(fluid.x[i]), vi(fluid.v[i]), rhoi(fluid.rho[i]),
+          begin(nbrs.begin(r)), end(nbrs.end(r)) {
+#ifdef __SSE2__
+        px = _mm_set1_pd(xi[0]), py = _mm_set1_pd(xi[1]), pz = _mm_set1_pd(xi[2]);
+        ux = _mm_set1_pd(vi[0]), uy = _mm_set1_pd(vi[1]), uz = _mm_set1_pd(vi[2]);
+#endif
+    }
+    Index i;
+    Vec3 xi, vi;
+    Real rhoi;
+    Index begin, end;
+#ifdef __SSE2__
+    __m128d px, py, pz, ux, uy, uz;
+#endif
+};
+
+/// The acceleration loop; pr2(j) gives p_j / ρ_j².
 template <class PRho2>
 void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
                         const NeighborList& boundary_nbrs, const std::vector<Index>* rows, const WcsphConstants& k,
-                        PRho2&& pr2, Real* drho) {
-    const CubicSplineKernel& W = k.kernel;
+                        PRho2&& pr2) {
+    const SmoothingKernel& W = k.kernel;
     const KernelTerms K(W);
     (void)K;
     const Real h = W.h();
@@ -257,23 +289,18 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
     const Real visc = 2 * k.alpha * h * k.sound_speed;   // ν (ρ_i + ρ_j)
     const AkinciTerms akinci = k.akinci_terms();
     const BoundaryPressure boundary_pressure = k.boundary_pressure(boundary);
-    const DensityDiffusionTerms& diffusion = k.diffusion;
-    const bool diffuse = drho && diffusion.active();
     parallel_for_dynamic(fluid_nbrs.rows(), 512, [&](std::size_t r) {
-        const Index i = rows ? (*rows)[r] : static_cast<Index>(r);
-        const Vec3 xi = fluid.x[i];
-        const Vec3 vi = fluid.v[i];
-        const Real rhoi = fluid.rho[i];
+        const RowStart row(fluid, fluid_nbrs, rows, r);
+        const Index i = row.i;
+        const Vec3 xi = row.xi, vi = row.vi;
+        const Real rhoi = row.rhoi;
         const Real pi_rho2 = fluid.p[i] / (rhoi * rhoi);
         Vec3 a_fluid = Vec3::Zero();  // Σ_j (...) ∇W_ij, times −m below
-        Real rate_fluid = 0, rate_boundary = 0;  // Σ_j v_ij·∇W_ij, Σ_k Ψ_k v_ik·∇W_ik
-        Real diffusion_sum = 0;                  // Σ_j (ρ_j − ρ_i − ρ^H_ji) f_ij / ρ_j (D_i / scale)
-        Index n = fluid_nbrs.begin(r);
-        const Index fe = fluid_nbrs.end(r);
+        Index n = row.begin;
+        const Index fe = row.end;
         const Index* fidx = fluid_nbrs.indices.data();
 #ifdef __SSE2__
-        const __m128d px = _mm_set1_pd(xi[0]), py = _mm_set1_pd(xi[1]), pz = _mm_set1_pd(xi[2]);
-        const __m128d ux = _mm_set1_pd(vi[0]), uy = _mm_set1_pd(vi[1]), uz = _mm_set1_pd(vi[2]);
+        const __m128d px = row.px, py = row.py, pz = row.pz, ux = row.ux, uy = row.uy, uz = row.uz;
         const __m128d sign = _mm_set1_pd(-0.0);
         const __m128d eps = _mm_set1_pd(eps_h2);
         __m128d acc_xy = _mm_setzero_pd();  // (Σx, Σy), the same additions as a_fluid[0], a_fluid[1]
@@ -283,7 +310,7 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
             for (; n + 2 <= fe; n += 2) {
                 const Index j0 = fidx[n], j1 = fidx[n + 1];
                 const PairTerms t = pair_terms(fluid.x.data(), fluid.v.data(), j0, j1, px, py, pz, ux, uy, uz, K);
-                const __m128d r2 = t.r2, f = t.f, gx = t.gx, gy = t.gy, gz = t.gz, vdx = t.vdx;
+                const __m128d r2 = t.r2, gx = t.gx, gy = t.gy, gz = t.gz, vdx = t.vdx;
                 const __m128d rhoj = gather1(fluid.rho.data(), j0, j1);
                 __m128d coeff = _mm_add_pd(vpi, _mm_set_pd(pr2(j1), pr2(j0)));
                 // coeff += −(visc / (ρ_i + ρ_j)) · vx / (|x|² + εh²) where vx < 0
@@ -291,8 +318,6 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
                 const __m128d pi = _mm_div_pd(_mm_mul_pd(nu, vdx), _mm_add_pd(r2, eps));
                 coeff = select(_mm_cmplt_pd(vdx, _mm_setzero_pd()), _mm_add_pd(coeff, pi), coeff);
                 add_lanes(coeff, gx, gy, gz, acc_xy, acc_z);
-                if (drho) add_lanes(_mm_mul_pd(f, vdx), rate_fluid);
-                if (diffuse) add_lanes(diffusion.pair(vrhoi, rhoj, f, t.xx, t.xy, t.xz), diffusion_sum);
             }
         }
         a_fluid = Vec3(lane0(acc_xy), lane1(acc_xy), acc_z);
@@ -303,8 +328,6 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
             Real coeff = pi_rho2 + pr2(j);
             if (t.vdx < 0) coeff += -(visc / (rhoi + fluid.rho[j])) * t.vdx / (t.r2 + eps_h2);
             a_fluid += coeff * t.grad;
-            if (drho) rate_fluid += t.rate();
-            if (diffuse) diffusion_sum += diffusion.pair(rhoi, fluid.rho[j], t.f, t.xij);
         }
         // Eqs. 10–11 with every boundary neighbour k: −Ψ_k c_ik ∇W_ik (sph/akinci_boundary.hpp)
         Vec3 a_boundary = Vec3::Zero();  // Σ_k Ψ_k c_ik ∇W_ik, times −1 below
@@ -326,7 +349,6 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
                 const __m128d coeff = akinci_pair_coefficient(pr2, vrhoi, t.vdx, t.r2, akinci);
                 const __m128d psi = gather1(boundary.psi.data(), b0, b1);
                 add_lanes(_mm_mul_pd(psi, coeff), t.gx, t.gy, t.gz, bacc_xy, bacc_z);
-                if (drho) add_lanes(_mm_mul_pd(psi, _mm_mul_pd(t.f, t.vdx)), rate_boundary);
             }
             a_boundary = Vec3(lane0(bacc_xy), lane1(bacc_xy), bacc_z);
         }
@@ -336,11 +358,8 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
             const ScalarPair t(xi, vi, boundary.x[b], boundary.v[b], W);
             const Real coeff = akinci_pair_coefficient(boundary_pressure.pr2(b, pi_rho2, rhoi), rhoi, t.vdx, t.r2, akinci);
             a_boundary += (boundary.psi[b] * coeff) * t.grad;
-            if (drho) rate_boundary += boundary.psi[b] * t.rate();
         }
         fluid.a[i] = k.gravity - k.mass * a_fluid - a_boundary;
-        if (drho) drho[r] = k.mass * rate_fluid + rate_boundary;
-        if (diffuse) drho[r] += diffusion.scale * diffusion_sum;
     });
 }
 
@@ -348,14 +367,66 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
 
 void compute_accelerations(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
                            const NeighborList& boundary_nbrs, const std::vector<Index>* rows,
-                           const WcsphConstants& k, std::vector<Real>* drho) {
+                           const WcsphConstants& k) {
     // p_j / ρ_j² once per particle instead of once per pair (the same value); O(N)
     // divisions, against some 40 per evaluated row.
     std::vector<Real> p_rho2(fluid.size());
     parallel_for(fluid.size(), [&](std::size_t j) { p_rho2[j] = fluid.p[j] / (fluid.rho[j] * fluid.rho[j]); });
-    if (drho) drho->resize(fluid_nbrs.rows());
-    accelerations_impl(fluid, boundary, fluid_nbrs, boundary_nbrs, rows, k, [&](Index j) { return p_rho2[j]; },
-                       drho ? drho->data() : nullptr);
+    accelerations_impl(fluid, boundary, fluid_nbrs, boundary_nbrs, rows, k, [&](Index j) { return p_rho2[j]; });
+}
+
+void compute_density_rates(const FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
+                           const NeighborList& boundary_nbrs, const std::vector<Index>* rows,
+                           const WcsphConstants& k, std::vector<Real>& drho) {
+    const SmoothingKernel& W = k.kernel;
+    const KernelTerms K(W);
+    (void)K;
+    const DensityDiffusionTerms& diffusion = k.diffusion;
+    const bool diffuse = diffusion.active();
+    drho.resize(fluid_nbrs.rows());
+    parallel_for_dynamic(fluid_nbrs.rows(), 512, [&](std::size_t r) {
+        const RowStart row(fluid, fluid_nbrs, rows, r);
+        const Vec3 xi = row.xi, vi = row.vi;
+        const Real rhoi = row.rhoi;
+        Real rate_fluid = 0, rate_boundary = 0;  // Σ_j v_ij·∇W_ij, Σ_k Ψ_k v_ik·∇W_ik
+        Real diffusion_sum = 0;                  // Σ_j (ρ_j − ρ_i − ρ^H_ji) f_ij / ρ_j (D_i / scale)
+        Index n = row.begin;
+        const Index fe = row.end;
+        const Index* fidx = fluid_nbrs.indices.data();
+#ifdef __SSE2__
+        const __m128d px = row.px, py = row.py, pz = row.pz, ux = row.ux, uy = row.uy, uz = row.uz;
+        const __m128d vrhoi = _mm_set1_pd(rhoi);
+        for (; n + 2 <= fe; n += 2) {
+            const Index j0 = fidx[n], j1 = fidx[n + 1];
+            const PairTerms t = pair_terms(fluid.x.data(), fluid.v.data(), j0, j1, px, py, pz, ux, uy, uz, K);
+            add_lanes(_mm_mul_pd(t.f, t.vdx), rate_fluid);
+            if (diffuse)
+                add_lanes(diffusion.pair(vrhoi, gather1(fluid.rho.data(), j0, j1), t.f, t.xx, t.xy, t.xz), diffusion_sum);
+        }
+#endif
+        for (; n < fe; ++n) {
+            const Index j = fidx[n];
+            const ScalarPair t(xi, vi, fluid.x[j], fluid.v[j], W);
+            rate_fluid += t.rate();
+            if (diffuse) diffusion_sum += diffusion.pair(rhoi, fluid.rho[j], t.f, t.xij);
+        }
+        n = boundary_nbrs.begin(r);
+        const Index be = boundary_nbrs.end(r);
+        const Index* bidx = boundary_nbrs.indices.data();
+#ifdef __SSE2__
+        for (; n + 2 <= be; n += 2) {
+            const Index b0 = bidx[n], b1 = bidx[n + 1];
+            const PairTerms t = pair_terms(boundary.x.data(), boundary.v.data(), b0, b1, px, py, pz, ux, uy, uz, K);
+            add_lanes(_mm_mul_pd(gather1(boundary.psi.data(), b0, b1), _mm_mul_pd(t.f, t.vdx)), rate_boundary);
+        }
+#endif
+        for (; n < be; ++n) {
+            const Index b = bidx[n];
+            rate_boundary += boundary.psi[b] * ScalarPair(xi, vi, boundary.x[b], boundary.v[b], W).rate();
+        }
+        drho[r] = k.mass * rate_fluid + rate_boundary;
+        if (diffuse) drho[r] += diffusion.scale * diffusion_sum;
+    });
 }
 
 }  // namespace itsph
