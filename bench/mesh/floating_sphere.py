@@ -18,16 +18,28 @@ import itsph
 from itsph import mesh
 
 
+def cap_height(fraction: float) -> float:
+    """Height s / R of the cap holding `fraction` of a sphere's volume: s^2 (3 - s) / 4 = fraction."""
+    lo, hi = 0.0, 2.0
+    for _ in range(60):
+        mid = (lo + hi) / 2
+        lo, hi = (mid, hi) if mid * mid * (3 - mid) / 4 < fraction else (lo, mid)
+    return (lo + hi) / 2
+
+
 def floating_sphere(spacings: int, density: float, scheme: str = "global", diameter: float = 0.1,
-                    width: float = 2.0, depth: float = 1.0):
-    """A sphere mesh of `diameter` spanning `spacings` spacings, released with its centre at the surface of
-    water `depth` diameters deep in a tank `width` diameters wide. Returns (scene, tank width)."""
+                    width: float = 2.0, depth: float = 1.0, at_rest: bool = False, **settings):
+    """A sphere mesh of `diameter` spanning `spacings` spacings in water `depth` diameters deep in a tank
+    `width` diameters wide, released with its centre at the surface, or with `at_rest` at its Archimedes
+    draft (a cap of density/1000 of its volume below the surface). Returns (scene, tank width)."""
     d = diameter / spacings
     w, h = round(width * spacings) * d, round(depth * spacings) * d
-    scene = itsph.Scene.box_tank((0, 0, 0), (w, h + 1.5 * diameter, w), particle_radius=d / 2, scheme=scheme)
+    scene = itsph.Scene.box_tank((0, 0, 0), (w, h + 1.5 * diameter, w), particle_radius=d / 2, scheme=scheme,
+                                 **settings)
     scene.add_fluid_block((0, 0, 0), (w, h, w))
     scene.auto_speed_of_sound()
-    scene.add_mesh_body("sphere.obj", density=density, scale=diameter / 2, position=(w / 2, h, w / 2))
+    centre = h + diameter / 2 * (1 - cap_height(density / 1000)) if at_rest else h
+    scene.add_mesh_body("sphere.obj", density=density, scale=diameter / 2, position=(w / 2, centre, w / 2))
     return scene, w
 
 
