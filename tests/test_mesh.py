@@ -99,10 +99,12 @@ def test_fluid_inside_a_static_mesh_is_not_created():
 
 
 def test_surface_sampling_is_even_and_one_layer_deep():
-    """Boundary particles of the sphere and cube meshes: no two closer than 0.78 d, about one per d^2
-    of the layer's area (0.95-1.1), and all body_layer_depth r behind the surface (the cube's
-    exactly on its inset faces). Catches vertex-based or clumped sampling and a layer at the
-    surface or pushed through it."""
+    """Boundary particles of the sphere and cube meshes: no two closer than POISSON_DISTANCE d (0.65),
+    1.3-1.55 per d^2 of the layer's area (measured 1.39-1.45), no point of the layer (20000 random ones)
+    farther than 0.75 d from a particle (measured 0.74 d at most; the holes through which fluid leaked
+    into a floating sphere's layer were 0.64-0.72 d wide at 0.78 d), and all body_layer_depth r behind
+    the surface (the cube's exactly on its inset faces). Catches vertex-based or clumped sampling, a
+    layer with holes, and a layer at the surface or pushed through it."""
     d, depth = 0.01, 0.005
     for file, scale in ((SPHERE, 0.05), (CUBE, 0.1)):
         body = mesh.MeshBody(file, scale=scale, density=500)
@@ -112,7 +114,15 @@ def test_surface_sampling_is_even_and_one_layer_deep():
         inset = mesh.inset_vertices(body.vertices, body.triangles, depth)
         t = inset[body.triangles]
         area = np.linalg.norm(np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]), axis=1).sum() / 2
-        assert 0.95 < len(s) * d * d / area < 1.1, (file.name, len(s) * d * d / area)
+        assert 1.3 < len(s) * d * d / area < 1.55, (file.name, len(s) * d * d / area)
+        a, b, c = (t[:, k] for k in range(3))
+        rng = np.random.default_rng(0)
+        tri = rng.choice(len(t), 20000, p=np.linalg.norm(np.cross(b - a, c - a), axis=1) / (2 * area))
+        r1, r2 = np.sqrt(rng.random(20000)), rng.random(20000)
+        points = (1 - r1)[:, None] * a[tri] + (r1 * (1 - r2))[:, None] * b[tri] + (r1 * r2)[:, None] * c[tri]
+        hole = max(np.sqrt(np.min(np.sum(ref.pair_offsets(chunk, s) ** 2, axis=2), axis=1)).max()
+                   for chunk in np.array_split(points, 20))
+        assert hole < 0.75 * d, (file.name, hole / d)
         dist = ref.mesh_distances(s, body.vertices, body.triangles)
         w = ref.winding_numbers(s, body.vertices, body.triangles)
         assert np.all(w > 0.5)
@@ -296,3 +306,56 @@ def test_mesh_scene_continues_bit_exactly_from_a_checkpoint(tmp_path):
     again.advance(0.02)
     assert np.array_equal(sim.positions, again.positions)
     assert sim.bodies[0]["position"] == again.bodies[0]["position"]
+
+
+def in_bowl_cavity(x_file):
+    """Points (file frame of bowl.obj, unscaled) in the bowl's hollow: above its inner floor (y = 0.2), below
+    its rim (0.6) and inside its inner wall, radius 0.45 + 0.4 sin(acos((0.6 - y) / 0.4)) (scripts/make_meshes.py)."""
+    y, radius = x_file[:, 1], np.hypot(x_file[:, 0], x_file[:, 2])
+    inner = 0.45 + 0.4 * np.sin(np.arccos(np.clip((0.6 - y) / 0.4, -1, 1)))
+    return (y > 0.2) & (y < 0.6) & (radius < inner)
+
+
+def test_a_bowl_on_the_floor_holds_water_poured_into_it():
+    """A bowl mesh (700 kg/m^3, 0.2 m wide, CoACD's pieces) standing on the floor as a dynamic body, and a
+    block of 256 fluid particles released 2 cm above its rim: after the splash (0.3 s) and at 0.8 s nearly
+    all of the fluid is in the bowl's hollow (analytic profile), what was in at 0.3 s is still in, no fluid
+    particle is in the bowl's material deeper than its boundary layer (winding number and distance, NumPy
+    reference), and the bowl stands upright on its base under the water's weight. Dynamic rather than a
+    static obstacle: the water then loads the body through Eqs. 12-14, and standing upright is a claim.
+    Catches a guard at the convex hull (it pushes the water out of the hollow), one that lets fluid through
+    the thin wall or between CoACD's pieces, and a bowl that tips under the water (wrong inertia frame)."""
+    d, w, scale = 0.01, 0.3, 0.1
+    scene = itsph.Scene.box_tank((0, 0, 0), (w, 0.25, w), particle_radius=d / 2, scheme="global")
+    scene.add_fluid_block((w / 2 - 0.04, 0.08, w / 2 - 0.04), (w / 2 + 0.04, 0.12, w / 2 + 0.04))
+    scene.auto_speed_of_sound()
+    scene.add_mesh_body(BOWL, density=700, scale=scale, position=(w / 2, 0.0005, w / 2))
+    sim = itsph.Simulation(scene)
+    body, _ = scene.meshes[0]
+    n = sim.world.fluid_count
+
+    def observe():
+        b = sim.bodies[0]
+        x = sim.positions
+        x_file = (((x - b["position"]) @ mesh.quat_matrix(b["orientation"])) @ body.axes.T + body.com) / scale
+        v = body.world_vertices(b["position"], b["orientation"])
+        near = np.flatnonzero(np.all((x > v.min(0) - d) & (x < v.max(0) + d), axis=1))
+        inside = near[ref.winding_numbers(x[near], v, body.triangles) > 0.5]
+        depth = ref.mesh_distances(x[inside], v, body.triangles)
+        axis = mesh.quat_matrix(b["orientation"]) @ body.axes.T @ [0, 1, 0]  # the file's y axis, now
+        return (set(sim.ids[in_bowl_cavity(x_file)].tolist()), depth, axis[1] / np.linalg.norm(axis),
+                v[:, 1].min())
+
+    sim.advance(0.3)
+    held, depth, _, _ = observe()
+    sim.advance(0.8)
+    still, depth_end, up, lowest = observe()
+    deepest = max(depth.max(initial=0), depth_end.max(initial=0)) / (d / 2)
+    print(f"bowl: {len(held)}/{n} in the hollow at 0.3 s, {len(still)} at 0.8 s ({len(held - still)} of those left); "
+          f"{len(depth_end)} in the material, the deepest {deepest:.3f} r below the surface; tilt "
+          f"{math.degrees(math.acos(min(1, up))):.2f} deg, lowest point {lowest:.4f} m; corrections "
+          f"{sim.stats['boundary_corrections']}")
+    assert len(held) > 0.9 * n and len(still) > 0.9 * n
+    assert len(held - still) < 0.03 * n
+    assert deepest < 1.05  # at most on the layer, r behind the surface, where the guard holds it
+    assert up > math.cos(math.radians(2)) and abs(lowest) < 2e-3

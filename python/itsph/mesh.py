@@ -32,10 +32,12 @@ DATA_DIR = Path(__file__).resolve().parent / "data" / "meshes"
 #: Ways of splitting a mesh into convex pieces (Bullet's shapes and the guard's).
 DECOMPOSITIONS = ("auto", "hull", "coacd")
 
-#: Dart-throwing distance in spacings: with 30 candidates per d^2 it leaves 0.95-1.03 points per
-#: d^2 on the built-in meshes, the density of the box faces' lattice (0.82-0.88 at 0.84;
-#: bench/mesh/REPORT.md; tests/test_mesh.py asserts 0.95-1.1).
-POISSON_DISTANCE = 0.78
+#: Dart-throwing distance in spacings: with 30 candidates per d^2 it leaves 1.39-1.45 points per d^2
+#: on the built-in meshes, and no point of the layer farther than 0.74 d from a sample (99.9% within
+#: 0.68 d; the box faces' lattice: 0.71 d). At 0.78 (one point per d^2, holes up to 0.87 d) fluid
+#: pressed against a floating sphere's underside got into the largest holes, onto the layer, and the
+#: sphere sank 6% too deep (bench/mesh/REPORT.md, "the layer leak"); tests/test_mesh.py asserts the holes.
+POISSON_DISTANCE = 0.65
 
 
 class MeshError(ValueError):
