@@ -242,9 +242,9 @@ def test_scene_file_round_trip_copies_the_mesh_and_writes_its_triangles(tmp_path
 def test_sphere_mesh_floats_at_its_archimedes_draft():
     """A sphere mesh of 500 kg/m^3, 10 spacings across, released with its centre at the surface of a
     tank 1.6 diameters wide: its submerged volume over 0.1-0.25 s within 3% of rho_b / rho0 of its
-    volume, the water level from mass conservation (bench/mesh/floating_sphere.py; measured +1.0%).
-    The guard's corrections are printed, not asserted: 72 in this narrow tank (3 spacings between
-    sphere and walls), none through 0.15 s in a tank 2 diameters wide (bench/mesh/REPORT.md).
+    volume, the water level from mass conservation (bench/mesh/floating_sphere.py; measured +1.39%,
+    +1.00% with the old 0.78 d layer). The guard's corrections are printed, not asserted: none since
+    the layer is sampled at 0.65 d (72 at 0.78 d; bench/mesh/REPORT.md, the layer leak).
     Catches a wrong mass or volume of the mesh, boundary particles at the surface (the body would
     displace a layer r too little), and wrong forces on an unevenly sampled body (Eqs. 12-14)."""
     import sys
@@ -260,11 +260,37 @@ def test_sphere_mesh_floats_at_its_archimedes_draft():
     assert abs(frac / 0.5 - 1) < 0.03
 
 
+@pytest.mark.parametrize("density", [300.0, 900.0])
+def test_sphere_meshes_of_300_and_900_come_to_rest_at_their_archimedes_draft(density):
+    """A sphere mesh of 300 or 900 kg/m^3, 10 spacings across, released at its draft (a cap of rho_b / rho0
+    of its volume below the surface) in a tank 1.6 diameters wide and 1 deep: the heave the release
+    excites decays (the fraction's spread over (0.3, 0.5] s less than half that over the first 0.3 s) and
+    the submerged volume's mean over (0.3, 0.5] s is within 3% of rho_b / rho0 of the volume, the water
+    level from mass conservation (bench/mesh/floating_rest.py; to 0.8 s, bench/mesh/REPORT.md). Catches
+    a layer through which fluid leaks (the body then sinks deeper, 6% at 500 kg/m^3 with the old 0.78 d
+    sampling), a buoyancy off for a small or a deep cap (the boundary particles at the surface instead of
+    r behind it, wrong Akinci volumes of a curved layer), and a body that never settles."""
+    import sys
+    from pathlib import Path
+    sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "bench" / "mesh"))
+    from floating_rest import fraction_series
+
+    t, frac, corrections, n = fraction_series(density, 0.5, width=1.6, depth=1.0)
+    early, late = frac[t <= 0.3 + 1e-9], frac[t > 0.3 + 1e-9]
+    expected = density / 1000
+    print(f"sphere mesh, rho_b = {density:g}: fractions {np.round(frac, 4)}; mean over (0.3, 0.5] s "
+          f"{np.mean(late):.4f} ({100 * (np.mean(late) / expected - 1):+.2f}%), spread {np.ptp(late):.4f} against "
+          f"{np.ptp(early):.4f}; {n} fluid particles, corrections {corrections}")
+    assert np.ptp(late) < 0.5 * np.ptp(early)
+    assert abs(np.mean(late) / expected - 1) < 0.03
+
+
 def test_cube_mesh_moves_as_the_box_primitive():
     """A cube mesh and the box primitive (500 kg/m^3, 8 spacings, released with their bottom 0.3 of
     their side below the surface) in the same small tank: their masses agree exactly and their heights
-    within r at every 0.025 s over 0.15 s while they sink by 1.5 r (measured: the mesh cube 0.54 r
-    deeper at 0.15 s; its Poisson-disk layer is not the box's lattice, and the fluid is cut at r
+    within r at every 0.025 s over 0.15 s while they sink by 1.5 r (measured: the mesh cube 0.46 r
+    deeper at 0.15 s, 0.54 r with the old 0.78 d layer; its Poisson-disk layer is not the box's
+    lattice, and the fluid is cut at r
     around its rounded edges). Catches a mesh body given another mass or volume, or its layer at
     the surface (2r more buoyancy per face) instead of r behind it."""
     side, d = 0.08, 0.01
