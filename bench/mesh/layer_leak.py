@@ -1,6 +1,7 @@
 """Where fluid gets into a floating sphere's boundary layer: every particle the guard corrects.
 
     PYTHONPATH=python python bench/mesh/layer_leak.py [--density 500] [--until 0.325] [--width 2.0]
+        [--depth 1.0] [--at-rest]
 
 The scene is bench/mesh/floating_sphere.py's. The run goes step by step; after a step in which the
 guard corrected particles, the particles lying on the layer's hull (within 1e-9 m of its nearest
@@ -33,8 +34,9 @@ def main() -> None:
     ap.add_argument("--width", type=float, default=2.0)
     ap.add_argument("--depth", type=float, default=1.0)
     ap.add_argument("--every", type=float, default=0.025)
+    ap.add_argument("--at-rest", action="store_true", help="release the sphere at its draft")
     a = ap.parse_args()
-    scene, width = floating_sphere(10, a.density, width=a.width, depth=a.depth)
+    scene, width = floating_sphere(10, a.density, width=a.width, depth=a.depth, at_rest=a.at_rest)
     sim = itsph.Simulation(scene)
     body, _ = scene.meshes[0]
     p = sim.params
