@@ -266,7 +266,8 @@ def test_sphere_meshes_of_300_and_900_come_to_rest_at_their_archimedes_draft(den
     of its volume below the surface) in a tank 1.6 diameters wide and 1 deep: the heave the release
     excites decays (the fraction's spread over (0.3, 0.5] s less than half that over the first 0.3 s) and
     the submerged volume's mean over (0.3, 0.5] s is within 3% of rho_b / rho0 of the volume, the water
-    level from mass conservation (bench/mesh/floating_rest.py; to 0.8 s, bench/mesh/REPORT.md). Catches
+    level from mass conservation (bench/mesh/floating_rest.py; measured +0.75% and +0.88%, spreads 0.0050
+    and 0.0075 against 0.0235 and 0.0315; to 0.8 s: -0.83% and +0.23%, bench/mesh/REPORT.md). Catches
     a layer through which fluid leaks (the body then sinks deeper, 6% at 500 kg/m^3 with the old 0.78 d
     sampling), a buoyancy off for a small or a deep cap (the boundary particles at the surface instead of
     r behind it, wrong Akinci volumes of a curved layer), and a body that never settles."""
