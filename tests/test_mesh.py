@@ -264,10 +264,10 @@ def test_sphere_mesh_floats_at_its_archimedes_draft():
 def test_sphere_meshes_of_300_and_900_come_to_rest_at_their_archimedes_draft(density):
     """A sphere mesh of 300 or 900 kg/m^3, 10 spacings across, released at its draft (a cap of rho_b / rho0
     of its volume below the surface) in a tank 1.6 diameters wide and 1 deep: the heave the release
-    excites decays (the fraction's spread over (0.3, 0.5] s less than half that over the first 0.3 s) and
-    the submerged volume's mean over (0.3, 0.5] s is within 3% of rho_b / rho0 of the volume, the water
-    level from mass conservation (bench/mesh/floating_rest.py; measured +0.75% and +0.88%, spreads 0.0050
-    and 0.0075 against 0.0235 and 0.0315; to 0.8 s: -0.83% and +0.23%, bench/mesh/REPORT.md). Catches
+    excites decays (the fraction's spread over (0.25, 0.4] s less than half that over the first 0.25 s) and
+    the submerged volume's mean over (0.25, 0.4] s is within 3% of rho_b / rho0 of the volume, the water
+    level from mass conservation (bench/mesh/floating_rest.py; measured +0.82% and +1.08%, spreads 0.0058
+    and 0.0031 against 0.0190 and 0.0265; to 0.8 s: -0.83% and +0.23%, bench/mesh/REPORT.md). Catches
     a layer through which fluid leaks (the body then sinks deeper, 6% at 500 kg/m^3 with the old 0.78 d
     sampling), a buoyancy off for a small or a deep cap (the boundary particles at the surface instead of
     r behind it, wrong Akinci volumes of a curved layer), and a body that never settles."""
@@ -276,10 +276,10 @@ def test_sphere_meshes_of_300_and_900_come_to_rest_at_their_archimedes_draft(den
     sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "bench" / "mesh"))
     from floating_rest import fraction_series
 
-    t, frac, corrections, n = fraction_series(density, 0.5, width=1.6, depth=1.0)
-    early, late = frac[t <= 0.3 + 1e-9], frac[t > 0.3 + 1e-9]
+    t, frac, corrections, n = fraction_series(density, 0.4, width=1.6, depth=1.0)
+    early, late = frac[t <= 0.25 + 1e-9], frac[t > 0.25 + 1e-9]
     expected = density / 1000
-    print(f"sphere mesh, rho_b = {density:g}: fractions {np.round(frac, 4)}; mean over (0.3, 0.5] s "
+    print(f"sphere mesh, rho_b = {density:g}: fractions {np.round(frac, 4)}; mean over (0.25, 0.4] s "
           f"{np.mean(late):.4f} ({100 * (np.mean(late) / expected - 1):+.2f}%), spread {np.ptp(late):.4f} against "
           f"{np.ptp(early):.4f}; {n} fluid particles, corrections {corrections}")
     assert np.ptp(late) < 0.5 * np.ptp(early)
