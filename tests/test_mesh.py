@@ -99,10 +99,12 @@ def test_fluid_inside_a_static_mesh_is_not_created():
 
 
 def test_surface_sampling_is_even_and_one_layer_deep():
-    """Boundary particles of the sphere and cube meshes: no two closer than 0.78 d, about one per d^2
-    of the layer's area (0.95-1.1), and all body_layer_depth r behind the surface (the cube's
-    exactly on its inset faces). Catches vertex-based or clumped sampling and a layer at the
-    surface or pushed through it."""
+    """Boundary particles of the sphere and cube meshes: no two closer than POISSON_DISTANCE d (0.65),
+    1.3-1.55 per d^2 of the layer's area (measured 1.39-1.45), no point of the layer (20000 random ones)
+    farther than 0.75 d from a particle (measured 0.74 d at most; the holes through which fluid leaked
+    into a floating sphere's layer were 0.64-0.72 d wide at 0.78 d), and all body_layer_depth r behind
+    the surface (the cube's exactly on its inset faces). Catches vertex-based or clumped sampling, a
+    layer with holes, and a layer at the surface or pushed through it."""
     d, depth = 0.01, 0.005
     for file, scale in ((SPHERE, 0.05), (CUBE, 0.1)):
         body = mesh.MeshBody(file, scale=scale, density=500)
@@ -112,7 +114,15 @@ def test_surface_sampling_is_even_and_one_layer_deep():
         inset = mesh.inset_vertices(body.vertices, body.triangles, depth)
         t = inset[body.triangles]
         area = np.linalg.norm(np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]), axis=1).sum() / 2
-        assert 0.95 < len(s) * d * d / area < 1.1, (file.name, len(s) * d * d / area)
+        assert 1.3 < len(s) * d * d / area < 1.55, (file.name, len(s) * d * d / area)
+        a, b, c = (t[:, k] for k in range(3))
+        rng = np.random.default_rng(0)
+        tri = rng.choice(len(t), 20000, p=np.linalg.norm(np.cross(b - a, c - a), axis=1) / (2 * area))
+        r1, r2 = np.sqrt(rng.random(20000)), rng.random(20000)
+        points = (1 - r1)[:, None] * a[tri] + (r1 * (1 - r2))[:, None] * b[tri] + (r1 * r2)[:, None] * c[tri]
+        hole = max(np.sqrt(np.min(np.sum(ref.pair_offsets(chunk, s) ** 2, axis=2), axis=1)).max()
+                   for chunk in np.array_split(points, 20))
+        assert hole < 0.75 * d, (file.name, hole / d)
         dist = ref.mesh_distances(s, body.vertices, body.triangles)
         w = ref.winding_numbers(s, body.vertices, body.triangles)
         assert np.all(w > 0.5)
@@ -232,9 +242,9 @@ def test_scene_file_round_trip_copies_the_mesh_and_writes_its_triangles(tmp_path
 def test_sphere_mesh_floats_at_its_archimedes_draft():
     """A sphere mesh of 500 kg/m^3, 10 spacings across, released with its centre at the surface of a
     tank 1.6 diameters wide: its submerged volume over 0.1-0.25 s within 3% of rho_b / rho0 of its
-    volume, the water level from mass conservation (bench/mesh/floating_sphere.py; measured +1.0%).
-    The guard's corrections are printed, not asserted: 72 in this narrow tank (3 spacings between
-    sphere and walls), none through 0.15 s in a tank 2 diameters wide (bench/mesh/REPORT.md).
+    volume, the water level from mass conservation (bench/mesh/floating_sphere.py; measured +1.39%,
+    +1.00% with the old 0.78 d layer). The guard's corrections are printed, not asserted: none since
+    the layer is sampled at 0.65 d (72 at 0.78 d; bench/mesh/REPORT.md, the layer leak).
     Catches a wrong mass or volume of the mesh, boundary particles at the surface (the body would
     displace a layer r too little), and wrong forces on an unevenly sampled body (Eqs. 12-14)."""
     import sys
@@ -250,11 +260,38 @@ def test_sphere_mesh_floats_at_its_archimedes_draft():
     assert abs(frac / 0.5 - 1) < 0.03
 
 
+@pytest.mark.parametrize("density", [300.0, 900.0])
+def test_sphere_meshes_of_300_and_900_come_to_rest_at_their_archimedes_draft(density):
+    """A sphere mesh of 300 or 900 kg/m^3, 10 spacings across, released at its draft (a cap of rho_b / rho0
+    of its volume below the surface) in a tank 1.6 diameters wide and 1 deep: the heave the release
+    excites decays (the fraction's spread over (0.25, 0.4] s less than half that over the first 0.25 s) and
+    the submerged volume's mean over (0.25, 0.4] s is within 3% of rho_b / rho0 of the volume, the water
+    level from mass conservation (bench/mesh/floating_rest.py; measured +0.82% and +1.08%, spreads 0.0058
+    and 0.0031 against 0.0190 and 0.0265; to 0.8 s: -0.83% and +0.23%, bench/mesh/REPORT.md). Catches
+    a layer through which fluid leaks (the body then sinks deeper, 6% at 500 kg/m^3 with the old 0.78 d
+    sampling), a buoyancy off for a small or a deep cap (the boundary particles at the surface instead of
+    r behind it, wrong Akinci volumes of a curved layer), and a body that never settles."""
+    import sys
+    from pathlib import Path
+    sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "bench" / "mesh"))
+    from floating_rest import fraction_series
+
+    t, frac, corrections, n = fraction_series(density, 0.4, width=1.6, depth=1.0)
+    early, late = frac[t <= 0.25 + 1e-9], frac[t > 0.25 + 1e-9]
+    expected = density / 1000
+    print(f"sphere mesh, rho_b = {density:g}: fractions {np.round(frac, 4)}; mean over (0.25, 0.4] s "
+          f"{np.mean(late):.4f} ({100 * (np.mean(late) / expected - 1):+.2f}%), spread {np.ptp(late):.4f} against "
+          f"{np.ptp(early):.4f}; {n} fluid particles, corrections {corrections}")
+    assert np.ptp(late) < 0.5 * np.ptp(early)
+    assert abs(np.mean(late) / expected - 1) < 0.03
+
+
 def test_cube_mesh_moves_as_the_box_primitive():
     """A cube mesh and the box primitive (500 kg/m^3, 8 spacings, released with their bottom 0.3 of
     their side below the surface) in the same small tank: their masses agree exactly and their heights
-    within r at every 0.025 s over 0.15 s while they sink by 1.5 r (measured: the mesh cube 0.54 r
-    deeper at 0.15 s; its Poisson-disk layer is not the box's lattice, and the fluid is cut at r
+    within r at every 0.025 s over 0.15 s while they sink by 1.5 r (measured: the mesh cube 0.46 r
+    deeper at 0.15 s, 0.54 r with the old 0.78 d layer; its Poisson-disk layer is not the box's
+    lattice, and the fluid is cut at r
     around its rounded edges). Catches a mesh body given another mass or volume, or its layer at
     the surface (2r more buoyancy per face) instead of r behind it."""
     side, d = 0.08, 0.01
@@ -296,3 +333,73 @@ def test_mesh_scene_continues_bit_exactly_from_a_checkpoint(tmp_path):
     again.advance(0.02)
     assert np.array_equal(sim.positions, again.positions)
     assert sim.bodies[0]["position"] == again.bodies[0]["position"]
+
+
+def bowl_inner_radius(y):
+    """Radius of bowl.obj's inner wall at height y (file frame, unscaled; scripts/make_meshes.py)."""
+    return 0.45 + 0.4 * np.sin(np.arccos(np.clip((0.6 - y) / 0.4, -1, 1)))
+
+
+def in_bowl_cavity(x_file):
+    """Points (file frame of bowl.obj, unscaled) in the bowl's hollow: above its inner floor (y = 0.2), below
+    its rim (0.6) and inside its inner wall."""
+    y, radius = x_file[:, 1], np.hypot(x_file[:, 0], x_file[:, 2])
+    return (y > 0.2) & (y < 0.6) & (radius < bowl_inner_radius(y))
+
+
+def bowl_pool_level(volume):
+    """Height (file frame, unscaled) up to which `volume` (unscaled units) fills the bowl's hollow from its floor."""
+    y = np.linspace(0.2, 0.6, 4001)
+    filled = np.concatenate([[0], np.cumsum(np.pi * bowl_inner_radius((y[1:] + y[:-1]) / 2) ** 2 * np.diff(y))])
+    return float(np.interp(volume, filled, y))
+
+
+def test_a_bowl_on_the_floor_holds_water_poured_into_it():
+    """A bowl mesh (700 kg/m^3, 0.2 m wide, CoACD's pieces) standing on the floor as a dynamic body, and a
+    block of 256 fluid particles released 2 cm above its rim: after the splash (0.3 s) and at 0.8 s nearly
+    all of the fluid is in the bowl's hollow (analytic profile; measured 248 and 249 of 256), what was in at
+    0.3 s is still in (3 left), no fluid particle is past the middle of the bowl's wall (winding number and
+    distance, NumPy reference; those in the material are on the guard's pieces, at most 1.30 r below the
+    surface, the layer being r), and the bowl stands upright on its base under the water's weight. Dynamic rather than a
+    static obstacle: the water then loads the body through Eqs. 12-14, and standing upright is a claim.
+    The water pools: 90% of it below the level its volume fills the hollow to, + d (the profile's volume).
+    Catches a guard at the convex hull (it holds the water on the hull's faces, the lid across the rim,
+    instead of letting it pool), one that lets fluid through the thin wall or between CoACD's pieces, and
+    a bowl that tips under the water (wrong inertia frame)."""
+    d, w, scale = 0.01, 0.3, 0.1
+    scene = itsph.Scene.box_tank((0, 0, 0), (w, 0.25, w), particle_radius=d / 2, scheme="global")
+    scene.add_fluid_block((w / 2 - 0.04, 0.08, w / 2 - 0.04), (w / 2 + 0.04, 0.12, w / 2 + 0.04))
+    scene.auto_speed_of_sound()
+    scene.add_mesh_body(BOWL, density=700, scale=scale, position=(w / 2, 0.0005, w / 2))
+    sim = itsph.Simulation(scene)
+    body, _ = scene.meshes[0]
+    n = sim.world.fluid_count
+
+    def observe():
+        b = sim.bodies[0]
+        x = sim.positions
+        x_file = (((x - b["position"]) @ mesh.quat_matrix(b["orientation"])) @ body.axes.T + body.com) / scale
+        v = body.world_vertices(b["position"], b["orientation"])
+        near = np.flatnonzero(np.all((x > v.min(0) - d) & (x < v.max(0) + d), axis=1))
+        inside = near[ref.winding_numbers(x[near], v, body.triangles) > 0.5]
+        depth = ref.mesh_distances(x[inside], v, body.triangles)
+        axis = mesh.quat_matrix(b["orientation"]) @ body.axes.T @ [0, 1, 0]  # the file's y axis, now
+        hollow = in_bowl_cavity(x_file)
+        return (set(sim.ids[hollow].tolist()), depth, axis[1] / np.linalg.norm(axis), v[:, 1].min(),
+                np.mean(x_file[hollow, 1] < bowl_pool_level(hollow.sum() * (d / scale) ** 3) + d / scale))
+
+    sim.advance(0.3)
+    held, depth, _, _, _ = observe()
+    sim.advance(0.8)
+    still, depth_end, up, lowest, pooled = observe()
+    deepest = max(depth.max(initial=0), depth_end.max(initial=0)) / (d / 2)
+    print(f"bowl: {len(held)}/{n} in the hollow at 0.3 s, {len(still)} at 0.8 s ({len(held - still)} of those left); "
+          f"{len(depth_end)} in the material, the deepest {deepest:.3f} r below the surface; tilt "
+          f"{math.degrees(math.acos(min(1, up))):.2f} deg, lowest point {lowest:.4f} m; {100 * pooled:.0f}% of the "
+          f"hollow's fluid below the level its volume fills the hollow to (+ d); corrections "
+          f"{sim.stats['boundary_corrections']}")
+    assert len(held) > 0.9 * n and len(still) > 0.9 * n
+    assert len(held - still) < 0.03 * n
+    assert pooled > 0.9  # a pool on the bowl's floor
+    assert deepest < 1.5  # none past the middle of the wall (0.15 x 0.1 m = 3 r thick); measured 1.30 r
+    assert up > math.cos(math.radians(2)) and abs(lowest) < 2e-3
