@@ -276,11 +276,12 @@ struct RowStart {
 #endif
 };
 
-/// The acceleration loop; pr2(j) gives p_j / ρ_j².
+/// The acceleration loop; pr2(j) gives p_j / ρ_j². With `rate`, also Eq. 1's sums from the
+/// same pair terms (v(t)), row r to rate[r], in the order of compute_density_rates.
 template <class PRho2>
 void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
                         const NeighborList& boundary_nbrs, const std::vector<Index>* rows, const WcsphConstants& k,
-                        PRho2&& pr2) {
+                        PRho2&& pr2, Real* rate) {
     const SmoothingKernel& W = k.kernel;
     const KernelTerms K(W);
     (void)K;
@@ -296,6 +297,7 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
         const Real rhoi = row.rhoi;
         const Real pi_rho2 = fluid.p[i] / (rhoi * rhoi);
         Vec3 a_fluid = Vec3::Zero();  // Σ_j (...) ∇W_ij, times −m below
+        Real rate_fluid = 0, rate_boundary = 0;  // with rate: Σ_j v_ij·∇W_ij, Σ_k Ψ_k v_ik·∇W_ik
         Index n = row.begin;
         const Index fe = row.end;
         const Index* fidx = fluid_nbrs.indices.data();
@@ -318,6 +320,7 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
                 const __m128d pi = _mm_div_pd(_mm_mul_pd(nu, vdx), _mm_add_pd(r2, eps));
                 coeff = select(_mm_cmplt_pd(vdx, _mm_setzero_pd()), _mm_add_pd(coeff, pi), coeff);
                 add_lanes(coeff, gx, gy, gz, acc_xy, acc_z);
+                if (rate) add_lanes(_mm_mul_pd(t.f, vdx), rate_fluid);
             }
         }
         a_fluid = Vec3(lane0(acc_xy), lane1(acc_xy), acc_z);
@@ -328,6 +331,7 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
             Real coeff = pi_rho2 + pr2(j);
             if (t.vdx < 0) coeff += -(visc / (rhoi + fluid.rho[j])) * t.vdx / (t.r2 + eps_h2);
             a_fluid += coeff * t.grad;
+            if (rate) rate_fluid += t.rate();
         }
         // Eqs. 10–11 with every boundary neighbour k: −Ψ_k c_ik ∇W_ik (sph/akinci_boundary.hpp)
         Vec3 a_boundary = Vec3::Zero();  // Σ_k Ψ_k c_ik ∇W_ik, times −1 below
@@ -349,6 +353,7 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
                 const __m128d coeff = akinci_pair_coefficient(pr2, vrhoi, t.vdx, t.r2, akinci);
                 const __m128d psi = gather1(boundary.psi.data(), b0, b1);
                 add_lanes(_mm_mul_pd(psi, coeff), t.gx, t.gy, t.gz, bacc_xy, bacc_z);
+                if (rate) add_lanes(_mm_mul_pd(psi, _mm_mul_pd(t.f, t.vdx)), rate_boundary);
             }
             a_boundary = Vec3(lane0(bacc_xy), lane1(bacc_xy), bacc_z);
         }
@@ -358,8 +363,10 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
             const ScalarPair t(xi, vi, boundary.x[b], boundary.v[b], W);
             const Real coeff = akinci_pair_coefficient(boundary_pressure.pr2(b, pi_rho2, rhoi), rhoi, t.vdx, t.r2, akinci);
             a_boundary += (boundary.psi[b] * coeff) * t.grad;
+            if (rate) rate_boundary += boundary.psi[b] * t.rate();
         }
         fluid.a[i] = k.gravity - k.mass * a_fluid - a_boundary;
+        if (rate) rate[r] = k.mass * rate_fluid + rate_boundary;
     });
 }
 
@@ -367,12 +374,14 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
 
 void compute_accelerations(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
                            const NeighborList& boundary_nbrs, const std::vector<Index>* rows,
-                           const WcsphConstants& k) {
+                           const WcsphConstants& k, std::vector<Real>* rate) {
     // p_j / ρ_j² once per particle instead of once per pair (the same value); O(N)
     // divisions, against some 40 per evaluated row.
     std::vector<Real> p_rho2(fluid.size());
     parallel_for(fluid.size(), [&](std::size_t j) { p_rho2[j] = fluid.p[j] / (fluid.rho[j] * fluid.rho[j]); });
-    accelerations_impl(fluid, boundary, fluid_nbrs, boundary_nbrs, rows, k, [&](Index j) { return p_rho2[j]; });
+    if (rate) rate->resize(fluid_nbrs.rows());
+    accelerations_impl(fluid, boundary, fluid_nbrs, boundary_nbrs, rows, k, [&](Index j) { return p_rho2[j]; },
+                       rate ? rate->data() : nullptr);
 }
 
 void compute_density_rates(const FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,

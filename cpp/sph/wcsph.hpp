@@ -64,10 +64,13 @@ void compute_density_pressure(FluidState& fluid, const BoundarySet& boundary, co
                               const NeighborList& boundary_nbrs, const std::vector<Index>* rows,
                               const WcsphConstants& k);
 
-/// a of the particles in `rows` (all when null), Eqs. 5, 10, 11, viscosity, gravity.
+/// a of the particles in `rows` (all when null), Eqs. 5, 10, 11, viscosity, gravity. With
+/// `rate`, in the same pass, compute_density_rates' sums without diffusion from the same x,
+/// v (the summation model's dρ/dt of individual stepping, which is taken from v(t)), row r
+/// to (*rate)[r], bit for bit those of compute_density_rates.
 void compute_accelerations(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
                            const NeighborList& boundary_nbrs, const std::vector<Index>* rows,
-                           const WcsphConstants& k);
+                           const WcsphConstants& k, std::vector<Real>* rate = nullptr);
 
 /// The continuity equation (Eq. 1) of the particles in `rows` (all when null), row r to drho[r]:
 ///   dρ_i/dt = Σ_j m (v_i − v_j)·∇W_ij + Σ_k Ψ_k (v_i − v_k)·∇W_ik + D_i

@@ -30,8 +30,9 @@ Real IndividualScheme::step(World& w, Real max_dt) {
         w.compute_body_pressures();                                         //    p_k from the fluid at t
     });
     w.timed(Stage::Accelerations, [&] {
-        w.compute_accelerations(&m_active);                                 // 10. dv_i/dt
-        if (!w.density_is_state()) record_density_rates(w);                 // 11. dρ_i/dt (continuity: in 25)
+        const bool summation = !w.density_is_state();
+        w.compute_accelerations(&m_active, summation ? &m_drho : nullptr);  // 10. dv_i/dt, 11. dρ_i/dt
+        if (summation) store_density_rates();                               //     (continuity: in 25)
         record_active(m_state, f, m_active, t, w.params());                 // 12–13. Δt'_i, t_last = t
         w.compute_body_forces();                                            // 14–15. Eq. 12
     });
@@ -90,6 +91,10 @@ void IndividualScheme::integrate(World& w, Real dt) {
 
 void IndividualScheme::record_density_rates(World& w) {
     w.compute_density_rates(&m_active, m_drho);
+    store_density_rates();
+}
+
+void IndividualScheme::store_density_rates() {
     parallel_for(m_active.size(), [&](std::size_t r) { m_state.drho_last[m_active[r]] = m_drho[r]; });
 }
 

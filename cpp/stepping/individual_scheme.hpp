@@ -41,6 +41,8 @@ class IndividualScheme : public SteppingScheme {
     virtual void restart(std::size_t i, Real t_next);
     /// Line 11: dρ_i/dt of the active rows from the current x, v, ρ into dρ/dt_last.
     void record_density_rates(World& world);
+    /// m_drho (row r: the active particle m_active[r]) into dρ/dt_last.
+    void store_density_rates();
 
     IndividualState m_state;
     std::vector<Index> m_active;  ///< indices of the active particles

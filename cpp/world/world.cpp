@@ -271,8 +271,8 @@ void World::compute_body_pressures() {
     });
 }
 
-void World::compute_accelerations(const std::vector<Index>* rows) {
-    itsph::compute_accelerations(m_fluid, m_boundary, m_fluid_nbrs, m_boundary_nbrs, rows, m_constants);
+void World::compute_accelerations(const std::vector<Index>* rows, std::vector<Real>* rate) {
+    itsph::compute_accelerations(m_fluid, m_boundary, m_fluid_nbrs, m_boundary_nbrs, rows, m_constants, rate);
 }
 
 void World::compute_density_rates(const std::vector<Index>* rows, std::vector<Real>& drho) const {

@@ -106,7 +106,7 @@ class World {
     ///    of the static walls' (with wall_pressure = extrapolated), Adami et al. 2012
     void compute_body_pressures();
     /// 4. Eqs. 5, 10, 11, viscosity, gravity for `rows`
-    void compute_accelerations(const std::vector<Index>* rows = nullptr);
+    void compute_accelerations(const std::vector<Index>* rows = nullptr, std::vector<Real>* rate = nullptr);
     /// 7. dρ/dt (Eq. 1 and the density diffusion) of `rows` (all when null) from the current
     ///    x, v, ρ over this step's lists; the schemes call it after their velocity update
     void compute_density_rates(const std::vector<Index>* rows, std::vector<Real>& drho) const;
