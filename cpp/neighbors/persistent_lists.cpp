@@ -44,7 +44,8 @@ void PersistentLists::replace_rows(const std::vector<Index>& rows, const Neighbo
         throw std::invalid_argument("replace_rows: " + std::to_string(fresh.rows()) + " fresh rows for " +
                                     std::to_string(rows.size()) + " particles");
     // In place where the row fits its room; the others are collected (in row order).
-    std::vector<std::uint8_t> fits(rows.size());
+    std::vector<std::uint8_t>& fits = m_fits;
+    fits.resize(rows.size());
     parallel_for(rows.size(), [&](std::size_t r) {
         const Index i = rows[r];
         const Index n = fresh.end(r) - fresh.begin(r);
@@ -82,7 +83,7 @@ NeighborList PersistentLists::to_csr() const {
 
 std::size_t PersistentLists::bytes() const {
     return sizeof(Index) * (m_start.capacity() + m_count.capacity() + m_indices.capacity() + m_scratch.capacity() +
-                            m_overflow.capacity());
+                            m_overflow.capacity()) + m_fits.capacity();
 }
 
 }  // namespace itsph

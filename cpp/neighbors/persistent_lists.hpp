@@ -39,6 +39,7 @@ class PersistentLists {
     std::vector<Index> m_indices;   ///< the slots
     std::vector<Index> m_scratch;   ///< the slots of the previous layout, scratch
     std::vector<Index> m_overflow;  ///< rows of replace_rows that did not fit, scratch
+    std::vector<std::uint8_t> m_fits;  ///< per row of replace_rows: it fits its room, scratch
 };
 
 }  // namespace itsph

@@ -173,6 +173,7 @@ inline void add_lanes(__m128d c, __m128d gx, __m128d gy, __m128d gz, __m128d& ac
 /// ∇W_ij = f x_ij and v_ij·x_ij, for particle i at (px, py, pz) with velocity (ux, uy, uz).
 struct PairTerms {
     __m128d xx, xy, xz, r2, f, gx, gy, gz, vdx;
+    __m128d rate() const { return _mm_mul_pd(f, vdx); }  ///< v_ij·∇W_ij = f v_ij·x_ij, Eq. 1 (ScalarPair::rate)
 };
 
 template <class Kernel>
@@ -320,7 +321,7 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
                 const __m128d pi = _mm_div_pd(_mm_mul_pd(nu, vdx), _mm_add_pd(r2, eps));
                 coeff = select(_mm_cmplt_pd(vdx, _mm_setzero_pd()), _mm_add_pd(coeff, pi), coeff);
                 add_lanes(coeff, gx, gy, gz, acc_xy, acc_z);
-                if (rate) add_lanes(_mm_mul_pd(t.f, vdx), rate_fluid);
+                if (rate) add_lanes(t.rate(), rate_fluid);
             }
         }
         a_fluid = Vec3(lane0(acc_xy), lane1(acc_xy), acc_z);
@@ -353,7 +354,7 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
                 const __m128d coeff = akinci_pair_coefficient(pr2, vrhoi, t.vdx, t.r2, akinci);
                 const __m128d psi = gather1(boundary.psi.data(), b0, b1);
                 add_lanes(_mm_mul_pd(psi, coeff), t.gx, t.gy, t.gz, bacc_xy, bacc_z);
-                if (rate) add_lanes(_mm_mul_pd(psi, _mm_mul_pd(t.f, t.vdx)), rate_boundary);
+                if (rate) add_lanes(_mm_mul_pd(psi, t.rate()), rate_boundary);
             }
             a_boundary = Vec3(lane0(bacc_xy), lane1(bacc_xy), bacc_z);
         }
@@ -408,7 +409,7 @@ void compute_density_rates(const FluidState& fluid, const BoundarySet& boundary,
         for (; n + 2 <= fe; n += 2) {
             const Index j0 = fidx[n], j1 = fidx[n + 1];
             const PairTerms t = pair_terms(fluid.x.data(), fluid.v.data(), j0, j1, px, py, pz, ux, uy, uz, K);
-            add_lanes(_mm_mul_pd(t.f, t.vdx), rate_fluid);
+            add_lanes(t.rate(), rate_fluid);
             if (diffuse)
                 add_lanes(diffusion.pair(vrhoi, gather1(fluid.rho.data(), j0, j1), t.f, t.xx, t.xy, t.xz), diffusion_sum);
         }
@@ -426,7 +427,7 @@ void compute_density_rates(const FluidState& fluid, const BoundarySet& boundary,
         for (; n + 2 <= be; n += 2) {
             const Index b0 = bidx[n], b1 = bidx[n + 1];
             const PairTerms t = pair_terms(boundary.x.data(), boundary.v.data(), b0, b1, px, py, pz, ux, uy, uz, K);
-            add_lanes(_mm_mul_pd(gather1(boundary.psi.data(), b0, b1), _mm_mul_pd(t.f, t.vdx)), rate_boundary);
+            add_lanes(_mm_mul_pd(gather1(boundary.psi.data(), b0, b1), t.rate()), rate_boundary);
         }
 #endif
         for (; n < be; ++n) {
