@@ -56,12 +56,6 @@ BoundaryPressure WcsphConstants::boundary_pressure(const BoundarySet& boundary) 
                             boundary.static_count);
 }
 
-Real WcsphConstants::pressure(Real rho) const {
-    const Real ratio = rho / rest_density;
-    const Real powered = gamma == 7 ? ratio * ratio * ratio * ratio * ratio * ratio * ratio : std::pow(ratio, gamma);
-    const Real p = stiffness * (powered - 1);
-    return clamp && p < 0 ? Real(0) : p;
-}
 
 namespace {
 

@@ -17,6 +17,8 @@
 // when rows is null), so the same code serves all particles or a subset.
 #pragma once
 
+#include <cmath>
+
 #include "sph/akinci_boundary.hpp"
 #include "sph/boundary.hpp"
 #include "sph/density_model.hpp"
@@ -49,7 +51,14 @@ struct WcsphConstants {
     DensityDiffusionTerms diffusion;   ///< D_i of dρ/dt (none under summation)
 
     bool density_is_state() const { return density_model == DensityModel::Continuity; }
-    Real pressure(Real rho) const;  ///< Tait equation [Pa]
+    /// Tait equation [Pa]. Inline: it runs once per particle in the density pass and in the
+    /// sleeping particles' extrapolation (a call there cost 3.8% of an individual step).
+    Real pressure(Real rho) const {
+        const Real ratio = rho / rest_density;
+        const Real powered = gamma == 7 ? ratio * ratio * ratio * ratio * ratio * ratio * ratio : std::pow(ratio, gamma);
+        const Real p = stiffness * (powered - 1);
+        return clamp && p < 0 ? Real(0) : p;
+    }
     Real density_of(Real p) const;  ///< its inverse without the clamp, ρ0 (1 + p/B)^(1/γ) [kg/m^3]
     AkinciTerms akinci_terms() const;  ///< the constants of the fluid–boundary pair term
     /// The pressure policy of the pair term for this boundary: p_k at body particles when
