@@ -37,6 +37,7 @@ add_library(itsph_engine STATIC
   cpp/sph/boundary.cpp
   cpp/sph/wcsph.cpp
   cpp/sph/density_model.cpp
+  cpp/sph/released_pressure.cpp
   cpp/stepping/time_stepping.cpp
   cpp/stepping/scheme.cpp
   cpp/stepping/constant_scheme.cpp

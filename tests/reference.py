@@ -201,6 +201,47 @@ def hydrostatic_density(x, r, rho0, c, gravity=(0.0, -9.81, 0.0), gamma=7.0):
     return rho0 * (1.0 + p * gamma / (rho0 * c * c)) ** (1.0 / gamma)
 
 
+def released_pressure(x, d, rho0, gravity, solid):
+    """The pressure at the instant of release on the particles' lattice (spacing d), by a dense
+    solve: for each particle, sum over its six lattice neighbour sites of (p_site - p_i) = 0,
+    with p_site = p_j at a particle, p_i + d rho0 g.n at a solid site (n the unit step towards
+    it) and -p_i at a free site. solid(point) -> bool says which sites are solid."""
+    x = np.asarray(x, float)
+    g = np.asarray(gravity, float)
+    sites = np.rint((x - x[0]) / d).astype(np.int64)
+    index = {tuple(k): i for i, k in enumerate(sites)}
+    n = len(x)
+    a, b = np.zeros((n, n)), np.zeros(n)
+    for i, k in enumerate(sites):
+        for axis in range(3):
+            for s in (-1, 1):
+                nb = k.copy()
+                nb[axis] += s
+                j = index.get(tuple(nb))
+                if j is not None:
+                    a[i, i] += 1.0
+                    a[i, j] -= 1.0
+                elif solid(x[0] + d * nb):
+                    b[i] += d * rho0 * g[axis] * s
+                else:
+                    a[i, i] += 2.0
+    return np.linalg.solve(a, b)
+
+
+def penney_thornhill_pressure(x, y, width, height, rho0=1000.0, g=9.81, terms=200):
+    """The 2D pressure of a rectangular column of fluid (width a, height H, at rest against a
+    back wall at x = 0 on a floor at y = 0) at the instant its front face x = a is released:
+    p = rho0 g [(H - y) - (2/H) sum_n cosh(k_n x) cos(k_n y) / (k_n^2 cosh(k_n a))],
+    k_n = (2n + 1) pi / (2H): Laplace's equation with p = 0 on the top and the front face and
+    dp/dn = rho0 g.n on the back wall and the floor."""
+    x, y = np.asarray(x, float)[:, None], np.asarray(y, float)[:, None]
+    k = (2 * np.arange(terms) + 1) * np.pi / (2 * height)
+    # cosh(k x) / cosh(k a) without overflow
+    ratio = np.exp(k * (x - width)) * (1 + np.exp(-2 * k * x)) / (1 + np.exp(-2 * k * width))
+    series = np.sum(ratio * np.cos(k * y) / k**2, axis=1)
+    return rho0 * g * ((height - y[:, 0]) - 2 / height * series)
+
+
 def fluid_inside_body(sim, body):
     """How many fluid particles have crossed a box body's layer of boundary particles: their
     centre lies inside the box spanned by that layer (body_layer_depth r behind its faces)."""

@@ -1,13 +1,16 @@
 """The start-up of SPHERIC Test 2 measured (issue 15, Targets: "the start-up, measured").
 
     python bench/validation/startup.py [--particles 15000] [--until 0.5] [--options today best]
-        [--starts zero hydrostatic] [--json OUT]
+        [--starts zero hydrostatic released] [--json OUT]
     python bench/validation/startup.py --table OUT   # the REPORT.md tables from those JSON lines
 
 The built-in dam-break-obstacle (global stepping) under each option set of spheric_options.py
 ("best" is "+ adami walls, α 0.02, σ 0") and each initial state:
 
 - zero: the lattice at ρ0, p = 0 (the built-in start of every model);
+- released (continuity only): the engine's `initial_pressure = "released"`, the pressure at
+  the instant of release (Laplace's equation: hydrostatic behind, zero on the open face and the
+  top; sph/released_pressure.hpp);
 - hydrostatic: under the continuity model the engine's `initial_pressure = "hydrostatic"`
   (ρ from Tait with p = ρ0 |g| × the depth below its column's top); under summation, whose ρ
   comes from the particles' positions, the lattice pre-compressed to that density instead,
@@ -72,7 +75,10 @@ def run(particles: int, until: float, settings: dict, start: str) -> dict:
     import itsph
     from itsph import validation
     summation = settings.get("density_model", "summation") == "summation"
-    extra = {} if summation or start == "zero" else {"initial_pressure": "hydrostatic"}
+    if summation and start == "released":
+        raise SystemExit("--starts released: the engine's released start is a continuity-model state "
+                         "(summation's ρ comes from the positions)")
+    extra = {} if summation or start == "zero" else {"initial_pressure": start}
     scene = itsph.Scene.builtin("dam-break-obstacle", particles=particles, scheme="global", **settings, **extra)
     sim = itsph.Simulation(scene)
     r = sim.params.particle_radius

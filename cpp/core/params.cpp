@@ -21,7 +21,7 @@ const std::vector<std::string>& choice_names<DensityDiffusion>() {
 }
 template <>
 const std::vector<std::string>& choice_names<InitialPressure>() {
-    static const std::vector<std::string> names = {"zero", "hydrostatic"};
+    static const std::vector<std::string> names = {"zero", "hydrostatic", "released"};
     return names;
 }
 
@@ -201,8 +201,10 @@ const std::vector<ParamInfo>& parameter_table() {
          "(its hydrostatic part removed, Fourtakas et al. 2019)"},
         {"delta", &P::delta, "-", at_least(0), "δ of the density diffusion term, δ (h/2) c Σ_j ψ_ij·∇W_ij m/ρ_j"},
         {"initial_pressure", &P::initial_pressure, "", none(),
-         "continuity only: the state at t = 0, zero (ρ = ρ0) or hydrostatic (p = ρ0 |g| times the depth below the "
-         "top particle of the column + r, ρ from Tait)"},
+         "continuity only: the state at t = 0, zero (ρ = ρ0), hydrostatic (p = ρ0 |g| times the depth below the "
+         "top particle of the column + r, ρ from Tait) or released (the pressure at the instant a column is "
+         "released: Laplace's equation on the initial lattice, p = 0 on every free face, ∂p/∂n = ρ0 g·n at walls; "
+         "hydrostatic behind a dam-break column, zero at its open face)"},
         {"kernel", &P::kernel, "", none(),
          "the smoothing kernel W: cubic (the cubic spline, Monaghan 1992) or wendland (Wendland C2)"},
         {"support_factor", &P::support_factor, "d", within(1.5, 4),

@@ -46,6 +46,7 @@ enum class DensityDiffusion {
 enum class InitialPressure {
     Zero,         ///< ρ = ρ0, p = 0 everywhere
     Hydrostatic,  ///< p = ρ0 |g| (depth below the top of the particle's column), ρ from Tait
+    Released,     ///< p of the instant of release: Laplace's equation, p = 0 on free faces (sph/released_pressure.hpp)
 };
 
 /// The pressure a static wall's boundary particles carry into Eq. 10.
@@ -76,7 +77,7 @@ const std::vector<std::string>& choice_names<DensityModel>();  ///< "summation" 
 template <>
 const std::vector<std::string>& choice_names<DensityDiffusion>();  ///< "none" | "molteni" | "fourtakas"
 template <>
-const std::vector<std::string>& choice_names<InitialPressure>();  ///< "zero" | "hydrostatic"
+const std::vector<std::string>& choice_names<InitialPressure>();  ///< "zero" | "hydrostatic" | "released"
 template <>
 const std::vector<std::string>& choice_names<WallPressure>();  ///< "mirrored" | "extrapolated"
 template <>

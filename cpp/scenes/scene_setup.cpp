@@ -20,6 +20,18 @@ void check_box(const Box& b, const std::string& field) {
     }
 }
 
+bool lattice_site_is_solid(const SceneSetup& s, const Vec3& p, Real r) {
+    const Real tol = 1e-9 * 2 * r;
+    Box walls = s.container;
+    if (s.open_top) walls.hi[1] = std::numeric_limits<Real>::infinity();
+    if (!walls.contains(p, -(r - tol))) return true;
+    for (const Box& o : s.obstacles)
+        if (o.contains(p, r - tol)) return true;
+    for (const RigidBodySettings& b : s.bodies)
+        if (b.contains(p, r - tol)) return true;
+    return false;
+}
+
 namespace {
 
 /// The region particles may occupy: the container grown by h (and, with an open
@@ -41,11 +53,7 @@ void fill_block(const Box& block, const SceneSetup& s, Real d, std::vector<Vec3>
         for (long j = 0; j < n[1]; ++j)
             for (long i = 0; i < n[0]; ++i) {
                 const Vec3 p = block.lo + Vec3(r + d * i, r + d * j, r + d * k);
-                if (!s.container.contains(p, -(r - tol))) continue;
-                bool in_solid = false;
-                for (const Box& o : s.obstacles) in_solid = in_solid || o.contains(p, r - tol);
-                for (const RigidBodySettings& b : s.bodies) in_solid = in_solid || b.contains(p, r - tol);
-                if (!in_solid) out.push_back(p);
+                if (s.container.contains(p, -(r - tol)) && !lattice_site_is_solid(s, p, r)) out.push_back(p);
             }
 }
 

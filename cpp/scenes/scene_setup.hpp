@@ -43,6 +43,10 @@ void check_scene(const SceneSetup& setup);
 /// (to within 1e-9 of the container's largest edge); fluid blocks may overlap solids.
 SceneParticles build_scene(const SimParams& params, const SceneSetup& setup);
 
+/// True where a lattice point p is inside the scene's solids, as the fluid fill sees them: less
+/// than r inside a container wall (not above an open top), or within r of an obstacle or a body.
+bool lattice_site_is_solid(const SceneSetup& s, const Vec3& p, Real r);
+
 /// Throws std::invalid_argument unless b has finite lo < hi on every axis.
 void check_box(const Box& b, const std::string& field);
 

@@ -9,14 +9,22 @@
 
 #include "core/parallel.hpp"
 #include "sph/fluid_state.hpp"
+#include "sph/released_pressure.hpp"
 #include "sph/wcsph.hpp"
 
 namespace itsph {
 
-void initialize_density(FluidState& fluid, const SimParams& params, const WcsphConstants& k) {
+void initialize_density(FluidState& fluid, const SimParams& params, const WcsphConstants& k,
+                        const std::function<bool(const Vec3&)>* solid) {
     const Real g = params.gravity.norm();
+    if (params.initial_pressure == InitialPressure::Released && !solid)
+        throw std::invalid_argument("initial_pressure = released needs a scene's walls (a container): this world was "
+                                    "built from particles; use zero or hydrostatic");
     if (params.initial_pressure == InitialPressure::Zero || g == 0) {
         std::fill(fluid.rho.begin(), fluid.rho.end(), k.rest_density);
+    } else if (params.initial_pressure == InitialPressure::Released) {
+        const std::vector<Real> p = released_pressure(fluid.x, params.spacing(), params.gravity, k.rest_density, *solid);
+        for (std::size_t i = 0; i < fluid.size(); ++i) fluid.rho[i] = k.density_of(p[i]);
     } else {
         // Columns along g, one spacing wide, keyed by the lattice cell of the two directions across g.
         const Vec3 up = -params.gravity / g;

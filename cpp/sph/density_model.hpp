@@ -31,6 +31,8 @@
 // Eqs. 23–24), the active ones record dρ/dt in it, and nothing is summed.
 #pragma once
 
+#include <functional>
+
 #include <cmath>
 
 #include "core/params.hpp"
@@ -85,8 +87,11 @@ struct WcsphConstants;
 
 /// The continuity model's state at t = 0 (SimParams::initial_pressure): ρ = ρ0, or p = ρ0 |g| s
 /// with s the depth below the top particle of the particle's column (lattice columns along g,
-/// one spacing wide) plus r, and ρ = ρ0 (1 + p/B)^(1/γ). Sets ρ and p of every particle.
-void initialize_density(FluidState& fluid, const SimParams& params, const WcsphConstants& k);
+/// one spacing wide) plus r, or p at the instant of release (sph/released_pressure.hpp; it needs
+/// `solid`, the scene's walls, else std::invalid_argument), and ρ = ρ0 (1 + p/B)^(1/γ). Sets ρ and
+/// p of every particle.
+void initialize_density(FluidState& fluid, const SimParams& params, const WcsphConstants& k,
+                        const std::function<bool(const Vec3&)>* solid = nullptr);
 
 /// p_i from ρ_i (Tait) for every particle: the continuity model's density stage.
 void update_pressures(FluidState& fluid, const WcsphConstants& k);

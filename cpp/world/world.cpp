@@ -56,7 +56,12 @@ World::World(const SimParams& params, const SceneSetup& setup)
         m_bodies = std::make_unique<BodyCoupling>(scene.bodies, m_solids, m_params, m_constants, m_boundary);
         m_boundary_grid->build(m_boundary.x);
     }
-    if (m_constants.density_is_state()) initialize_density(m_fluid, m_params, m_constants);
+    if (m_constants.density_is_state()) {
+        const std::function<bool(const Vec3&)> solid = [&](const Vec3& p) {
+            return lattice_site_is_solid(setup, p, m_params.particle_radius);
+        };
+        initialize_density(m_fluid, m_params, m_constants, &solid);
+    }
 }
 
 World::World(const SimParams& params, const Box& domain, const std::vector<Vec3>& x, const std::vector<Vec3>& v,

@@ -136,7 +136,7 @@ class SimParams:
     @property
     def initial_pressure(self) -> str:
         """
-        continuity only: the state at t = 0, zero (ρ = ρ0) or hydrostatic (p = ρ0 |g| times the depth below the top particle of the column + r, ρ from Tait)
+        continuity only: the state at t = 0, zero (ρ = ρ0), hydrostatic (p = ρ0 |g| times the depth below the top particle of the column + r, ρ from Tait) or released (the pressure at the instant a column is released: Laplace's equation on the initial lattice, p = 0 on every free face, ∂p/∂n = ρ0 g·n at walls; hydrostatic behind a dam-break column, zero at its open face)
         """
     @initial_pressure.setter
     def initial_pressure(self, arg1: str) -> None:
