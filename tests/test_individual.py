@@ -206,29 +206,6 @@ def test_inactive_particles_are_skipped_for_real():
     assert rows_sum < 0.9 * 300 * n  # most steps update only a part
 
 
-@pytest.mark.parametrize("scheme", ["individual", "individual-binned"])
-def test_reordering_keeps_the_sleeping_particles_lists(scheme):
-    """A reordering renumbers the persistent neighbour lists with the particles
-    (PersistentLists::permute): a sleeping particle keeps the list of its last update
-    (Algorithm 1, line 16). Two runs of the same dam break, one reordered after 0.03 s: after
-    the next step every Δt_i (a min over the particle's list) agrees by id to 1e-9 (only the
-    order of the sums changed with the numbering). Catches lists searched again at a reordering
-    (the sleeping particles' lists then come from the current positions: measured 3.5% off
-    under the individual scheme; the binned scheme's Δt_i of sleeping particles do not read
-    the lists in that step, so there it checks that the renamed lists keep the run) and rows
-    moved but not renamed."""
-    sims = [itsph.Simulation(itsph.Scene.builtin("dam-break", particles=1500, scheme=scheme), reorder_every=0)
-            for _ in range(2)]
-    for sim in sims:
-        sim.advance(0.03)
-    sims[1].world.reorder()
-    for sim in sims:
-        sim.step()
-    dt = [np.array(sim.world.individual_dt)[np.argsort(sim.ids)] for sim in sims]
-    assert not np.array_equal(np.argsort(sims[0].ids), np.argsort(sims[1].ids))  # the numbering did change
-    assert np.max(np.abs(dt[1] - dt[0]) / dt[0]) < 1e-9
-
-
 def test_dam_break_front_close_to_global():
     Tg, Zg, _ = surge_front(particles=5000, scheme="global")
     Ti, Zi, sim = surge_front(particles=5000, scheme="individual")

@@ -70,25 +70,6 @@ void PersistentLists::replace_rows(const std::vector<Index>& rows, const Neighbo
     });
 }
 
-void PersistentLists::permute(const std::vector<Index>& order) {
-    const std::size_t n = m_count.size();
-    if (order.size() != n)
-        throw std::invalid_argument("permute: an order of " + std::to_string(order.size()) + " for " + std::to_string(n) +
-                                    " rows");
-    std::vector<Index> renamed(n);
-    parallel_for(n, [&](std::size_t s) { renamed[order[s]] = static_cast<Index>(s); });
-    std::vector<Index> count(n);
-    parallel_for(n, [&](std::size_t s) { count[s] = m_count[order[s]]; });
-    const std::vector<Index> old_start = m_start;
-    m_count.swap(count);
-    lay_out([&](std::size_t s) {
-        return std::make_pair(static_cast<const Index*>(m_scratch.data() + old_start[order[s]]), m_count[s]);
-    });
-    parallel_for(n, [&](std::size_t s) {
-        for (Index* j = m_indices.data() + m_start[s]; j != m_indices.data() + m_start[s] + m_count[s]; ++j) *j = renamed[*j];
-    });
-}
-
 NeighborList PersistentLists::to_csr() const {
     NeighborList out;
     const std::size_t n = rows();

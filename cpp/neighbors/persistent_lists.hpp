@@ -22,10 +22,6 @@ class PersistentLists {
     void assign(const NeighborList& all);
     /// Row rows[r] becomes row r of `fresh`, for every r (the rows distinct).
     void replace_rows(const std::vector<Index>& rows, const NeighborList& fresh);
-    /// The particles were renumbered (new particle s was order[s]): row s becomes old row
-    /// order[s], every entry j renamed to j's new number. The lists keep their content, so a
-    /// reordering costs a copy, not a search.
-    void permute(const std::vector<Index>& order);
     /// The rows as compact CSR lists.
     NeighborList to_csr() const;
     /// Bytes held.

@@ -105,9 +105,7 @@ void IndividualScheme::restart(std::size_t i, Real t_next) {
 
 void IndividualScheme::permute(const std::vector<Index>& order) {
     IndividualState::for_each_field(m_state, [&](const FieldInfo&, auto& array) { permute_array(array, order); });
-    // The lists follow the renumbering: a sleeping particle keeps its list from its last update
-    // (line 16), and nothing is searched again.
-    if (m_all_lists_valid) m_all_nbrs.permute(order);
+    m_all_lists_valid = false;  // the lists hold the old indices: every particle is searched again
 }
 
 std::size_t IndividualScheme::neighbor_bytes() const { return m_all_nbrs.bytes(); }

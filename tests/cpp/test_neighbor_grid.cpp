@@ -265,23 +265,6 @@ void persistent_rows() {
     CHECK(c.offsets.back() == c.indices.size() && c.indices.size() == 47);
 }
 
-/// PersistentLists::permute: after a renumbering (new particle s was order[s]) row s is old
-/// row order[s] with every entry renamed, against the lists renamed by hand; then a row still
-/// fits and replaces in place. Catches rows moved but not renamed (or renamed by order instead
-/// of its inverse) and counts left in the old order.
-void persistent_permute() {
-    PersistentLists l;
-    l.assign(csr({{0, 1}, {1}, {2, 0, 1}, {}, {4, 3}}));
-    l.permute({2, 4, 0, 3, 1});  // new 0 = old 2, new 1 = old 4, new 2 = old 0, new 3 = old 3, new 4 = old 1
-    // old → new: 0 → 2, 1 → 4, 2 → 0, 3 → 3, 4 → 1
-    std::vector<std::vector<Index>> rows;
-    for (std::size_t i = 0; i < l.rows(); ++i) rows.emplace_back(l.begin(i), l.end(i));
-    CHECK(rows == (std::vector<std::vector<Index>>{{0, 2, 4}, {1, 3}, {2, 4}, {}, {4}}));
-    l.replace_rows({3}, csr({{1, 2, 3}}));
-    CHECK(std::vector<Index>(l.begin(3), l.end(3)) == (std::vector<Index>{1, 2, 3}));
-    CHECK(std::vector<Index>(l.begin(0), l.end(0)) == (std::vector<Index>{0, 2, 4}));
-}
-
 }  // namespace
 
 /// Every SIMD level of the distance filter gives the same lists, entry for entry, and the
@@ -375,7 +358,6 @@ int main() {
         {"points_outside_the_domain_are_clamped", points_outside_the_domain_are_clamped},
         {"order_independent_of_thread_count", order_independent_of_thread_count},
         {"persistent_rows", persistent_rows},
-        {"persistent_permute", persistent_permute},
         {"simd_levels_agree", simd_levels_agree},
         {"renumber_equals_a_fresh_build", renumber_equals_a_fresh_build},
     });
