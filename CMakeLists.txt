@@ -47,6 +47,7 @@ add_library(itsph_engine STATIC
   cpp/rigid/body_coupling.cpp
   cpp/rigid/mesh_shape.cpp
   cpp/world/world.cpp
+  cpp/world/outflow.cpp
   cpp/scenes/scene_setup.cpp
   cpp/scenes/scenes.cpp
   cpp/io/checkpoint.cpp

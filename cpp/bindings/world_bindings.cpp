@@ -27,6 +27,7 @@ py::dict report_dict(const StepReport& r) {
     d["a_max"] = r.extrema.a_max;
     d["max_density_error"] = r.extrema.max_density_error;
     d["boundary_corrections"] = r.boundary_corrections;
+    d["escaped"] = r.escaped;
     d["active"] = r.active;
     d["active_fraction"] = r.active_fraction;
     d["stage_s"] = stage_dict(r.stage_seconds);
@@ -149,7 +150,11 @@ void register_world(py::module_& m) {
                                "neighbour lists built from the grid so far: every step without neighbor_skin, "
                                "with it the Verlet candidate rebuilds")
         .def_property_readonly("mass", [](const World& w) { return w.constants().mass; }, "fluid particle mass [kg]")
-        .def_property_readonly("total_mass", &World::total_mass)
+        .def_property_readonly("total_mass", &World::total_mass,
+                               "mass of the fluid particles in the simulation now; escaped ones (outflow = 'remove') "
+                               "took theirs with them [kg]")
+        .def_property_readonly("created_count", &World::created_count,
+                               "fluid particles the world was built with (ids 0 .. created_count - 1)")
         .def_property_readonly("domain", [](const World& w) { return w.domain(); })
         .def_property_readonly("fluid_count", [](const World& w) { return w.fluid().size(); })
         .def_property_readonly("boundary_count", [](const World& w) { return w.boundary().size(); })
@@ -249,6 +254,8 @@ void register_world(py::module_& m) {
             d["avg_dt"] = s.avg_dt();
             d["max_density_error"] = s.max_density_error;
             d["boundary_corrections"] = s.boundary_corrections;
+            d["escaped"] = s.escaped;
+            d["escaped_energy"] = s.escaped_energy;
             d["evaluations"] = s.evaluations;
             d["avg_active_fraction"] = s.avg_active_fraction();
             d["wall_s"] = s.wall_seconds();

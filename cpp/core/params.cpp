@@ -43,6 +43,12 @@ const std::vector<std::string>& choice_names<ViscosityModel>() {
     return names;
 }
 
+template <>
+const std::vector<std::string>& choice_names<Outflow>() {
+    static const std::vector<std::string> names = {"error", "remove"};
+    return names;
+}
+
 std::string choice_list(const std::vector<std::string>& names) {
     std::string t;
     for (std::size_t k = 0; k < names.size(); ++k)
@@ -208,6 +214,10 @@ const std::vector<ParamInfo>& parameter_table() {
         {"support_factor", &P::support_factor, "d", within(1.5, 4),
          "kernel support h in spacings d = 2r (2: h = 4r); the neighbour search, the time-step conditions "
          "(λ h) and the viscosity (α h c) follow h"},
+        {"outflow", &P::outflow, "", none(),
+         "a fluid particle that ends a step outside the domain: error (a BlowUpError) or remove (taken out of "
+         "the simulation, counted in stats['escaped'], with its mass, when it left above the walls of an open "
+         "top; through a wall face, or faster than speed_of_sound, still a BlowUpError)"},
     };
     return table;
 }

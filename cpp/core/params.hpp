@@ -66,6 +66,12 @@ enum class ViscosityModel {
     Laminar,     ///< + ν ∇²v with the kinematic viscosity ν (Morris et al. 1997), on every pair
 };
 
+/// What happens to a fluid particle that ends a step outside the domain (world/outflow.hpp).
+enum class Outflow {
+    Error,   ///< a BlowUpError, wherever it left
+    Remove,  ///< out of the simulation when it left above the walls of an open top; an error elsewhere
+};
+
 /// A choice setting: the names of its values, in the order of its enum (a value is its index).
 template <class E>
 const std::vector<std::string>& choice_names();
@@ -83,6 +89,8 @@ template <>
 const std::vector<std::string>& choice_names<KernelKind>();  ///< "cubic" | "wendland"
 template <>
 const std::vector<std::string>& choice_names<ViscosityModel>();  ///< "artificial" | "laminar"
+template <>
+const std::vector<std::string>& choice_names<Outflow>();  ///< "error" | "remove"
 
 template <class E>
 std::string choice_name(E e) {
@@ -163,6 +171,8 @@ struct SimParams {
     KernelKind kernel = KernelKind::Cubic;
     /// h/d: 2 (h = 4r), the cubic spline's; the Wendland kernel may take a wider support.
     Real support_factor = 2;
+    /// error: the domain's faces catch every runaway particle, as before the setting existed.
+    Outflow outflow = Outflow::Error;
 
     Real spacing() const { return 2 * particle_radius; }        ///< d [m]
     Real support() const { return support_factor * spacing(); }  ///< h [m]
@@ -189,7 +199,7 @@ struct ParamRule {
 using ParamMember = std::variant<Real SimParams::*, int SimParams::*, bool SimParams::*, Vec3 SimParams::*,
                                  Scheme SimParams::*, DensityModel SimParams::*, DensityDiffusion SimParams::*,
                                  InitialPressure SimParams::*, WallPressure SimParams::*, KernelKind SimParams::*,
-                                 ViscosityModel SimParams::*>;
+                                 ViscosityModel SimParams::*, Outflow SimParams::*>;
 
 /// The type of the field a member pointer names: MemberType<DensityModel SimParams::*> is DensityModel.
 template <class M>

@@ -31,15 +31,20 @@ WorldCheckpoint World::save_checkpoint() const {
 
 void World::restore_checkpoint(const WorldCheckpoint& c) {
     // Check everything first: a bad checkpoint leaves the World as it was.
-    const std::size_t n = m_fluid.size();
     if (!std::isfinite(c.time) || c.time < 0) bad_field("time", "must be finite and >= 0, got " + std::to_string(c.time));
+    if (c.stats.escaped > m_created || (c.stats.escaped && m_params.outflow != Outflow::Remove))
+        bad_field("stats_int", "escaped = " + std::to_string(c.stats.escaped) + " must be 0, or at most " +
+                                   std::to_string(m_created) + " with outflow = 'remove'");
+    if (!std::isfinite(c.stats.escaped_energy)) bad_field("stats_real", "escaped_energy must be finite");
+    const std::size_t n = m_created - c.stats.escaped;  // the particles still in the simulation
     check_fields(m_fluid, c.fields, n);
     const std::vector<Index>& id = field_of<Index>(c.fields, "id");
-    std::vector<std::uint8_t> seen(n, 0);
+    std::vector<std::uint8_t> seen(m_created, 0);
     for (std::size_t i = 0; i < n; ++i) {
-        if (id[i] >= n || seen[id[i]])
-            bad_field("id", "must be a permutation of 0 .. " + std::to_string(n) + " - 1, row " + std::to_string(i) +
-                                " is " + std::to_string(id[i]));
+        if (id[i] >= m_created || seen[id[i]])
+            bad_field("id", std::string(n == m_created ? "must be a permutation of" : "must be distinct ids of") +
+                                " 0 .. " + std::to_string(m_created) + " - 1, row " + std::to_string(i) + " is " +
+                                std::to_string(id[i]));
         seen[id[i]] = 1;
     }
     m_scheme->check(c.fields, n);

@@ -19,12 +19,13 @@
 namespace itsph {
 
 struct WorldCheckpoint {
-    static constexpr int kVersion = 1;  ///< the layout below; bumped on any change
+    static constexpr int kVersion = 2;  ///< the layout below; bumped on any change (2: escaped particles)
     Real time = 0;                      ///< t [s]
     RunStats stats;                     ///< totals so far (stats.steps drives the reorder schedule)
     StepReport report;                  ///< the last step's report
     /// The named arrays: the fluid's fields (FluidState::for_each_field, in the World's current
     /// row order), the scheme's (SteppingScheme::save), body_particle_x and body_particle_v.
+    /// With outflow = remove the fluid has created − stats.escaped rows, ids a subset of 0 .. created − 1.
     FieldSet fields;
     std::vector<BulletBodyState> bodies;  ///< (bodies,)
 };

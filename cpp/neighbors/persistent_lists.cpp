@@ -70,6 +70,19 @@ void PersistentLists::replace_rows(const std::vector<Index>& rows, const Neighbo
     });
 }
 
+void PersistentLists::keep(const std::vector<Index>& kept) {
+    std::vector<Index> renumbered(rows(), kNoRow);
+    for (std::size_t s = 0; s < kept.size(); ++s) renumbered[kept[s]] = static_cast<Index>(s);
+    NeighborList out;
+    out.offsets.assign(1, 0);
+    for (Index i : kept) {
+        for (const Index* j = begin(i); j != end(i); ++j)
+            if (renumbered[*j] != kNoRow) out.indices.push_back(renumbered[*j]);
+        out.offsets.push_back(static_cast<Index>(out.indices.size()));
+    }
+    assign(out);
+}
+
 NeighborList PersistentLists::to_csr() const {
     NeighborList out;
     const std::size_t n = rows();

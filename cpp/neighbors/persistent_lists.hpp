@@ -22,6 +22,9 @@ class PersistentLists {
     void assign(const NeighborList& all);
     /// Row rows[r] becomes row r of `fresh`, for every r (the rows distinct).
     void replace_rows(const std::vector<Index>& rows, const NeighborList& fresh);
+    /// Particles were taken out: row kept[s] becomes row s (kept ascending), and every entry
+    /// naming a particle not kept is dropped, the others renumbered in their order.
+    void keep(const std::vector<Index>& kept);
     /// The rows as compact CSR lists.
     NeighborList to_csr() const;
     /// Bytes held.

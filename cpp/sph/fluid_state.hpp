@@ -28,12 +28,14 @@ struct FluidState {
     std::size_t size() const { return x.size(); }
     bool empty() const { return x.empty(); }
     void resize(std::size_t n);
-    /// Reorder every array: new slot s holds the particle that was at order[s].
+    /// Reorder every array: new slot s holds the particle that was at order[s] (a shorter
+    /// order keeps only the particles it names).
     void permute(const std::vector<Index>& order);
 };
 
 /// Reorder one per-particle array in place (its address kept, so NumPy views stay valid):
-/// new slot s holds the element that was at order[s]. Empty arrays are left alone.
+/// new slot s holds the element that was at order[s]; an order shorter than the array drops
+/// the elements it does not name (the array shrinks to order.size()). Empty arrays are left alone.
 template <class T>
 void permute_array(std::vector<T>& data, const std::vector<Index>& order);
 

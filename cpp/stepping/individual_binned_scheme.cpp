@@ -45,6 +45,11 @@ void IndividualBinnedScheme::permute(const std::vector<Index>& order) {
     BinState::for_each_field(m_bins, [&](const FieldInfo&, auto& array) { permute_array(array, order); });
 }
 
+void IndividualBinnedScheme::keep(const std::vector<Index>& kept) {
+    IndividualScheme::keep(kept);
+    BinState::for_each_field(m_bins, [&](const FieldInfo&, auto& array) { permute_array(array, kept); });
+}
+
 void IndividualBinnedScheme::save(FieldSet& out) const {
     IndividualScheme::save(out);
     save_fields(m_bins, out);

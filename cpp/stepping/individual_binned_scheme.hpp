@@ -18,6 +18,7 @@ class IndividualBinnedScheme : public IndividualScheme {
 
     Real advance_clock(Real t, Real dt) override;
     void permute(const std::vector<Index>& order) override;
+    void keep(const std::vector<Index>& kept) override;
     void save(FieldSet& out) const override;
     void check(const FieldSet& in, std::size_t particles) const override;
     void restore(const FieldSet& in) override;

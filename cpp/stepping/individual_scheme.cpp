@@ -108,6 +108,12 @@ void IndividualScheme::permute(const std::vector<Index>& order) {
     m_all_lists_valid = false;  // the lists hold the old indices: every particle is searched again
 }
 
+void IndividualScheme::keep(const std::vector<Index>& kept) {
+    IndividualState::for_each_field(m_state, [&](const FieldInfo&, auto& array) { permute_array(array, kept); });
+    // The sleeping particles keep the lists of their last update (line 16), less the ones taken out.
+    if (m_all_lists_valid) m_all_nbrs.keep(kept);
+}
+
 std::size_t IndividualScheme::neighbor_bytes() const { return m_all_nbrs.bytes(); }
 
 void IndividualScheme::save(FieldSet& out) const {

@@ -24,6 +24,7 @@ class IndividualScheme : public SteppingScheme {
 
     Real step(World& world, Real max_dt) override;
     void permute(const std::vector<Index>& order) override;
+    void keep(const std::vector<Index>& kept) override;
     std::size_t neighbor_bytes() const override;
     void save(FieldSet& out) const override;
     void check(const FieldSet& in, std::size_t particles) const override;

@@ -35,6 +35,9 @@ class SteppingScheme {
     virtual Real advance_clock(Real t, Real dt) { return t + dt; }
     /// The particle arrays were reordered: new slot s holds the particle that was at order[s].
     virtual void permute(const std::vector<Index>& /*order*/) {}
+    /// Particles were taken out (outflow = remove): new slot s holds the particle that was at
+    /// kept[s], kept ascending; the others are gone.
+    virtual void keep(const std::vector<Index>& /*kept*/) {}
 
     /// Bytes of the neighbour lists the scheme keeps itself.
     virtual std::size_t neighbor_bytes() const { return 0; }

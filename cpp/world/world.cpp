@@ -53,10 +53,15 @@ World::World(const SimParams& params, const SceneSetup& setup)
     for (std::size_t i = 0; i < m_fluid.size(); ++i) m_fluid.id[i] = static_cast<Index>(i);
     init_boundary(std::move(scene.boundary_x));
     if (!scene.bodies.empty()) {  // no dynamic body: no Bullet world
+        if (m_params.outflow == Outflow::Remove)
+            throw std::invalid_argument("outflow = 'remove' must not be used with rigid bodies (the scene has " +
+                                        std::to_string(scene.bodies.size()) +
+                                        "): its energy bound counts the fluid's energy only");
         m_bodies = std::make_unique<BodyCoupling>(scene.bodies, m_solids, m_params, m_constants, m_boundary);
         m_boundary_grid->build(m_boundary.x);
     }
     if (m_constants.density_is_state()) initialize_density(m_fluid, m_params, m_constants);
+    init_outflow();
 }
 
 World::World(const SimParams& params, const Box& domain, const std::vector<Vec3>& x, const std::vector<Vec3>& v,
@@ -81,6 +86,15 @@ World::World(const SimParams& params, const Box& domain, const std::vector<Vec3>
     for (std::size_t i = 0; i < x.size(); ++i) m_fluid.id[i] = static_cast<Index>(i);
     init_boundary(xb);
     if (m_constants.density_is_state()) initialize_density(m_fluid, m_params, m_constants);
+    init_outflow();
+}
+
+void World::init_outflow() {
+    m_outflow = outflow_rule(m_params, m_solids, m_domain);
+    m_created = m_fluid.size();
+    if (!m_outflow.remove) return;
+    m_energy0 = mechanical_energy(m_fluid.x, m_fluid.v, m_constants.mass, m_params.gravity);
+    m_energy_scale = potential_range(m_fluid.x, m_constants.mass, m_params.gravity);
 }
 
 World::~World() = default;
@@ -311,7 +325,44 @@ void World::update_extrema() {
     m_report.extrema = e;
 }
 
-void World::report_blow_up(std::size_t i, Real dt) const {
+void World::remove_escaped() {
+    std::vector<Index> kept;
+    kept.reserve(m_fluid.size());
+    Real energy = 0;
+    for (std::size_t i = 0; i < m_fluid.size(); ++i) {
+        if (m_outflow.fate(m_fluid.x[i], m_fluid.v[i], m_domain) != Fate::Escaped) kept.push_back(static_cast<Index>(i));
+        else energy += Real(0.5) * m_fluid.v[i].squaredNorm() - m_params.gravity.dot(m_fluid.x[i]);
+    }
+    m_stats.escaped += m_fluid.size() - kept.size();
+    m_stats.escaped_energy += m_constants.mass * energy;
+    m_fluid.permute(kept);
+    m_scheme->keep(kept);
+    // Everything else that holds fluid indices is rebuilt at the next step: the grid and the
+    // Verlet candidates (marked as not built), this step's lists (emptied here).
+    m_fluid_verlet.clear();
+    m_boundary_verlet.clear();
+    m_fluid_nbrs = NeighborList{};
+    m_boundary_nbrs = NeighborList{};
+}
+
+void World::check_energy_gain(Real dt) const {
+    if (!(m_energy_scale > 0) || m_fluid.empty()) return;
+    const Real energy = mechanical_energy(m_fluid.x, m_fluid.v, m_constants.mass, m_params.gravity) + m_stats.escaped_energy;
+    const Real gain = (energy - m_energy0) / m_energy_scale;
+    if (!(gain > OutflowRule::kEnergyGainBound)) return;
+    std::size_t fastest = 0;
+    for (std::size_t i = 1; i < m_fluid.size(); ++i)
+        if (m_fluid.v[i].squaredNorm() > m_fluid.v[fastest].squaredNorm()) fastest = i;
+    std::ostringstream why;
+    why.precision(6);
+    why << ", the fastest; the fluid's mechanical energy, with the " << m_stats.escaped_energy
+        << " J its escaped particles carried out, has risen by " << gain
+        << " of its initial potential range (" << m_energy_scale << " J) since t = 0, more than the bound "
+        << OutflowRule::kEnergyGainBound << " of outflow = 'remove'";
+    report_blow_up(fastest, dt, why.str());
+}
+
+void World::report_blow_up(std::size_t i, Real dt, const std::string& why) const {
     std::ostringstream msg;
     msg.precision(9);
     msg << "simulation blew up at step " << m_stats.steps << ", t = " << m_time + dt << " s: fluid particle id "
@@ -319,6 +370,12 @@ void World::report_blow_up(std::size_t i, Real dt) const {
         << ") m/s, rho = " << m_fluid.rho[i] << " kg/m^3";
     if (m_fluid.x[i].allFinite() && !m_domain.contains(m_fluid.x[i]))
         msg << ", outside the domain [(" << m_domain.lo.transpose() << "), (" << m_domain.hi.transpose() << ")]";
+    if (m_outflow.remove && m_fluid.v[i].allFinite() && m_fluid.v[i].norm() >= m_outflow.max_speed)
+        msg << ", |v| = " << m_fluid.v[i].norm() << " m/s at or above the speed of sound c = " << m_outflow.max_speed
+            << " m/s (Mach 1, the bound of outflow = 'remove')";
+    else if (m_outflow.remove && m_fluid.x[i].allFinite() && !m_domain.contains(m_fluid.x[i]))
+        msg << " below the tops of the walls (y <= " << m_outflow.wall_top << " m): through a wall";
+    msg << why;
     msg << "; try a smaller time step (lambda_v, lambda_f, lambda_c, dt_max or dt_fixed)";
     throw BlowUpError(msg.str());
 }

@@ -24,6 +24,7 @@
 #include "stepping/scheme.hpp"
 #include "stepping/time_stepping.hpp"
 #include "sph/wcsph.hpp"
+#include "world/outflow.hpp"
 
 namespace itsph {
 
@@ -41,6 +42,7 @@ struct StepReport {
     Real dt = 0;                    ///< Δt taken [s]
     StateExtrema extrema;           ///< v_max, a_max, max density error at t
     std::uint64_t boundary_corrections = 0;  ///< particles put back by the non-penetration guard
+    std::uint64_t escaped = 0;      ///< fluid particles taken out (outflow = remove)
     std::size_t active = 0;         ///< particles whose density and forces were evaluated
     Real active_fraction = 0;       ///< active / fluid particles [-]
     StageSeconds stage_seconds{};   ///< wall time per stage [s]
@@ -52,6 +54,8 @@ struct RunStats {
     Real sim_time = 0;              ///< simulated time advanced [s]
     Real max_density_error = 0;     ///< largest max density error of any step [-]
     std::uint64_t boundary_corrections = 0;  ///< particles put back by the non-penetration guard
+    std::uint64_t escaped = 0;      ///< fluid particles taken out so far (outflow = remove)
+    Real escaped_energy = 0;        ///< their mechanical energy when they left, ½ m v² − m g·x [J]
     std::uint64_t evaluations = 0;  ///< density and force evaluations, summed over steps
     Real active_fraction_sum = 0;   ///< Σ over steps of the active fraction
     Real avg_active_fraction() const { return steps ? active_fraction_sum / static_cast<Real>(steps) : 0; }
@@ -121,7 +125,8 @@ class World {
     /// 6. Eqs. 13–14, Bullet by dt, body particles follow (no-op without bodies)
     void advance_bodies(Real dt);
     /// 7. For every particle: move(i) (the scheme's Euler step), then the non-penetration
-    ///    guard (restart(i) for each particle it put back) and the blow-up check.
+    ///    guard (restart(i) for each particle it put back) and the blow-up check; then, with
+    ///    outflow = remove, the escaped particles taken out and the energy bound checked.
     template <class Move, class Restart>
     void integrate(Real dt, Move&& move, Restart&& restart);
 
@@ -155,7 +160,10 @@ class World {
     std::uint64_t step_count() const { return m_stats.steps; }
     const StepReport& last_report() const { return m_report; }
     const RunStats& stats() const { return m_stats; }
+    /// The fluid's mass now: particles that escaped (outflow = remove) took theirs with them.
     Real total_mass() const { return m_constants.mass * static_cast<Real>(m_fluid.size()); }
+    /// Fluid particles the World was built with (ids 0 .. created − 1).
+    std::size_t created_count() const { return m_created; }
     /// The rigid bodies (null without dynamic bodies: then there is no Bullet world).
     const BulletWorld* rigid_bodies() const { return m_bodies ? &m_bodies->bullet() : nullptr; }
 
@@ -173,8 +181,15 @@ class World {
 
    private:
     void init_boundary(std::vector<Vec3> xb);
+    /// The outflow rule, the count of particles created and the energy bound's reference.
+    void init_outflow();
     void log_bodies();
-    [[noreturn]] void report_blow_up(std::size_t i, Real dt) const;
+    /// BlowUpError naming particle i, with `why` (the broken rule) when given.
+    [[noreturn]] void report_blow_up(std::size_t i, Real dt, const std::string& why = {}) const;
+    /// Take out the particles whose fate is Escaped (World::integrate found some).
+    void remove_escaped();
+    /// outflow = remove: the fluid's mechanical energy, with the escaped particles', against its start.
+    void check_energy_gain(Real dt) const;
     /// Permute the fluid arrays (and the scheme's) into the grid's locality order.
     void permute_fluid();
     bool reorder_due() const;
@@ -188,6 +203,10 @@ class World {
     SimParams m_params;
     WcsphConstants m_constants;
     Box m_domain;
+    OutflowRule m_outflow;
+    std::size_t m_created = 0;  ///< fluid particles at construction
+    Real m_energy0 = 0;         ///< mechanical energy of the fluid at construction [J]
+    Real m_energy_scale = 0;    ///< its potential range at construction [J]
     FluidState m_fluid;
     BoundarySet m_boundary;
     SolidGeometry m_solids;
@@ -225,9 +244,9 @@ void World::timed(Stage s, F&& f) {
 template <class Move, class Restart>
 void World::integrate(Real dt, Move&& move, Restart&& restart) {
     Index first_bad = std::numeric_limits<Index>::max();
-    std::uint64_t corrections = 0;
+    std::uint64_t corrections = 0, escaped = 0;
     const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(m_fluid.size());
-#pragma omp parallel for schedule(static) reduction(min : first_bad) reduction(+ : corrections)
+#pragma omp parallel for schedule(static) reduction(min : first_bad) reduction(+ : corrections, escaped)
     for (std::ptrdiff_t s = 0; s < count; ++s) {
         const std::size_t i = static_cast<std::size_t>(s);
         move(i);
@@ -239,11 +258,16 @@ void World::integrate(Real dt, Move&& move, Restart&& restart) {
             restart(i);
             ++corrections;
         }
-        if (!x.allFinite() || !v.allFinite() || !m_domain.contains(x)) first_bad = std::min(first_bad, static_cast<Index>(i));
+        const Fate fate = m_outflow.fate(x, v, m_domain);
+        if (fate == Fate::BlownUp) first_bad = std::min(first_bad, static_cast<Index>(i));
+        escaped += fate == Fate::Escaped;
     }
     m_report.boundary_corrections = corrections;
     m_stats.boundary_corrections += corrections;
     if (first_bad != std::numeric_limits<Index>::max()) report_blow_up(first_bad, dt);
+    m_report.escaped = escaped;
+    if (escaped) remove_escaped();
+    if (m_outflow.remove) check_energy_gain(dt);
 }
 
 }  // namespace itsph

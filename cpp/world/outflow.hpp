@@ -1,0 +1,65 @@
+// itsph — the outflow rule: what becomes of a fluid particle that ends a step outside the
+// domain, and the explosion detector that replaces the domain's top when particles may leave.
+//
+// outflow = error (the default): any particle outside the domain, or with a non-finite
+// state, is a blow-up; the domain's faces catch every runaway.
+//
+// outflow = remove: a particle that left above the tops of the walls of an open container
+// (through the domain's top face, or over a side wall and out beyond a side face) has
+// escaped, and the World takes it out of the simulation and counts it (DualSPHysics keeps
+// such "excluded" particles apart and counts them too). Only there: a particle outside the
+// domain below the tops of the walls went through a wall, which the non-penetration guard
+// makes impossible for a healthy step, so it is still a blow-up, as is a non-finite state.
+// A world built from raw particles has no walls known: only its top face lets particles out.
+//
+// Once the top lets particles go, it no longer catches an explosion, so with remove two
+// detectors stand in for it:
+//   - per particle: |v| ≥ c, the speed of sound of the Tait equation. At Mach 1 the weakly
+//     compressible model no longer holds (it assumes |v| ≪ c, c = 10 v_max by design).
+//   - for the fluid as a whole: its mechanical energy, plus the energy the escaped particles
+//     carried out when they left, above its value at t = 0 by more than kEnergyGainBound of
+//     the initial potential range (Σ m |g| height above the lowest particle). Gravity-driven
+//     flow between walls only loses mechanical energy; an explosion whose particles leave
+//     below the speed of sound (measured, bench/validation/REPORT.md) gains it.
+// Both are off with error, so that setting behaves bit for bit as before the rule existed.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+
+#include "core/params.hpp"
+#include "core/types.hpp"
+#include "sph/boundary.hpp"
+
+namespace itsph {
+
+enum class Fate : std::uint8_t {
+    Inside,   ///< in the domain, finite, below the speed of sound (when checked)
+    Escaped,  ///< left above the walls of an open top (outflow = remove only)
+    BlownUp,  ///< non-finite, out through a wall, or at or above the speed of sound (remove)
+};
+
+struct OutflowRule {
+    static constexpr Real kEnergyGainBound = 0.5;  ///< of the initial potential range [-]
+
+    bool remove = false;                                     ///< outflow = remove
+    Real wall_top = std::numeric_limits<Real>::infinity();   ///< y above which a particle may leave [m]
+    Real max_speed = std::numeric_limits<Real>::infinity();  ///< c [m/s]: at or above, a blow-up (remove)
+
+    Fate fate(const Vec3& x, const Vec3& v, const Box& domain) const {
+        if (!x.allFinite() || !v.allFinite()) return Fate::BlownUp;
+        if (remove && v.squaredNorm() >= max_speed * max_speed) return Fate::BlownUp;
+        if (domain.contains(x)) return Fate::Inside;
+        return remove && x[1] > wall_top ? Fate::Escaped : Fate::BlownUp;
+    }
+};
+
+/// The rule of p.outflow for a world of these solids (solids.has_container false: raw particles) and domain.
+OutflowRule outflow_rule(const SimParams& p, const SolidGeometry& solids, const Box& domain);
+
+/// Σ_i ½ m |v_i|² − m g·x_i over rows [0, n) of x and v, in row order [J].
+Real mechanical_energy(const std::vector<Vec3>& x, const std::vector<Vec3>& v, Real mass, const Vec3& g);
+/// Σ_i m |g| (height_i − lowest height), height along −g [J]: the normalisation of the energy bound.
+Real potential_range(const std::vector<Vec3>& x, Real mass, const Vec3& g);
+
+}  // namespace itsph
