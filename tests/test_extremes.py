@@ -26,10 +26,13 @@ def run(sim, until):
     return None
 
 
-def blow_up_is_reported(sim, err):
+def blow_up_is_reported(sim, err, energy=None):
     """The BlowUpError names the step that failed, its time and a fluid particle whose state
-    is indeed broken (non-finite, or outside the domain): the state after the failed step is
-    what the views show."""
+    is indeed broken (non-finite, or outside the domain, or with outflow = remove at or above
+    the speed of sound): the state after the failed step is what the views show. With
+    outflow = remove the report may instead be the energy bound's: then it names the fastest
+    particle, and `energy` (the run's (E0, potential range)) recomputed here from the views and
+    the escaped particles' energy must exceed the bound."""
     m = re.search(r"blew up at step (\d+), t = ([0-9.e+-]+) s: fluid particle id (\d+) has x = ", str(err))
     assert m, str(err)
     assert "try a smaller time step" in str(err)
@@ -39,16 +42,25 @@ def blow_up_is_reported(sim, err):
     row = int(np.flatnonzero(np.array(sim.ids) == pid)[0])
     x, v = np.array(sim.positions)[row], np.array(sim.velocities)[row]
     lo, hi = np.array(sim.world.domain.lo), np.array(sim.world.domain.hi)
-    assert not (np.isfinite(x).all() and np.isfinite(v).all() and np.all((x >= lo) & (x <= hi))), (x, v)
+    if "mechanical energy" in str(err):
+        assert sim.params.outflow == "remove" and energy is not None
+        assert np.linalg.norm(v) == np.linalg.norm(sim.velocities, axis=1).max()
+        e0, scale = energy
+        now = metrics.energy(sim.positions, sim.velocities, sim.world.mass, np.array(sim.params.gravity))["total"]
+        assert (now + sim.stats["escaped_energy"] - e0) / scale > 0.5
+        return step, t, pid
+    fast = sim.params.outflow == "remove" and np.linalg.norm(v) >= sim.params.speed_of_sound
+    assert fast or not (np.isfinite(x).all() and np.isfinite(v).all() and np.all((x >= lo) & (x <= hi))), (x, v)
     return step, t, pid
 
 
 # --- step factors ------------------------------------------------------------------------
 
+@pytest.mark.parametrize("outflow", ["error", "remove"])
 @pytest.mark.parametrize("cap", [True, False], ids=["capped", "uncapped"])
 @pytest.mark.parametrize("factor", [10, 100])
 @pytest.mark.parametrize("scheme", SCHEMES)
-def test_step_factors_far_above_defaults(scheme, factor, cap):
+def test_step_factors_far_above_defaults(scheme, factor, cap, outflow):
     """A dam break of 500 particles over 0.15 s with lambda_v and lambda_f at k x the scheme's
     defaults. With the acoustic cap lambda_c = 0.2 the cap binds at every step (dt = lambda_c h / c),
     so the factors do not matter: the run must be stable, with its mechanical energy never above
@@ -57,11 +69,15 @@ def test_step_factors_far_above_defaults(scheme, factor, cap):
     with a BlowUpError naming the failed step, its time and a particle that is indeed broken, or
     keep the same energy bound (no silent explosion inside the tank). Catches a cap that does
     not bind, an explosion the blow-up check misses (NaN or energy from nowhere) and a blow-up
-    report naming the wrong step, time or particle."""
+    report naming the wrong step, time or particle. With outflow = remove the domain's top no
+    longer catches runaways (measured: lambda x 10 uncapped under the individual scheme blows up
+    through the top at 8.2 m/s, its fastest particle at 11.9 m/s = Mach 0.60, having gained 8.3
+    potential ranges): the same must hold, so this catches detectors (Mach 1, the energy bound)
+    that let an explosion out through the top."""
     scene = itsph.Scene.builtin("dam-break", particles=500, scheme=scheme)
     p = scene.params
     sim = itsph.Simulation(scene, lambda_v=factor * p.lambda_v, lambda_f=factor * p.lambda_f,
-                           lambda_c=0.2 if cap else 0.0)
+                           lambda_c=0.2 if cap else 0.0, outflow=outflow)
     m, g = sim.world.mass, np.array(p.gravity)
     e0 = metrics.energy(sim.positions, sim.velocities, m, g)["total"]
     scale = metrics.potential_range(sim.positions, m, g)
@@ -69,8 +85,10 @@ def test_step_factors_far_above_defaults(scheme, factor, cap):
     while err is None and sim.time < 0.15 - 1e-12:
         err = run(sim, min(0.15, sim.time + 0.01))
         if err is None:
-            gain = max(gain, (metrics.energy(sim.positions, sim.velocities, m, g)["total"] - e0) / scale)
-    print(f"{scheme}, lambda x{factor}, {'capped' if cap else 'uncapped'}: {'stable' if err is None else 'blow-up'} "
+            e = metrics.energy(sim.positions, sim.velocities, m, g)["total"] + sim.stats["escaped_energy"]
+            gain = max(gain, (e - e0) / scale)
+    print(f"{scheme}, lambda x{factor}, {'capped' if cap else 'uncapped'}, outflow {outflow}: "
+          f"{'stable' if err is None else 'blow-up'}, escaped {sim.stats['escaped']} "
           f"after {sim.stats['steps']} steps, t = {sim.time:.4f} s, max energy gain {gain:.4f} of the potential range, "
           f"max density error {sim.stats['max_density_error']:.4f}, corrections {sim.stats['boundary_corrections']}"
           + (f": {err}" if err else ""))
@@ -83,7 +101,7 @@ def test_step_factors_far_above_defaults(scheme, factor, cap):
     if err is None:
         assert gain < 0.02
     else:
-        blow_up_is_reported(sim, err)
+        blow_up_is_reported(sim, err, (e0, scale))
 
 
 # --- bodies ----------------------------------------------------------------------------------

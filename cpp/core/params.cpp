@@ -216,8 +216,9 @@ const std::vector<ParamInfo>& parameter_table() {
          "(λ h) and the viscosity (α h c) follow h"},
         {"outflow", &P::outflow, "", none(),
          "a fluid particle that ends a step outside the domain: error (a BlowUpError) or remove (taken out of "
-         "the simulation, counted in stats['escaped'], with its mass, when it left above the walls of an open "
-         "top; through a wall face, or faster than speed_of_sound, still a BlowUpError)"},
+         "the simulation, counted in stats['escaped'], with its mass, when it left through the domain's top face "
+         "over an open top; through another face, or at speed_of_sound or faster, or the fluid's mechanical "
+         "energy up by half its initial potential range, a BlowUpError)"},
     };
     return table;
 }

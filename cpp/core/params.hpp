@@ -69,7 +69,7 @@ enum class ViscosityModel {
 /// What happens to a fluid particle that ends a step outside the domain (world/outflow.hpp).
 enum class Outflow {
     Error,   ///< a BlowUpError, wherever it left
-    Remove,  ///< out of the simulation when it left above the walls of an open top; an error elsewhere
+    Remove,  ///< out of the simulation when it left through the domain's top over an open top; an error elsewhere
 };
 
 /// A choice setting: the names of its values, in the order of its enum (a value is its index).

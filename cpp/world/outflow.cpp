@@ -9,9 +9,7 @@ OutflowRule outflow_rule(const SimParams& p, const SolidGeometry& solids, const 
     r.remove = p.outflow == Outflow::Remove;
     if (!r.remove) return r;
     r.max_speed = p.speed_of_sound;
-    if (!solids.has_container) r.wall_top = domain.hi[1];
-    else if (solids.open_top) r.wall_top = solids.container.hi[1];
-    // (a closed container: nothing leaves, wall_top stays +inf)
+    if (!solids.has_container || solids.open_top) r.top = domain.hi[1];  // closed: nothing leaves
     return r;
 }
 

@@ -4,13 +4,14 @@
 // outflow = error (the default): any particle outside the domain, or with a non-finite
 // state, is a blow-up; the domain's faces catch every runaway.
 //
-// outflow = remove: a particle that left above the tops of the walls of an open container
-// (through the domain's top face, or over a side wall and out beyond a side face) has
-// escaped, and the World takes it out of the simulation and counts it (DualSPHysics keeps
-// such "excluded" particles apart and counts them too). Only there: a particle outside the
-// domain below the tops of the walls went through a wall, which the non-penetration guard
-// makes impossible for a healthy step, so it is still a blow-up, as is a non-finite state.
-// A world built from raw particles has no walls known: only its top face lets particles out.
+// outflow = remove: a particle that left through the domain's top face over an open
+// container (the domain reaches the container's height above its top, scenes/scene_setup.cpp)
+// has escaped, and the World takes it out of the simulation and counts it (DualSPHysics keeps
+// such "excluded" particles apart and counts them too). Only there: the non-penetration guard
+// holds the container's side walls up to any height, so a particle out through another face
+// went through a wall, which the guard makes impossible for a healthy step; it is still a
+// blow-up, as is a non-finite state, and so is anything leaving a closed container. A world
+// built from raw particles has no walls known: its top face lets particles out as a scene's.
 //
 // Once the top lets particles go, it no longer catches an explosion, so with remove two
 // detectors stand in for it:
@@ -35,7 +36,7 @@ namespace itsph {
 
 enum class Fate : std::uint8_t {
     Inside,   ///< in the domain, finite, below the speed of sound (when checked)
-    Escaped,  ///< left above the walls of an open top (outflow = remove only)
+    Escaped,  ///< left through the domain's top face over an open top (outflow = remove only)
     BlownUp,  ///< non-finite, out through a wall, or at or above the speed of sound (remove)
 };
 
@@ -43,14 +44,14 @@ struct OutflowRule {
     static constexpr Real kEnergyGainBound = 0.5;  ///< of the initial potential range [-]
 
     bool remove = false;                                     ///< outflow = remove
-    Real wall_top = std::numeric_limits<Real>::infinity();   ///< y above which a particle may leave [m]
+    Real top = std::numeric_limits<Real>::infinity();        ///< y of the face particles may leave by [m]
     Real max_speed = std::numeric_limits<Real>::infinity();  ///< c [m/s]: at or above, a blow-up (remove)
 
     Fate fate(const Vec3& x, const Vec3& v, const Box& domain) const {
         if (!x.allFinite() || !v.allFinite()) return Fate::BlownUp;
         if (remove && v.squaredNorm() >= max_speed * max_speed) return Fate::BlownUp;
         if (domain.contains(x)) return Fate::Inside;
-        return remove && x[1] > wall_top ? Fate::Escaped : Fate::BlownUp;
+        return remove && x[1] > top ? Fate::Escaped : Fate::BlownUp;
     }
 };
 

@@ -374,7 +374,8 @@ void World::report_blow_up(std::size_t i, Real dt, const std::string& why) const
         msg << ", |v| = " << m_fluid.v[i].norm() << " m/s at or above the speed of sound c = " << m_outflow.max_speed
             << " m/s (Mach 1, the bound of outflow = 'remove')";
     else if (m_outflow.remove && m_fluid.x[i].allFinite() && !m_domain.contains(m_fluid.x[i]))
-        msg << " below the tops of the walls (y <= " << m_outflow.wall_top << " m): through a wall";
+        msg << " not through its top face (y > " << m_outflow.top << " m" << (std::isinf(m_outflow.top) ? ", a closed container" : "")
+            << "): through a wall";
     msg << why;
     msg << "; try a smaller time step (lambda_v, lambda_f, lambda_c, dt_max or dt_fixed)";
     throw BlowUpError(msg.str());
