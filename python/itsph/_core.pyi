@@ -190,6 +190,14 @@ class SimParams:
     def neighbor_skin(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def outflow(self) -> str:
+        """
+        a fluid particle that ends a step outside the domain: error (a BlowUpError) or remove (taken out of the simulation, counted in stats['escaped'], with its mass, when it left through the domain's top face over an open top; through another face, or at speed_of_sound or faster, or the fluid's mechanical energy up by half its initial potential range, a BlowUpError)
+        """
+    @outflow.setter
+    def outflow(self, arg1: str) -> None:
+        ...
+    @property
     def particle_radius(self) -> float:
         """
         particle radius r; spacing d = 2r, kernel support h = support_factor d (a scene sets it from its particle count) [m]
@@ -583,6 +591,11 @@ class World:
         contact points in Bullet's persistent manifolds now (0 without bodies)
         """
     @property
+    def created_count(self) -> int:
+        """
+        fluid particles the world was built with (ids 0 .. created_count - 1)
+        """
+    @property
     def densities(self) -> numpy.ndarray:
         ...
     @property
@@ -663,7 +676,9 @@ class World:
         ...
     @property
     def total_mass(self) -> float:
-        ...
+        """
+        mass of the fluid particles in the simulation now; escaped ones (outflow = 'remove') took theirs with them [kg]
+        """
     @property
     def velocities(self) -> numpy.ndarray:
         ...

@@ -379,7 +379,7 @@ def _info(run_dir: str) -> int:
           f"{s.get('frames')} frames; {s.get('fluid_particles')} fluid + {s.get('boundary_particles')} boundary "
           f"particles; scheme {s.get('params', {}).get('scheme')}; {st.get('steps')} steps, avg dt "
           f"{st.get('avg_dt', 0):.3g} s, avg active {100 * st.get('avg_active_fraction', 0):.0f}%, "
-          f"wall {st.get('wall_s', 0):.1f} s")
+          f"wall {st.get('wall_s', 0):.1f} s" + (f", {st['escaped']} escaped (outflow = remove)" if st.get("escaped") else ""))
     if s.get("error"):
         print(f"error: {s['error']}")
     return 0
