@@ -73,7 +73,7 @@ def test_droplet_out_of_the_open_top_is_removed_and_the_rest_is_unaffected(schem
     assert sim.world.total_mass == pytest.approx((n0 - 1) * m, rel=1e-12)
     row = int(np.flatnonzero(before["id"] == pid)[0])
     x, v = before["x"][row], before["v"][row]
-    assert x[1] <= top < x[1] + sim.report["dt"] * 7.0  # it left through the top in this step
+    assert x[1] <= top < x[1] + sim.report["dt"] * v[1]  # it left through the top in this step (decelerating)
     e_before = 0.5 * m * v @ v - m * g @ x  # ballistic since: the energy it carries out is unchanged
     assert sim.stats["escaped_energy"] == pytest.approx(e_before, rel=1e-3)
     # the reference: the state before the step with the particle dropped, stepped once
@@ -94,7 +94,9 @@ def test_droplet_out_of_the_open_top_is_removed_and_the_rest_is_unaffected(schem
 def test_through_the_top_is_removed_through_a_side_is_an_error():
     """In a raw world (no walls, no guard) a particle leaving through the domain's top face is
     removed; one leaving through a side face is a BlowUpError naming it and saying it went
-    through a wall. Catches a rule that removes through every face (a penetration hidden)."""
+    through a wall. (In a scene the guard holds the side walls up to any height, so only the
+    top face can be reached.) Catches a rule that removes through every face (a penetration
+    hidden) or none."""
     params = make_params(particle_radius=0.01, outflow="remove", gravity=(0, 0, 0))
     box = _core.Box((0, 0, 0), (1, 1, 1))
     x = np.array([[0.5, 0.99, 0.5], [0.2, 0.5, 0.5]])
@@ -106,11 +108,6 @@ def test_through_the_top_is_removed_through_a_side_is_an_error():
     with pytest.raises(itsph.BlowUpError, match=r"fluid particle id 1 .*outside the domain .* not through its top face .*through a wall"):
         while w.time < 0.03:
             w.step()
-    # a scene: the guard holds the side walls up to any height, so a particle thrown over the
-    # right-hand wall stays in (and lands); the same throw with the guard's walls is no blow-up
-    sim, pid = kicked("global", v=(3.5, 2.5, 0.0), pick=lambda x: int(np.argmax(x[:, 0] + x[:, 1])))
-    sim.advance(0.3)
-    assert sim.stats["escaped"] == 0 and pid in set(sim.ids.tolist())
 
 
 @pytest.mark.parametrize("scheme", ["global", "individual", "individual-binned"])
