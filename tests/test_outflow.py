@@ -115,7 +115,8 @@ def test_restart_after_a_removal_is_bit_exact(scheme):
     """A checkpoint taken after a particle escaped (fewer rows than the scene builds) restores
     into a fresh World of the scene, which continues bit for bit as the uninterrupted run, with
     the same escaped count. Catches a restore that insists on the scene's particle count, ids
-    checked against the wrong range, or the escaped count or energy not carried over."""
+    checked against the wrong range, the escaped count or energy not carried over, and a
+    checkpoint with removals taken by a World that may not remove."""
     a, _ = kicked(scheme)
     while a.stats["escaped"] == 0:
         a.step()
@@ -136,6 +137,9 @@ def test_restart_after_a_removal_is_bit_exact(scheme):
     bad["stats_int"][3] = 0
     with pytest.raises(ValueError, match="'x' must have 512 rows"):
         b.world.restore_checkpoint(bad)
+    strict = itsph.Simulation(itsph.Scene.builtin("dam-break", 500, scheme=scheme))  # outflow = error
+    with pytest.raises(ValueError, match=r"'stats_int' escaped = 1 must be 0, or at most 512 with outflow = 'remove'"):
+        strict.world.restore_checkpoint(state)
 
 
 def test_bad_outflow_names_the_field():
