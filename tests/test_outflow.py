@@ -150,3 +150,32 @@ def test_bad_outflow_names_the_field():
     with pytest.raises(ValueError, match=r"outflow = 'remove' must not be used with rigid bodies"):
         itsph.Simulation(itsph.Scene.builtin("floating-box", 3000), outflow="remove")
     assert itsph.Simulation(itsph.Scene.builtin("dam-break", 500)).params.outflow == "error"
+
+
+@pytest.mark.parametrize("scheme", ["global", "individual"])
+def test_removal_under_a_verlet_skin_rebuilds_the_candidates(scheme):
+    """With neighbor_skin the Verlet candidates hold fluid indices: a removal must rebuild them
+    (the reference, restored from the state before with the particle dropped by hand, rebuilds
+    them from their build positions instead, so equal only to rounding and its growth: 1e-15 m
+    under global, 2e-6 m under individual measured after 0.05 s, against a spacing of 12.5 mm).
+    Catches candidates left pointing at the old rows (neighbours of the wrong particles)."""
+    def skinned():
+        return itsph.Simulation(itsph.Scene.builtin("dam-break", 500, scheme=scheme), outflow="remove",
+                                neighbor_skin=1.0)
+    kick, pid = kicked(scheme)
+    sim = skinned()
+    sim.world.restore_checkpoint(kick.world.save_checkpoint())
+    while sim.stats["escaped"] == 0:
+        before = sim.world.save_checkpoint()
+        sim.step()
+    ref = skinned()
+    dropped = drop_row(before, int(np.flatnonzero(before["id"] == pid)[0]))
+    dropped["stats_int"] = before["stats_int"].copy()
+    dropped["stats_int"][3] = 1
+    ref.world.restore_checkpoint(dropped)
+    ref.step()
+    until = sim.time + 0.05
+    sim.advance(until)
+    ref.advance(until)
+    a, b = (s.positions[np.argsort(s.ids)] for s in (sim, ref))
+    assert np.abs(a - b).max() < 1e-5
