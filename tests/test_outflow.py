@@ -56,9 +56,10 @@ def test_droplet_out_of_the_open_top_is_removed_and_the_rest_is_unaffected(schem
     m g y at the exit, equal to its energy the step before. The rest of the tank then continues
     bit for bit as a run from the step before with that particle dropped by hand (NumPy, every
     per-particle array and the neighbour lists). Catches an array of the fluid or the scheme not
-    shrunk or shrunk out of line (another particle's state moves into the slot), persistent
-    lists not renumbered, the wrong particle removed, a removal not counted, and mass or
-    energy bookkeeping that forgets the escaped particle."""
+    shrunk or shrunk out of line (another particle's state moves into the slot), the wrong
+    particle removed, a removal not counted, and mass or energy bookkeeping that forgets the
+    escaped particle; and persistent lists searched afresh instead of renumbered (checked by
+    mutation: the individual case fails, the binned one does not see it here)."""
     sim, pid = kicked(scheme)
     n0, m, g = sim.world.fluid_count, sim.world.mass, np.array(sim.params.gravity)
     top = sim.world.domain.hi[1]
@@ -158,7 +159,11 @@ def test_removal_under_a_verlet_skin_rebuilds_the_candidates(scheme):
     (the reference, restored from the state before with the particle dropped by hand, rebuilds
     them from their build positions instead, so equal only to rounding and its growth: 1e-15 m
     under global, 2e-6 m under individual measured after 0.05 s, against a spacing of 12.5 mm).
-    Catches candidates left pointing at the old rows (neighbours of the wrong particles)."""
+    Catches a removal that leaves the skin's state out of line with the shrunk arrays in a way
+    the next steps see (neighbours of the wrong particles, a crash). Checked by mutation: leaving
+    out the candidates' reset alone is not seen here, because the reference positions, shifted
+    by the removal, make the next step rebuild them anyway; the reset is kept so as not to rely
+    on that."""
     def skinned():
         return itsph.Simulation(itsph.Scene.builtin("dam-break", 500, scheme=scheme), outflow="remove",
                                 neighbor_skin=1.0)
