@@ -151,13 +151,46 @@ def laminar_viscosity_acceleration(x, v, rho, mass, h, nu):
     return np.einsum("ij,ijk->ik", term, pair_offsets(v, v))
 
 
-def friction_acceleration(x, v, rho, xb, vb, psi, h, c, sigma):
-    """Eq. 11: -sum_k Psi_k Pi_ik grad W_ik with nu = sigma h c / (2 rho_i)."""
+def wall_normals(xb, h):
+    """The normal line of a one-layer wall at each point (sign arbitrary): with the neighbours l
+    within h (itself excluded), C = sum_l W_kl x_kl x_kl^T; its smallest principal axis where the
+    smallest eigenvalue is at most half the middle one (a plane), else the bisector
+    g / |g|, g = -sum_l V_l grad W_kl (an edge, a corner); 0 without neighbours."""
+    xb = np.asarray(xb, float)
+    volume = akinci_volumes(xb, h)
+    out = np.zeros_like(xb)
+    for k in range(len(xb)):
+        d = xb[k] - xb
+        r = np.linalg.norm(d, axis=1)
+        near = (r < h) & (r > 0)
+        if not near.any():
+            continue
+        w = kernel_w(r[near], h)
+        c = np.einsum("l,li,lj->ij", w, d[near], d[near])
+        lam, e = np.linalg.eigh(c)
+        g = -(volume[near][:, None] * kernel_grad_w(d[near], h)).sum(axis=0)
+        if lam[1] > 0 and lam[0] <= lam[1] / 2:
+            out[k] = e[:, 0]
+        elif np.any(g != 0):
+            out[k] = g / np.linalg.norm(g)
+    return out
+
+
+def friction_acceleration(x, v, rho, xb, vb, psi, h, c, sigma, normals=None):
+    """Eq. 11: -sum_k Psi_k Pi_ik grad W_ik with nu = sigma h c / (2 rho_i). With `normals`
+    (B, 3), the free-slip form: v_ik.x_ik replaced by (v_ik.n_k)(x_ik.n_k) where a row of
+    `normals` is finite (static particles), kept where it is NaN (body particles)."""
     if not len(xb):
         return np.zeros_like(np.asarray(x, float))
     xik = pair_offsets(x, xb)
     vik = pair_offsets(v, vb)
     vx = np.einsum("ijk,ijk->ij", vik, xik)
+    if normals is not None:
+        n = np.asarray(normals, float)
+        wall = np.isfinite(n[:, 0])
+        vn = np.einsum("ijk,jk->ij", vik[:, wall], n[wall])
+        xn = np.einsum("ijk,jk->ij", xik[:, wall], n[wall])
+        vx[:, wall] = vn * xn
     nu = (sigma * h * c / (2.0 * rho))[:, None]
     pi = -nu * np.minimum(vx, 0.0) / (np.einsum("ijk,ijk->ij", xik, xik) + EPSILON * h * h)
     return -np.einsum("ij,ijk->ik", pi * psi[None, :], _grads(xik, h))

@@ -53,6 +53,15 @@ inline Vec3 to_vec3(const py::handle& obj, const char* field) {
     return Vec3(v[0], v[1], v[2]);
 }
 
+/// A copy of `p` as a new (N, 3) array.
+inline py::array_t<Real> vec3_copy(const std::vector<Vec3>& p) {
+    py::array_t<Real> out({static_cast<py::ssize_t>(p.size()), py::ssize_t(3)});
+    auto o = out.mutable_unchecked<2>();
+    for (std::size_t i = 0; i < p.size(); ++i)
+        for (int a = 0; a < 3; ++a) o(i, a) = p[i][a];
+    return out;
+}
+
 inline py::tuple vec3_tuple(const Vec3& v) { return py::make_tuple(v[0], v[1], v[2]); }
 
 }  // namespace itsph::bindings

@@ -67,14 +67,19 @@ void register_kernels(py::module_& m) {
     m.def(
         "sample_box_surface",
         [](const Box& b, Real spacing, bool open_top) {
-            const std::vector<Vec3> p = sample_box_surface(b, spacing, open_top);
-            py::array_t<Real> out({static_cast<py::ssize_t>(p.size()), py::ssize_t(3)});
-            auto o = out.mutable_unchecked<2>();
-            for (std::size_t i = 0; i < p.size(); ++i)
-                for (int a = 0; a < 3; ++a) o(i, a) = p[i][a];
-            return out;
+            return vec3_copy(sample_box_surface(b, spacing, open_top));
         },
         py::arg("box"), py::arg("spacing"), py::arg("open_top") = false);
+    m.def(
+        "wall_normals",
+        [](py::handle x, Real h) {
+            const std::vector<Vec3> p = to_vec3s(x, "x");
+            const SmoothingKernel kernel(h);
+            return vec3_copy(wall_normals(p, akinci_volumes(p, kernel), kernel));
+        },
+        py::arg("x"), py::arg("h"),
+        "(B, 3) the unit normal line of a one-layer wall at each point (sign arbitrary; 0 without neighbours): "
+        "the smallest principal axis of the neighbours within h, or at an edge or corner the bisector of the faces");
     m.def(
         "lattice_kernel_sum",
         [](Real h, Real spacing, const std::string& kernel) {

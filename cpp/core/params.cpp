@@ -32,6 +32,12 @@ const std::vector<std::string>& choice_names<WallPressure>() {
 }
 
 template <>
+const std::vector<std::string>& choice_names<BoundaryFrictionModel>() {
+    static const std::vector<std::string> names = {"eq11", "normal"};
+    return names;
+}
+
+template <>
 const std::vector<std::string>& choice_names<KernelKind>() {
     static const std::vector<std::string> names = {"cubic", "wendland"};
     return names;
@@ -157,6 +163,10 @@ const std::vector<ParamInfo>& parameter_table() {
          "ν of the laminar viscosity; water's at 20 °C (1.0016 mPa s / 998.2 kg/m^3, IAPWS 2008)"},
         {"boundary_friction", &P::boundary_friction, "-", at_least(0),
          "friction σ at solid boundaries (paper Eq. 11); below about 0.1 a tank at rest never settles"},
+        {"boundary_friction_model", &P::boundary_friction_model, "", none(),
+         "the velocity σ's Π_ik acts on at a static wall: eq11 (v_ik, the paper's: it damps the approach and the "
+         "slip) or normal (v_ik's component along the wall's normal n_k: the approach only, a free-slip wall); "
+         "body particles keep eq11"},
         {"boundary_volume_factor", &P::boundary_volume_factor, "-", above(0),
          "γ_b in Ψ_b = γ_b ρ0 V_b (paper Eq. 8); 0.7 puts the density at a wall within 1.5% of ρ0"},
         {"body_layer_depth", &P::body_layer_depth, "r", at_least(0),

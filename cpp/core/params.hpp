@@ -54,6 +54,12 @@ enum class WallPressure {
     Extrapolated,  ///< p_k extrapolated from the fluid around it (Adami et al. 2012), as the bodies'
 };
 
+/// The velocity the boundary friction Π_ik of Eq. 11 acts on at a static wall (sph/akinci_boundary.hpp).
+enum class BoundaryFrictionModel {
+    Eq11,    ///< v_ik, the paper's: damps the approach to the wall and the slip along it
+    Normal,  ///< (v_ik·n_k) n_k with the wall's normal n_k: damps the approach only (a free-slip wall)
+};
+
 /// The smoothing kernel W (core/kernel.hpp).
 enum class KernelKind {
     Cubic,     ///< the cubic spline (Monaghan 1992)
@@ -79,6 +85,8 @@ template <>
 const std::vector<std::string>& choice_names<InitialPressure>();  ///< "zero" | "hydrostatic"
 template <>
 const std::vector<std::string>& choice_names<WallPressure>();  ///< "mirrored" | "extrapolated"
+template <>
+const std::vector<std::string>& choice_names<BoundaryFrictionModel>();  ///< "eq11" | "normal"
 template <>
 const std::vector<std::string>& choice_names<KernelKind>();  ///< "cubic" | "wendland"
 template <>
@@ -122,6 +130,7 @@ struct SimParams {
     /// σ also damps the wall-normal motion of the first fluid layer: with σ ≲ 0.1 a
     /// tank at rest never settles (measured).
     Real boundary_friction = 0.3;
+    BoundaryFrictionModel boundary_friction_model = BoundaryFrictionModel::Eq11;
     /// A single layer of boundary particles one spacing behind the first fluid layer, with
     /// γ_b = 1, overestimates the density there by 6% (flat wall), 11% (edge) and 15%
     /// (corner), and Σ Ψ ∇W by 43% against the missing half-lattice it stands for;
@@ -189,7 +198,7 @@ struct ParamRule {
 using ParamMember = std::variant<Real SimParams::*, int SimParams::*, bool SimParams::*, Vec3 SimParams::*,
                                  Scheme SimParams::*, DensityModel SimParams::*, DensityDiffusion SimParams::*,
                                  InitialPressure SimParams::*, WallPressure SimParams::*, KernelKind SimParams::*,
-                                 ViscosityModel SimParams::*>;
+                                 ViscosityModel SimParams::*, BoundaryFrictionModel SimParams::*>;
 
 /// The type of the field a member pointer names: MemberType<DensityModel SimParams::*> is DensityModel.
 template <class M>

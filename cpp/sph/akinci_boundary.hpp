@@ -6,7 +6,12 @@
 //   boundary:  F_k  += m  Ψ_k c_ik ∇W_ik                       (Eq. 12: the exact counterpart)
 //   c_ik = k_b p̃_ik / ρ_i²  +  Π_ik,  k_b = 2 for p̃ ≥ 0, the adhesion k for p̃ < 0,
 //   Π_ik = −(σ h c / (2 ρ_i)) min(v_ik·x_ik, 0) / (|x_ik|² + ε h²)
-// so every pair obeys Newton's third law. p̃_ik is the pressure the pair carries, chosen
+// so every pair obeys Newton's third law. With SimParams::boundary_friction_model = normal, Π_ik at
+// a static wall particle k acts on v_ik's component along the wall's normal n_k (BoundarySet::normal,
+// sph/boundary.hpp's wall_normals) instead of on v_ik:
+//   v_ik·x_ik  →  (v_ik·n_k)(x_ik·n_k)                          (normal_approach)
+// so that it damps a particle's approach to the wall and leaves its slip along it free (a
+// free-slip wall). The static particles carry no force, so Eq. 12 is untouched. p̃_ik is the pressure the pair carries, chosen
 // by a BoundaryPressure policy: the fluid particle's own p_i mirrored onto the wall (the
 // paper's Eq. 10), or the boundary particle's own p_k extrapolated from the fluid (Adami et
 // al. 2012; sph/extrapolated_pressure.hpp): for the particles of a rigid body with
@@ -53,6 +58,10 @@ inline __m128d akinci_pair_coefficient(__m128d pr2, __m128d rho_i, __m128d vdx, 
     return _mm_or_pd(_mm_and_pd(moving_in, _mm_add_pd(coeff, pi)), _mm_andnot_pd(moving_in, coeff));
 }
 #endif
+
+/// v_ik·x_ik of Eq. 11 with v_ik replaced by its component along the wall's normal n:
+/// (v_ik·n)(x_ik·n) (boundary_friction_model = normal).
+inline Real normal_approach(const Vec3& vik, const Vec3& xik, const Vec3& n) { return vik.dot(n) * xik.dot(n); }
 
 /// The pressure a pair carries into Eqs. 10 and 12, as p̃/ρ_i², for fluid particle i
 /// (pressure p_i, density ρ_i) and boundary particle k.

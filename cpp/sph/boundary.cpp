@@ -1,5 +1,6 @@
 #include "sph/boundary.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <limits>
@@ -109,9 +110,12 @@ bool MovingBox::enforce(Vec3& x, Vec3& v) const {
     return true;
 }
 
-std::vector<Real> akinci_volumes(const std::vector<Vec3>& x, const SmoothingKernel& kernel) {
-    std::vector<Real> volume(x.size(), 0);
-    if (x.empty()) return volume;
+namespace {
+/// f(b, k, d, r2) for every point b of x and every point k within h of it (b itself included),
+/// d = x_b − x_k, r2 = |d|², in the order of the grid's candidates; in parallel over b.
+template <class F>
+void for_each_pair_within(const std::vector<Vec3>& x, const SmoothingKernel& kernel, F&& f) {
+    if (x.empty()) return;
     Box bounds{x[0], x[0]};
     for (const Vec3& p : x) {
         bounds.lo = bounds.lo.cwiseMin(p);
@@ -121,15 +125,40 @@ std::vector<Real> akinci_volumes(const std::vector<Vec3>& x, const SmoothingKern
     grid.build(x);
     const Real h2 = kernel.h2();
     parallel_for(x.size(), [&](std::size_t b) {
-        Real sum = 0;
         grid.for_each_candidate(x[b], [&](Index k) {
             const Vec3 d = x[b] - x[k];
             const Real r2 = d.squaredNorm();
-            if (r2 < h2) sum += kernel.w(std::sqrt(r2));
+            if (r2 < h2) f(b, k, d, r2);
         });
-        volume[b] = 1 / sum;
     });
+}
+}  // namespace
+
+std::vector<Real> akinci_volumes(const std::vector<Vec3>& x, const SmoothingKernel& kernel) {
+    std::vector<Real> sum(x.size(), 0);
+    for_each_pair_within(x, kernel, [&](std::size_t b, Index, const Vec3&, Real r2) { sum[b] += kernel.w(std::sqrt(r2)); });
+    std::vector<Real> volume(x.size(), 0);
+    for (std::size_t b = 0; b < x.size(); ++b) volume[b] = 1 / sum[b];
     return volume;
+}
+
+std::vector<Vec3> wall_normals(const std::vector<Vec3>& x, const std::vector<Real>& volume,
+                               const SmoothingKernel& kernel) {
+    std::vector<Eigen::Matrix<Real, 3, 3>> c(x.size(), Eigen::Matrix<Real, 3, 3>::Zero());  // C_k
+    std::vector<Vec3> g(x.size(), Vec3::Zero());                                           // −Σ_l V_l ∇W_kl
+    for_each_pair_within(x, kernel, [&](std::size_t b, Index k, const Vec3& d, Real r2) {
+        if (r2 == 0) return;
+        c[b] += kernel.w(std::sqrt(r2)) * (d * d.transpose());
+        g[b] -= volume[k] * kernel.grad_w(d);
+    });
+    std::vector<Vec3> normal(x.size(), Vec3::Zero());
+    parallel_for(x.size(), [&](std::size_t b) {
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<Real, 3, 3>> eigen(c[b]);
+        const Vec3 lambda = eigen.eigenvalues();  // ascending
+        if (lambda[1] > 0 && lambda[0] <= lambda[1] / 2) normal[b] = eigen.eigenvectors().col(0);  // a plane
+        else if (g[b].squaredNorm() > 0) normal[b] = g[b].normalized();                            // an edge, a corner
+    });
+    return normal;
 }
 
 }  // namespace itsph

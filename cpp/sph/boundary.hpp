@@ -23,6 +23,7 @@ struct BoundarySet {
     std::vector<Real> psi;     ///< Ψ_b = γ_b ρ0 V_b [kg], (B,)
     std::vector<Vec3> v;       ///< velocity [m/s], (B,); zero for static solids
     std::vector<Real> wall_pressure;   ///< p_k extrapolated from the fluid (wall_pressure = extrapolated) [Pa], (static_count,)
+    std::vector<Vec3> normal;          ///< the wall's unit normal n_k (boundary_friction_model = normal; wall_normals) [-], (static_count,)
     // Particles [static_count, B) belong to dynamic bodies:
     std::size_t static_count = 0;      ///< particles of the static solids, first in the arrays
     std::vector<std::uint32_t> body;   ///< body of each dynamic particle, (B − static_count,)
@@ -87,5 +88,19 @@ std::vector<Vec3> sample_box_surface(const Box& box, Real spacing, bool open_top
 
 /// Akinci volumes V_b = 1 / Σ_k W(|x_b − x_k|) over all the points `x` (B,).
 std::vector<Real> akinci_volumes(const std::vector<Vec3>& x, const SmoothingKernel& kernel);
+
+/// The unit normal line n_k of a one-layer wall at each point of `x` (B,), from the points
+/// around it, with their Akinci volumes `volume`; its sign is arbitrary (the free-slip
+/// friction uses n_k n_kᵀ only). Over the neighbours l within h,
+///   C_k = Σ_l W_kl x_kl x_klᵀ,  eigenvalues λ0 ≤ λ1 ≤ λ2, eigenvectors e0, e1, e2:
+/// where the neighbours lie near a plane (λ0 ≤ λ1 / 2: a face, or a gently curved surface)
+/// n_k = e0; where they spread over two or three planes (an edge, a corner: λ0 ≈ λ1) the
+/// plane is undefined, and n_k = g/|g| with g = −Σ_l V_l ∇W_kl, the bisector of the faces
+/// (for a box edge (1, 1, 0)/√2, a corner (1, 1, 1)/√3). A point with no neighbour gets 0
+/// (no friction). On a lattice of spacing h/2 the row next to an edge tilts by 4.8° (6.8°
+/// beside a corner)
+/// (measured, tests/test_wall_friction.py).
+std::vector<Vec3> wall_normals(const std::vector<Vec3>& x, const std::vector<Real>& volume,
+                               const SmoothingKernel& kernel);
 
 }  // namespace itsph

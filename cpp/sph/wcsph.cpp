@@ -27,6 +27,7 @@ WcsphConstants::WcsphConstants(const SimParams& p)
       gamma(p.gamma),
       viscosity(p),
       sigma(p.boundary_friction),
+      normal_friction(p.boundary_friction_model == BoundaryFrictionModel::Normal),
       sound_speed(p.speed_of_sound),
       clamp(p.clamp_negative_pressure),
       adhesion(p.adhesion),
@@ -196,6 +197,23 @@ inline PairTerms pair_terms(const Vec3* xs, const Vec3* vs, Index j0, Index j1, 
     t.vdx = dot3(t.vx, t.vy, t.vz, t.xx, t.xy, t.xz);
     return t;
 }
+
+/// v_ik·x_ik of Eq. 11 under the free-slip friction for the pairs (i, b0), (i, b1): the
+/// normal_approach (v_ik·n_k)(x_ik·n_k) on the lanes of static particles, v_ik·x_ik (t.vdx) on
+/// those of body particles; the same operations as the scalar loop.
+inline __m128d wall_approach(const BoundarySet& bs, Index b0, Index b1, const PairTerms& t) {
+    const std::size_t sc = bs.static_count;
+    if (b0 < sc && b1 < sc) {
+        __m128d nx, ny, nz;
+        gather3(bs.normal.data(), b0, b1, nx, ny, nz);
+        return _mm_mul_pd(dot3(t.vx, t.vy, t.vz, nx, ny, nz), dot3(t.xx, t.xy, t.xz, nx, ny, nz));
+    }
+    const auto lane = [&](Index b, double (*at)(__m128d)) {
+        return b < sc ? normal_approach(Vec3(at(t.vx), at(t.vy), at(t.vz)), Vec3(at(t.xx), at(t.xy), at(t.xz)), bs.normal[b])
+                      : at(t.vdx);
+    };
+    return _mm_set_pd(lane(b1, lane1), lane(b0, lane0));
+}
 #endif
 
 }  // namespace
@@ -288,6 +306,9 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
     const ViscosityTerms& viscosity = k.viscosity;
     const AkinciTerms akinci = k.akinci_terms();
     const BoundaryPressure boundary_pressure = k.boundary_pressure(boundary);
+    const bool normal_friction = k.normal_friction;  // Π_ik on (v_ik·n_k) n_k at the static particles
+    if (normal_friction && boundary.normal.size() != boundary.static_count)
+        throw std::logic_error("boundary_friction_model = normal needs a normal per static boundary particle");
     parallel_for_dynamic(fluid_nbrs.rows(), 512, [&](std::size_t r) {
         const RowStart row(fluid, fluid_nbrs, rows, r);
         const Index i = row.i;
@@ -348,7 +369,8 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
                 const __m128d pr2 = mirrored ? mirror
                                              : _mm_set_pd(boundary_pressure.pr2(b1, pi_rho2, rhoi),
                                                           boundary_pressure.pr2(b0, pi_rho2, rhoi));
-                const __m128d coeff = akinci_pair_coefficient(pr2, vrhoi, t.vdx, t.r2, akinci);
+                const __m128d vdx = normal_friction ? wall_approach(boundary, b0, b1, t) : t.vdx;
+                const __m128d coeff = akinci_pair_coefficient(pr2, vrhoi, vdx, t.r2, akinci);
                 const __m128d psi = gather1(boundary.psi.data(), b0, b1);
                 add_lanes(_mm_mul_pd(psi, coeff), t.gx, t.gy, t.gz, bacc_xy, bacc_z);
                 if (rate) add_lanes(_mm_mul_pd(psi, t.rate()), rate_boundary);
@@ -359,7 +381,10 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
         for (; n < be; ++n) {
             const Index b = bidx[n];
             const ScalarPair t(xi, vi, boundary.x[b], boundary.v[b], W);
-            const Real coeff = akinci_pair_coefficient(boundary_pressure.pr2(b, pi_rho2, rhoi), rhoi, t.vdx, t.r2, akinci);
+            const Real vdx = normal_friction && b < boundary.static_count
+                                 ? normal_approach(t.vij, t.xij, boundary.normal[b])
+                                 : t.vdx;
+            const Real coeff = akinci_pair_coefficient(boundary_pressure.pr2(b, pi_rho2, rhoi), rhoi, vdx, t.r2, akinci);
             a_boundary += (boundary.psi[b] * coeff) * t.grad;
             if (rate) rate_boundary += boundary.psi[b] * t.rate();
         }

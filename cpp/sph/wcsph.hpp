@@ -39,6 +39,7 @@ struct WcsphConstants {
     Real gamma;         ///< γ [-]
     ViscosityTerms viscosity;  ///< Π_ij between fluid particles, artificial (α) or laminar (ν)
     Real sigma;         ///< σ [-]
+    bool normal_friction;  ///< boundary_friction_model = normal: Π_ik at static walls on (v_ik·n_k) n_k
     Real sound_speed;   ///< c [m/s]
     bool clamp;         ///< clamp p < 0
     Real adhesion;      ///< k for p < 0

@@ -108,6 +108,7 @@ void World::init_boundary(std::vector<Vec3> xb) {
         m_boundary.psi[b] = m_params.boundary_volume_factor * m_params.rest_density * m_boundary.volume[b];
     m_boundary.v.assign(m_boundary.size(), Vec3::Zero());
     m_boundary.static_count = m_boundary.size();
+    if (m_constants.normal_friction) m_boundary.normal = wall_normals(m_boundary.x, m_boundary.volume, m_constants.kernel);
     if (m_constants.extrapolate_wall_pressure) {
         m_boundary.wall_pressure.assign(m_boundary.static_count, 0);
         m_wall_rows.resize(m_boundary.static_count);

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BlowUpError', 'Box', 'BuiltinScene', 'MeshShape', 'ProbeSet', 'ProbeSettings', 'RigidBodySettings', 'SceneSetup', 'SimParams', 'World', 'akinci_volumes', 'builtin_scene', 'builtin_scene_names', 'check_scene', 'default_speed_of_sound', 'find_neighbors', 'kernel_grad_w', 'kernel_w', 'lattice_kernel_sum', 'parameter_table', 'sample_box_surface', 'set_simd_level', 'simd_level']
+__all__: list[str] = ['BlowUpError', 'Box', 'BuiltinScene', 'MeshShape', 'ProbeSet', 'ProbeSettings', 'RigidBodySettings', 'SceneSetup', 'SimParams', 'World', 'akinci_volumes', 'builtin_scene', 'builtin_scene_names', 'check_scene', 'default_speed_of_sound', 'find_neighbors', 'kernel_grad_w', 'kernel_w', 'lattice_kernel_sum', 'parameter_table', 'sample_box_surface', 'set_simd_level', 'simd_level', 'wall_normals']
 class SimParams:
     """
     Simulation settings; SI units. Each property's doc, unit and valid range: itsph.PARAMETERS, _core.parameter_table().
@@ -44,6 +44,14 @@ class SimParams:
         """
     @boundary_friction.setter
     def boundary_friction(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def boundary_friction_model(self) -> str:
+        """
+        the velocity σ's Π_ik acts on at a static wall: eq11 (v_ik, the paper's: it damps the approach and the slip) or normal (v_ik's component along the wall's normal n_k: the approach only, a free-slip wall); body particles keep eq11
+        """
+    @boundary_friction_model.setter
+    def boundary_friction_model(self, arg1: str) -> None:
         ...
     @property
     def boundary_volume_factor(self) -> float:
@@ -827,4 +835,8 @@ def set_simd_level(level: str) -> None:
 def simd_level() -> str:
     """
     the instruction set of the neighbour search's distance test: avx512, avx2, sse2 or scalar
+    """
+def wall_normals(x: typing.Any, h: typing.SupportsFloat | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    (B, 3) the unit normal line of a one-layer wall at each point (sign arbitrary; 0 without neighbours): the smallest principal axis of the neighbours within h, or at an edge or corner the bisector of the faces
     """
