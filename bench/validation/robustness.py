@@ -25,6 +25,11 @@ OPTIONS = {
     "+ adami walls, α 0.02, σ 0.1": dict(ADAMI, viscosity=0.02, boundary_friction=0.1),
     "+ adami walls, α 0.02, σ 0.3": dict(ADAMI, viscosity=0.02),
 }
+# the four σ 0 sets with the free-slip wall friction (boundary_friction_model = normal) at σ 0.1 and 0.3
+for _name in [n for n in OPTIONS if n.endswith("σ 0")]:
+    for _sigma in (0.1, 0.3):
+        OPTIONS[f"{_name[:-1]}{_sigma} normal"] = dict(OPTIONS[_name], boundary_friction=_sigma,
+                                                      boundary_friction_model="normal")
 
 
 def run(particles: int, until: float, settings: dict) -> dict:

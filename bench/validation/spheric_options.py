@@ -33,6 +33,13 @@ OPTIONS = {
                                                               kinematic_viscosity=1.0e-6, viscosity=0.0,
                                                               boundary_friction=0.0),
 }
+FREE_SLIP = dict(boundary_friction_model="normal")  # σ's Π_ik on the wall-normal approach only (issue 15)
+for _sigma in (0.1, 0.3):
+    OPTIONS[f"+ adami walls, α 0.02, σ {_sigma}"] = dict(OPTIONS["+ adami walls, α 0.02, σ 0"], boundary_friction=_sigma)
+    OPTIONS[f"+ adami walls, α 0.02, σ {_sigma} normal"] = dict(OPTIONS[f"+ adami walls, α 0.02, σ {_sigma}"], **FREE_SLIP)
+    OPTIONS[f"continuity+fourtakas, α 0.02, σ {_sigma} normal"] = dict(
+        OPTIONS["continuity+fourtakas, α 0.02, σ 0"], boundary_friction=_sigma, **FREE_SLIP)
+
 #: The best set at 15K (REPORT.md, issue 15 section): continuity + Fourtakas, Adami walls, α 0.02, σ 0.
 BEST = "+ adami walls, α 0.02, σ 0"
 
