@@ -27,6 +27,7 @@ OPTIONS = {
     "continuity+fourtakas, wendland": dict(density_model="continuity", density_diffusion="fourtakas",
                                            kernel="wendland"),
     "laminar viscosity (+ α)": dict(viscosity_model="laminar"),
+    "free-slip walls (σ normal)": dict(boundary_friction_model="normal"),
 }
 
 

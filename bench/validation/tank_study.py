@@ -51,6 +51,11 @@ OPTIONS = {
                                                           initial_pressure="hydrostatic", viscosity_model="laminar",
                                                           kinematic_viscosity=1.0e-6, viscosity=0.0,
                                                           boundary_friction=0.0),
+    # the free-slip wall friction (issue 15): σ's Π_ik on the approach to a static wall only
+    "summation, free-slip walls": dict(boundary_friction_model="normal"),
+    "continuity+fourtakas+adami walls, α 0.02, σ 0.3 normal": dict(
+        density_model="continuity", density_diffusion="fourtakas", wall_pressure="extrapolated", viscosity=0.02,
+        boundary_friction_model="normal"),
 }
 
 
