@@ -53,9 +53,9 @@ OPTIONS = {
                                                           boundary_friction=0.0),
     # the free-slip wall friction (issue 15): σ's Π_ik on the approach to a static wall only
     "summation, free-slip walls": dict(boundary_friction_model="normal"),
-    "continuity+fourtakas+adami walls, α 0.02, σ 0.3 normal": dict(
+    "continuity+fourtakas+adami walls, α 0.02, σ 0.1 normal": dict(
         density_model="continuity", density_diffusion="fourtakas", wall_pressure="extrapolated", viscosity=0.02,
-        boundary_friction_model="normal"),
+        boundary_friction=0.1, boundary_friction_model="normal"),
 }
 
 
