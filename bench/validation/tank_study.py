@@ -53,10 +53,12 @@ OPTIONS = {
                                                           boundary_friction=0.0),
     # the free-slip wall friction (issue 15): σ's Π_ik on the approach to a static wall only
     "summation, free-slip walls": dict(boundary_friction_model="normal"),
-    "continuity+fourtakas+adami walls, α 0.02, σ 0.1 normal": dict(
-        density_model="continuity", density_diffusion="fourtakas", wall_pressure="extrapolated", viscosity=0.02,
-        boundary_friction=0.1, boundary_friction_model="normal"),
 }
+#: SPHERIC's best set (spheric_options.BEST, zero start) at σ 0.1, with Eq. 11 and with the free-slip form
+_BEST = dict(density_model="continuity", density_diffusion="fourtakas", wall_pressure="extrapolated", viscosity=0.02,
+             boundary_friction=0.1)
+OPTIONS["continuity+fourtakas+adami walls, α 0.02, σ 0.1"] = _BEST
+OPTIONS["continuity+fourtakas+adami walls, α 0.02, σ 0.1 normal"] = dict(_BEST, boundary_friction_model="normal")
 
 
 def run(particles: int, until: float, scheme: str, settings: dict, window: float = 1.0,
