@@ -61,7 +61,7 @@ def test_released_column_matches_penney_thornhill():
     assert np.max(np.abs(hydrostatic - exact)) / (RHO0 * G * 0.2) > 0.5  # the oracle differs from the other start
 
 
-def test_released_start_in_a_closed_tank_is_hydrostatic():
+def test_released_start_in_a_tank_is_hydrostatic():
     """Fluid at rest in a tank (walls on every side but the top) is hydrostatic: the released
     start equals the hydrostatic start to 1e-12. Catches a side wall treated as a free face
     (the pressure would fall beside it) and a mirror that does not carry ρ0 g d."""

@@ -15,7 +15,7 @@ OutflowRule outflow_rule(const SimParams& p, const SolidGeometry& solids, const 
 
 Real mechanical_energy(const std::vector<Vec3>& x, const std::vector<Vec3>& v, Real mass, const Vec3& g) {
     Real e = 0;
-    for (std::size_t i = 0; i < x.size(); ++i) e += Real(0.5) * v[i].squaredNorm() - g.dot(x[i]);
+    for (std::size_t i = 0; i < x.size(); ++i) e += specific_energy(x[i], v[i], g);
     return mass * e;
 }
 

@@ -58,6 +58,8 @@ struct OutflowRule {
 /// The rule of p.outflow for a world of these solids (solids.has_container false: raw particles) and domain.
 OutflowRule outflow_rule(const SimParams& p, const SolidGeometry& solids, const Box& domain);
 
+/// ½ |v|² − g·x: the mechanical energy of a particle per unit mass [J/kg].
+inline Real specific_energy(const Vec3& x, const Vec3& v, const Vec3& g) { return Real(0.5) * v.squaredNorm() - g.dot(x); }
 /// Σ_i ½ m |v_i|² − m g·x_i over rows [0, n) of x and v, in row order [J].
 Real mechanical_energy(const std::vector<Vec3>& x, const std::vector<Vec3>& v, Real mass, const Vec3& g);
 /// Σ_i m |g| (height_i − lowest height), height along −g [J]: the normalisation of the energy bound.

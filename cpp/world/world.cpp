@@ -337,7 +337,7 @@ void World::remove_escaped() {
     Real energy = 0;
     for (std::size_t i = 0; i < m_fluid.size(); ++i) {
         if (m_outflow.fate(m_fluid.x[i], m_fluid.v[i], m_domain) != Fate::Escaped) kept.push_back(static_cast<Index>(i));
-        else energy += Real(0.5) * m_fluid.v[i].squaredNorm() - m_params.gravity.dot(m_fluid.x[i]);
+        else energy += specific_energy(m_fluid.x[i], m_fluid.v[i], m_params.gravity);
     }
     m_stats.escaped += m_fluid.size() - kept.size();
     m_stats.escaped_energy += m_constants.mass * energy;
