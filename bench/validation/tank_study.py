@@ -59,6 +59,10 @@ _BEST = dict(density_model="continuity", density_diffusion="fourtakas", wall_pre
              boundary_friction=0.1)
 OPTIONS["continuity+fourtakas+adami walls, α 0.02, σ 0.1"] = _BEST
 OPTIONS["continuity+fourtakas+adami walls, α 0.02, σ 0.1 normal"] = dict(_BEST, boundary_friction_model="normal")
+#: today's model with only the order of the sums changed (issue 14's fifth round: how far rounding moves the tank)
+OPTIONS.update({"summation, reorder every 31": dict(reorder_every=31), "summation, reorder every 33": dict(reorder_every=33),
+                "summation, skin 0.5 r": dict(neighbor_skin=0.5), "summation, skin 1 r": dict(neighbor_skin=1.0),
+                "summation, skin 1.5 r": dict(neighbor_skin=1.5)})
 
 
 def run(particles: int, until: float, scheme: str, settings: dict, window: float = 1.0,
