@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from spheric_options import BEST, OPTIONS  # noqa: E402  (the option sets, shared with the SPHERIC study)
+from spheric_options import BEST, FREE_SLIP, OPTIONS  # noqa: E402  (the option sets, shared with the SPHERIC study)
 from itsph.validation import MARTIN_MOYCE_SHIFTS, front_error, martin_moyce  # the data, shared with the test
 
 G = 9.81
@@ -32,6 +32,17 @@ SHIFTS = MARTIN_MOYCE_SHIFTS
 
 
 OPTIONS = dict(OPTIONS, best=OPTIONS[BEST])
+# Free-slip walls (fifth session): σ's Π_ik at the static walls on the wall-normal approach only, so that it
+# no longer brakes the slip along the floor the front runs on; today's summation density and mirrored walls.
+for _alpha in (0.05, 0.04, 0.03):
+    for _sigma in (0.3, 0.1):
+        OPTIONS[f"today, α {_alpha}, σ {_sigma} normal"] = dict(viscosity=_alpha, boundary_friction=_sigma, **FREE_SLIP)
+OPTIONS["today, σ 0.1"] = dict(boundary_friction=0.1)  # the control: σ's size under Eq. 11, not the model
+OPTIONS["best, σ 0.1 normal"] = OPTIONS["+ adami walls, α 0.02, σ 0.1 normal"]  # the SPHERIC 6 s set without outflow
+#: The front speed dZ/dT is fitted over this range of T (the data's: 1.40).
+SPEED_RANGE = (2.0, 3.4)
+#: The data shift scanned to show where the optimum lies (beyond the test's MARTIN_MOYCE_SHIFTS).
+WIDE_SHIFTS = np.round(np.arange(0.0, 0.401, 0.01), 2)
 
 
 def run(particles: int, scheme: str, until_T: float = 3.6, settings: dict | None = None) -> dict:
@@ -55,7 +66,8 @@ def run(particles: int, scheme: str, until_T: float = 3.6, settings: dict | None
     return {"particles": sim.world.fluid_count, "particle_radius": sim.params.particle_radius,
             "spacings_per_width": a / (2 * sim.params.particle_radius), "scheme": scheme, "settings": settings or {},
             "wall_s": time.monotonic() - start, "rms_unshifted": errors[0.0], "best_shift": best,
-            "rms_best": errors[best], "rms_all_particles_unshifted": front_error(T, Zall, 0.0),
+            "rms_best": errors[best], "boundary_corrections": int(sim.stats["boundary_corrections"]),
+            "rms_all_particles_unshifted": front_error(T, Zall, 0.0),
             "T": T.tolist(), "Z": Z.tolist()}
 
 
@@ -94,10 +106,13 @@ def study(a, option: str) -> dict:
             if cache:
                 cache.parent.mkdir(parents=True, exist_ok=True)
                 cache.write_text(json.dumps(r) + "\n")
+        r.update(front_shape(np.array(r["T"]), np.array(r["Z"])))
         results.append(r)
         print(f"[{option}] {r['particles']:6d} particles ({r['spacings_per_width']:.0f} spacings over a): RMS {r['rms_unshifted']:.4f} "
-              f"unshifted, {r['rms_best']:.4f} with shift T = {r['best_shift']}; all-particle front "
-              f"{r['rms_all_particles_unshifted']:.4f}; wall {r['wall_s']:.0f} s", flush=True)
+              f"unshifted, {r['rms_best']:.4f} with shift T = {r['best_shift']} ({r['rms_wide']:.4f} at T = "
+              f"{r['wide_shift']} in 0-0.4); all-particle front {r['rms_all_particles_unshifted']:.4f}; Z at T = 1/2/3 "
+              + " / ".join(f"{z:.2f}" for z in r["Z_at_T123"]) + f"; dZ/dT {r['speed']:.3f}; wall {r['wall_s']:.0f} s",
+              flush=True)
     # convergence: differences of Z between successive resolutions on a common T grid
     Tg = np.linspace(0.2, 3.4, 161)
     Zg = [np.interp(Tg, r["T"], r["Z"]) for r in results]
@@ -108,6 +123,16 @@ def study(a, option: str) -> dict:
     print("RMS |Z(n_k+1) - Z(n_k)|:", ", ".join(f"{d:.4f}" for d in diffs), "; observed orders:",
           ", ".join(f"{p:.2f}" for p in orders))
     return {"runs": results, "successive_rms_differences": diffs, "observed_orders": orders}
+
+
+def front_shape(T: np.ndarray, Z: np.ndarray) -> dict:
+    """Z at T = 1, 2, 3, the front speed dZ/dT (least squares over SPEED_RANGE) and the best data shift in
+    WIDE_SHIFTS: a wrong speed shows in dZ/dT, an offset in time in the shift."""
+    sel = (T >= SPEED_RANGE[0]) & (T <= SPEED_RANGE[1])
+    errors = {float(s): front_error(T, Z, s) for s in WIDE_SHIFTS}
+    wide = min(errors, key=errors.get)
+    return {"Z_at_T123": np.interp([1.0, 2.0, 3.0], T, Z).tolist(), "speed": float(np.polyfit(T[sel], Z[sel], 1)[0]),
+            "wide_shift": wide, "rms_wide": errors[wide]}
 
 
 def plot(results: list[dict], path: str) -> None:
