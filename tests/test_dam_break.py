@@ -6,9 +6,11 @@ its header: three digitisations of M&M's n^2 = 2 curve). T = t sqrt(2 g / a), Z 
 import numpy as np
 
 import itsph
-from itsph.validation import MARTIN_MOYCE_SHIFTS, front_error
+from itsph.validation import MARTIN_MOYCE_SHIFTS, front_error, martin_moyce
 
 G = 9.81
+#: The front speed dZ/dT is a least-squares slope over this range of T (as bench/validation/martin_moyce.py).
+SPEED_RANGE = (2.0, 3.4)
 
 
 def surge_front(particles=5000, until_T=3.6, **settings):
@@ -35,3 +37,24 @@ def test_surge_front_matches_martin_moyce():
           + ", ".join(f"{s}: {e:.3f}" for s, e in errors.items()))
     assert errors[best] <= 0.10
     assert Z[-1] > 4  # the front did get past Z = 4
+
+
+def front_speed(T, Z):
+    """dZ/dT, the least-squares slope of Z over SPEED_RANGE."""
+    sel = (T >= SPEED_RANGE[0]) & (T <= SPEED_RANGE[1])
+    return float(np.polyfit(T[sel], Z[sel], 1)[0])
+
+
+def test_free_slip_walls_keep_the_front_at_the_measured_speed():
+    """With free-slip walls (`boundary_friction_model = "normal"`, today's α 0.05 and σ 0.3) the front
+    runs at Martin & Moyce's speed: dZ/dT over 2 <= T <= 3.4 within 5% of the data's (1.395, the
+    oracle; shallow water gives sqrt(2) = 1.41). Measured at 2.7K particles 1.402 (20K: 1.42), no
+    guard correction; under today's Eq. 11 walls 1.188 (15% slow; 20K: 1.20), which fails. Catches a wall viscosity that
+    brakes the slip along the floor the front runs on (Eq. 11's v_ik·x_ik, or normals tilted
+    off the floor's), and a front that accelerates past the data (an energy gain at the toe)."""
+    T, Z, sim = surge_front(particles=2500, boundary_friction_model="normal")
+    Te, Ze = martin_moyce()
+    measured = front_speed(Te, Ze)
+    speed = front_speed(T, Z)
+    print(f"dam break, {sim.world.fluid_count} particles, free-slip walls: dZ/dT {speed:.3f}, data {measured:.3f}")
+    assert abs(speed / measured - 1) <= 0.05

@@ -9,7 +9,9 @@ T = 3.6 (T = t sqrt(2 g / a), Z = front / a). As in tests/test_dam_break.py (bot
 itsph.validation.front_error) the error is the RMS relative error of Z against the digitised data with Z <= 4, unshifted and with
 the data shifted by the best T in {0, 0.05, ..., 0.2} (the experiment's gate release);
 convergence is read from the error against resolution and from the differences between
-successive resolutions (observed order p from three of them). `--options` names option sets of
+successive resolutions (observed order p from three of them). Each run also gives Z at T = 1, 2, 3,
+the front speed dZ/dT (least squares over 2 <= T <= 3.4; the data's 1.40) and the best shift in
+0-0.4, which tell a wrong speed from an offset in time. `--options` names option sets of
 spheric_options.py (the accuracy options of issue 15; "best" = its BEST), each run at every
 resolution.
 """
@@ -34,7 +36,7 @@ SHIFTS = MARTIN_MOYCE_SHIFTS
 OPTIONS = dict(OPTIONS, best=OPTIONS[BEST])
 # Free-slip walls (fifth session): σ's Π_ik at the static walls on the wall-normal approach only, so that it
 # no longer brakes the slip along the floor the front runs on; today's summation density and mirrored walls.
-for _alpha in (0.05, 0.04, 0.03):
+for _alpha in (0.05, 0.03):
     for _sigma in (0.3, 0.1):
         OPTIONS[f"today, α {_alpha}, σ {_sigma} normal"] = dict(viscosity=_alpha, boundary_friction=_sigma, **FREE_SLIP)
 OPTIONS["today, σ 0.1"] = dict(boundary_friction=0.1)  # the control: σ's size under Eq. 11, not the model
