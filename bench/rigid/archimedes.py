@@ -43,16 +43,23 @@ from itsph.validation import FLOATING_BOX_SIDE as SIDE, floating_box  # the scen
 from itsph.validation import conserved_fraction, submerged_fraction, tilt_deg
 
 
-def pressure_level(x, p, centre, side, width, r):
+def pressure_level(x, p, centre, side, width, r, level=None):
     """The height where the fluid's pressure, fitted linearly in y over the particles away from
-    the cube and the walls (between 20% and 80% of the largest pressure there), is zero; and the
-    fitted slope over rho0 g (1 for exact hydrostatics)."""
+    the cube and the walls, is zero; and the fitted slope over rho0 g (1 for exact hydrostatics).
+    The particles fitted are those between 20% and 80% of the largest pressure there (level None:
+    a band of the dependent variable, which biases the slope toward zero when the pressures are
+    noisy) or, given a water level, those between 20% and 80% of its height (a band of y); and the
+    standard deviation of the fitted particles' pressures about the line, over rho0 g r."""
     keep = (np.abs(x[:, [0, 2]] - centre[[0, 2]]).max(axis=1) > side / 2 + 4 * r) & \
            (np.minimum(x[:, [0, 2]], width - x[:, [0, 2]]).min(axis=1) > 4 * r)
     y, q = x[keep, 1], p[keep]
-    band = (q > 0.2 * q.max()) & (q < 0.8 * q.max())
+    if level is None:
+        band = (q > 0.2 * q.max()) & (q < 0.8 * q.max())
+    else:
+        band = (y > 0.2 * level) & (y < 0.8 * level)
     slope, intercept = np.polyfit(y[band], q[band], 1)
-    return -intercept / slope, -slope / (1000.0 * 9.81)
+    scatter = np.std(q[band] - (slope * y[band] + intercept)) / (1000.0 * 9.81 * r)
+    return -intercept / slope, -slope / (1000.0 * 9.81), scatter
 
 
 def run_case(spacings, density, scheme, width, depth, until, sample=0.05, sound_factor=1.0, settings=None, tilt=0.0):
@@ -71,13 +78,15 @@ def run_case(spacings, density, scheme, width, depth, until, sample=0.05, sound_
             return submerged_fraction(level, c, q, (SIDE,) * 3)
         level = metrics.water_level(sim.positions, r, tank=((0, 0), (w, w)), around=(c, (SIDE,) * 3))
         level_probe = float(np.mean(list(sim.sample_probes().values())))
-        level_p, slope = pressure_level(np.array(sim.positions), np.array(sim.pressures), c, SIDE, w, r)
+        x, p = np.array(sim.positions), np.array(sim.pressures)
+        level_p, slope, _ = pressure_level(x, p, c, SIDE, w, r)
+        level_py, slope_y, scatter = pressure_level(x, p, c, SIDE, w, r, level=level_probe)
         # water lying on the cube's top face (after a plunge), as a fraction of the cube's mass
-        x = np.array(sim.positions)
         on_top = (np.abs(x[:, [0, 2]] - c[[0, 2]]).max(axis=1) < SIDE / 2) & (x[:, 1] > c[1] + SIDE / 2)
         water_on_top = on_top.sum() * 1000.0 * d ** 3 / (density * SIDE ** 3)
         series.append((sim.time, fraction(level), conserved_fraction(fluid_volume, w, c, q, (SIDE,) * 3), c[1],
-                       fraction(level_p), slope, fraction(level_probe), water_on_top, tilt_deg(q)))
+                       fraction(level_p), slope, fraction(level_probe), water_on_top, tilt_deg(q),
+                       fraction(level_py), slope_y, scatter))
     s = np.array(series)
     late = s[:, 0] > 0.75 * until
     # the fluid's vertical force on the cube, step by step over the same window, against its weight
@@ -94,11 +103,14 @@ def run_case(spacings, density, scheme, width, depth, until, sample=0.05, sound_
         "particle_radius": r, "fraction_measured": float(s[late, 1].mean()),
         "fraction_nominal": float(s[late, 2].mean()), "fraction_spread": float(np.ptp(s[late, 1])),
         "fraction_pressure": float(s[late, 4].mean()), "hydrostatic_slope": float(s[late, 5].mean()),
+        "fraction_pressure_y": float(s[late, 9].mean()), "hydrostatic_slope_y": float(s[late, 10].mean()),
+        "pressure_scatter": float(s[late, 11].mean()),
         "fraction_probe": float(s[late, 6].mean()), "water_on_top": float(s[late, 7].mean()),
         "tilt_deg_mean": float(s[late, 8].mean()), "tilt_deg_max": float(s[:, 8].max()),
         "force_mean_over_weight": float(fy.mean()), "force_std_over_weight": float(fy.std()),
         "expected": expected, "wall_s": time.monotonic() - start, "steps": sim.stats["steps"],
-        "avg_active_fraction": sim.stats["avg_active_fraction"], "series": s.tolist(),
+        "avg_active_fraction": sim.stats["avg_active_fraction"], "evaluations": sim.stats["evaluations"],
+        "evaluations_per_particle": sim.stats["evaluations"] / sim.world.fluid_count, "series": s.tolist(),
     }
     out["error_measured"] = out["fraction_measured"] / expected - 1
     out["error_nominal"] = out["fraction_nominal"] / expected - 1
@@ -149,12 +161,15 @@ def main(argv=None) -> int:
                 print(f"N = {n:2d} {scheme:10s} rho_b = {rho:4.0f}: fraction {res['fraction_measured']:.4f} "
                       f"({100 * res['error_measured']:+.1f}%) measured level, {res['fraction_nominal']:.4f} "
                       f"({100 * res['error_nominal']:+.1f}%) nominal, {res['fraction_pressure']:.4f} "
-                      f"({100 * res['error_pressure']:+.1f}%) p = 0 level (slope {res['hydrostatic_slope']:.3f}), "
+                      f"({100 * res['error_pressure']:+.1f}%) p = 0 level (slope {res['hydrostatic_slope']:.3f}; "
+                      f"fitted on a band of y: {100 * res['fraction_pressure_y'] / res['expected'] - 100:+.1f}%, "
+                      f"slope {res['hydrostatic_slope_y']:.3f}, scatter {res['pressure_scatter']:.2f} rho0 g r), "
                       f"{res['fraction_probe']:.4f} ({100 * res['error_probe']:+.1f}%) probe level; "
                       f"water on top {100 * res['water_on_top']:.1f}% of the cube's mass; tilt {res['tilt_deg_mean']:.1f} deg "
                       f"(max {res['tilt_deg_max']:.1f}); "
                       f"{res['fluid_particles']} fluid, "
-                      f"{res['steps']} steps, {res['wall_s']:.0f} s", flush=True)
+                      f"{res['steps']} steps, {res['evaluations_per_particle']:.0f} evaluations per particle, "
+                      f"{res['wall_s']:.0f} s", flush=True)
                 if a.json:
                     with open(a.json, "a") as f:
                         f.write(json.dumps(res) + "\n")
