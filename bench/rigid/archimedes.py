@@ -49,7 +49,8 @@ def pressure_level(x, p, centre, side, width, r, level=None):
     The particles fitted are those between 20% and 80% of the largest pressure there (level None:
     a band of the dependent variable, which biases the slope toward zero when the pressures are
     noisy) or, given a water level, those between 20% and 80% of its height (a band of y); and the
-    standard deviation of the fitted particles' pressures about the line, over rho0 g r."""
+    scatter of the fitted particles' pressures about the line, over rho0 g r: the standard deviation
+    and 1.4826 x the median absolute deviation (the same for Gaussian noise, smaller for heavy tails)."""
     keep = (np.abs(x[:, [0, 2]] - centre[[0, 2]]).max(axis=1) > side / 2 + 4 * r) & \
            (np.minimum(x[:, [0, 2]], width - x[:, [0, 2]]).min(axis=1) > 4 * r)
     y, q = x[keep, 1], p[keep]
@@ -58,7 +59,8 @@ def pressure_level(x, p, centre, side, width, r, level=None):
     else:
         band = (y > 0.2 * level) & (y < 0.8 * level)
     slope, intercept = np.polyfit(y[band], q[band], 1)
-    scatter = np.std(q[band] - (slope * y[band] + intercept)) / (1000.0 * 9.81 * r)
+    residual = (q[band] - (slope * y[band] + intercept)) / (1000.0 * 9.81 * r)
+    scatter = (np.std(residual), 1.4826 * np.median(np.abs(residual - np.median(residual))))
     return -intercept / slope, -slope / (1000.0 * 9.81), scatter
 
 
@@ -86,7 +88,7 @@ def run_case(spacings, density, scheme, width, depth, until, sample=0.05, sound_
         water_on_top = on_top.sum() * 1000.0 * d ** 3 / (density * SIDE ** 3)
         series.append((sim.time, fraction(level), conserved_fraction(fluid_volume, w, c, q, (SIDE,) * 3), c[1],
                        fraction(level_p), slope, fraction(level_probe), water_on_top, tilt_deg(q),
-                       fraction(level_py), slope_y, scatter))
+                       fraction(level_py), slope_y, *scatter))
     s = np.array(series)
     late = s[:, 0] > 0.75 * until
     # the fluid's vertical force on the cube, step by step over the same window, against its weight
@@ -104,7 +106,7 @@ def run_case(spacings, density, scheme, width, depth, until, sample=0.05, sound_
         "fraction_nominal": float(s[late, 2].mean()), "fraction_spread": float(np.ptp(s[late, 1])),
         "fraction_pressure": float(s[late, 4].mean()), "hydrostatic_slope": float(s[late, 5].mean()),
         "fraction_pressure_y": float(s[late, 9].mean()), "hydrostatic_slope_y": float(s[late, 10].mean()),
-        "pressure_scatter": float(s[late, 11].mean()),
+        "pressure_scatter": float(s[late, 11].mean()), "pressure_scatter_mad": float(s[late, 12].mean()),
         "fraction_probe": float(s[late, 6].mean()), "water_on_top": float(s[late, 7].mean()),
         "tilt_deg_mean": float(s[late, 8].mean()), "tilt_deg_max": float(s[:, 8].max()),
         "force_mean_over_weight": float(fy.mean()), "force_std_over_weight": float(fy.std()),
@@ -163,7 +165,8 @@ def main(argv=None) -> int:
                       f"({100 * res['error_nominal']:+.1f}%) nominal, {res['fraction_pressure']:.4f} "
                       f"({100 * res['error_pressure']:+.1f}%) p = 0 level (slope {res['hydrostatic_slope']:.3f}; "
                       f"fitted on a band of y: {100 * res['fraction_pressure_y'] / res['expected'] - 100:+.1f}%, "
-                      f"slope {res['hydrostatic_slope_y']:.3f}, scatter {res['pressure_scatter']:.2f} rho0 g r), "
+                      f"slope {res['hydrostatic_slope_y']:.3f}, scatter {res['pressure_scatter']:.2f} rho0 g r, "
+                      f"from the MAD {res['pressure_scatter_mad']:.2f}), "
                       f"{res['fraction_probe']:.4f} ({100 * res['error_probe']:+.1f}%) probe level; "
                       f"water on top {100 * res['water_on_top']:.1f}% of the cube's mass; tilt {res['tilt_deg_mean']:.1f} deg "
                       f"(max {res['tilt_deg_max']:.1f}); "
