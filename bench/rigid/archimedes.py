@@ -18,7 +18,9 @@ is unstable face-down and may tilt; the tilt is recorded). Four water levels are
   (itsph.validation.conserved_fraction; upright: draft = (N_f d^3 / width^2 - bottom) / (1 - side^2 / width^2));
 - p = 0 level: where the fluid's own pressure, fitted linearly in y away from the cube and the
   walls, vanishes (buoyancy is the pressure on the cube's bottom, so against this level the
-  draft tests the coupling alone, not where WCSPH puts its free surface);
+  draft tests the coupling alone, not where WCSPH puts its free surface); fitted over a band of the
+  pressure (the older fit, whose slope noisy pressures flatten) and over a band of y (the
+  `_y` fields), with the pressures' scatter about the line;
 - probe level: the mean of 8 height probes (Shepard sum >= 1/2, as the SPHERIC gauges) on
   vertical lines half way between the cube and the walls: an interpolated field, which a
   single particle above the surface does not move.
