@@ -6,11 +6,9 @@ its header: three digitisations of M&M's n^2 = 2 curve). T = t sqrt(2 g / a), Z 
 import numpy as np
 
 import itsph
-from itsph.validation import MARTIN_MOYCE_SHIFTS, front_error, martin_moyce
+from itsph.validation import MARTIN_MOYCE_SHIFTS, front_error, front_speed, martin_moyce
 
 G = 9.81
-#: The front speed dZ/dT is a least-squares slope over this range of T (as bench/validation/martin_moyce.py).
-SPEED_RANGE = (2.0, 3.4)
 
 
 def surge_front(particles=5000, until_T=3.6, **settings):
@@ -38,11 +36,6 @@ def test_surge_front_matches_martin_moyce():
     assert errors[best] <= 0.10
     assert Z[-1] > 4  # the front did get past Z = 4
 
-
-def front_speed(T, Z):
-    """dZ/dT, the least-squares slope of Z over SPEED_RANGE."""
-    sel = (T >= SPEED_RANGE[0]) & (T <= SPEED_RANGE[1])
-    return float(np.polyfit(T[sel], Z[sel], 1)[0])
 
 
 def test_free_slip_walls_keep_the_front_at_the_measured_speed():

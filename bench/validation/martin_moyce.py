@@ -27,7 +27,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from spheric_options import BEST, FREE_SLIP, OPTIONS  # noqa: E402  (the option sets, shared with the SPHERIC study)
-from itsph.validation import MARTIN_MOYCE_SHIFTS, front_error, martin_moyce  # the data, shared with the test
+from itsph.validation import MARTIN_MOYCE_SHIFTS, front_error, front_speed, martin_moyce  # shared with the test
 
 G = 9.81
 SHIFTS = MARTIN_MOYCE_SHIFTS
@@ -41,8 +41,6 @@ for _alpha in (0.05, 0.03):
         OPTIONS[f"today, α {_alpha}, σ {_sigma} normal"] = dict(viscosity=_alpha, boundary_friction=_sigma, **FREE_SLIP)
 OPTIONS["today, σ 0.1"] = dict(boundary_friction=0.1)  # the control: σ's size under Eq. 11, not the model
 OPTIONS["best, σ 0.1 normal"] = OPTIONS["+ adami walls, α 0.02, σ 0.1 normal"]  # the SPHERIC 6 s set without outflow
-#: The front speed dZ/dT is fitted over this range of T (the data's: 1.40).
-SPEED_RANGE = (2.0, 3.4)
 #: The data shift scanned to show where the optimum lies (beyond the test's MARTIN_MOYCE_SHIFTS).
 WIDE_SHIFTS = np.round(np.arange(0.0, 0.401, 0.01), 2)
 
@@ -128,12 +126,11 @@ def study(a, option: str) -> dict:
 
 
 def front_shape(T: np.ndarray, Z: np.ndarray) -> dict:
-    """Z at T = 1, 2, 3, the front speed dZ/dT (least squares over SPEED_RANGE) and the best data shift in
+    """Z at T = 1, 2, 3, the front speed dZ/dT (validation.front_speed) and the best data shift in
     WIDE_SHIFTS: a wrong speed shows in dZ/dT, an offset in time in the shift."""
-    sel = (T >= SPEED_RANGE[0]) & (T <= SPEED_RANGE[1])
     errors = {float(s): front_error(T, Z, s) for s in WIDE_SHIFTS}
     wide = min(errors, key=errors.get)
-    return {"Z_at_T123": np.interp([1.0, 2.0, 3.0], T, Z).tolist(), "speed": float(np.polyfit(T[sel], Z[sel], 1)[0]),
+    return {"Z_at_T123": np.interp([1.0, 2.0, 3.0], T, Z).tolist(), "speed": front_speed(T, Z),
             "wide_shift": wide, "rms_wide": errors[wide]}
 
 

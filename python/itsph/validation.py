@@ -32,6 +32,8 @@ SPHERIC_CSV = DATA / "spheric_test2_exp.csv"
 
 #: Time shifts T of the Martin & Moyce data tried by :func:`front_error` (their gate took time to open).
 MARTIN_MOYCE_SHIFTS = np.round(np.arange(0.0, 0.21, 0.05), 2)
+#: The surge front's speed dZ/dT is a least-squares slope over this range of T (the data's: 1.40).
+FRONT_SPEED_RANGE = (2.0, 3.4)
 #: A wave gauge has "arrived" when the height first exceeds this [m] (as spheric_test2_features.csv).
 ARRIVAL_M = 0.01
 #: A pressure sensor has "arrived" when its (filtered) signal first exceeds this [Pa] (same file).
@@ -59,6 +61,14 @@ def front_error(T, Z, shift: float) -> float:
     sel = (Ze <= 4) & (Te - shift >= 0)
     Zs = np.interp(Te[sel] - shift, T, Z)
     return float(np.sqrt(np.mean(((Zs - Ze[sel]) / Ze[sel]) ** 2)))
+
+
+def front_speed(T, Z) -> float:
+    """dZ/dT of a front (T, Z), the least-squares slope over FRONT_SPEED_RANGE: a wrong speed,
+    which no time shift removes, shows here."""
+    T, Z = np.asarray(T), np.asarray(Z)
+    sel = (T >= FRONT_SPEED_RANGE[0]) & (T <= FRONT_SPEED_RANGE[1])
+    return float(np.polyfit(T[sel], Z[sel], 1)[0])
 
 
 def spheric_experiment() -> dict[str, np.ndarray]:
