@@ -124,3 +124,46 @@ def test_continuity_step_takes_the_rate_from_the_new_velocities(scheme):
     assert rel_err(change, dt * new) < 1e-10
     print(f"{scheme}: forward-Euler order off by {rel_err(dt * old, dt * new):.3g} of the change")
     assert rel_err(dt * old, dt * new) > 1e-3  # the two orders differ here
+
+
+@pytest.mark.parametrize("scheme", ["global", "individual"])
+def test_continuity_density_of_a_particle_left_alone_stops_at_its_own_kernel(scheme):
+    """A compressed block (spacing 0.8 d, started at ρ = ρ0) flies apart ballistically (v = k (x − x_c),
+    no gravity, no walls: p stays clamped at 0 and no pair approaches, so there is no force).
+    Eq. 1 is then the path integral of Σ_j m dW_ij: once every pair is beyond h, ρ_i = ρ0 − Σ_j m W_ij(0)
+    (j ≠ i), the NumPy reference, which is negative inside the block (down to −0.63 ρ0 here). The engine
+    must give that where it is above m W(0) and hold ρ_i at m W(0), its own share of Eq. 9, where
+    it is not. Catches a continuity density without a floor (the particles of a thin sheet went
+    to −58 kg/m³ at SPHERIC 110K and the run left at Mach 1), a floor at 0 or at ρ0, and a pressure
+    taken from the density before the floor."""
+    d = 2 * R
+    g = np.arange(5) * 0.8 * d
+    X, Y, Z = np.meshgrid(g, g, g, indexing="ij")
+    x = np.c_[X.ravel(), Y.ravel(), Z.ravel()] + 0.3
+    k = 2.0  # 1/s: every distance grows by (1 + k t); the closest pair (0.4 h) passes h at k t = 1.5
+    v = k * (x - x.mean(axis=0))
+    params = make_params(particle_radius=R, speed_of_sound=C, density_model="continuity", initial_pressure="zero",
+                         gravity=(0.0, 0.0, 0.0), scheme=scheme, reorder_every=0)
+    w = _core.World(params, Box((-0.5, -0.5, -0.5), (1.1, 1.1, 1.1)), x, v, np.zeros((0, 3)))
+    m = ref.lattice_mass(RHO0, H, d)
+    own = m * ref.kernel_w(0.0, H)
+    x0 = np.array(w.positions)
+    ids0 = np.array(w.ids)
+    r0 = np.linalg.norm(x0[:, None] - x0[None], axis=2)
+    left = RHO0 - (m * ref.kernel_w(r0, H)).sum(axis=1) + own  # ρ0 − Σ_{j≠i} m W_ij(0)
+    assert left.min() < -0.5 * RHO0 and left.max() > own  # both cases are in the block
+    while w.time < 0.8:
+        w.step()
+    x, rho, ids = np.array(w.positions), np.array(w.densities), np.array(w.ids)
+    gaps = np.linalg.norm(x[:, None] - x[None], axis=2)
+    np.fill_diagonal(gaps, np.inf)
+    assert gaps.min() > H  # everyone is alone
+    assert np.allclose(np.linalg.norm(np.array(w.velocities), axis=1),
+                       k * np.linalg.norm(x0 - x0.mean(axis=0), axis=1)[np.argsort(ids0)][ids])  # no force acted
+    expected = np.maximum(left[np.argsort(ids0)][ids], own)
+    above = expected > own
+    print(f"{scheme}: {above.sum()} of {len(x)} above m W(0) = {own:.1f}; largest error there "
+          f"{np.abs(rho - expected)[above].max():.2f} kg/m^3; lowest ρ {rho.min():.6f} ({own:.6f}); {w.step_count} steps")
+    assert np.all(np.abs(rho - expected)[above] < 0.02 * RHO0)  # Euler's error on ∫ dW
+    assert np.allclose(rho[~above], own, rtol=1e-12, atol=0)
+    assert np.all(np.array(w.pressures) == 0.0)

@@ -39,6 +39,12 @@ for _sigma in (0.1, 0.3):
     OPTIONS[f"+ adami walls, α 0.02, σ {_sigma} normal"] = dict(OPTIONS[f"+ adami walls, α 0.02, σ {_sigma}"], **FREE_SLIP)
     OPTIONS[f"continuity+fourtakas, α 0.02, σ {_sigma} normal"] = dict(
         OPTIONS["continuity+fourtakas, α 0.02, σ 0"], boundary_friction=_sigma, **FREE_SLIP)
+#: one change at a time to the free-slip best set (sixth session): does anything still move the front?
+_SLIP = "+ adami walls, α 0.02, σ 0.1 normal"
+for _name, _change in (("laminar water, α 0", dict(viscosity_model="laminar", kinematic_viscosity=1.0e-6, viscosity=0.0)),
+                       ("δ 0.05", dict(delta=0.05)), ("wendland", dict(kernel="wendland")),
+                       ("molteni", dict(density_diffusion="molteni")), ("α 0.01", dict(viscosity=0.01))):
+    OPTIONS[f"{_SLIP}, {_name}"] = dict(OPTIONS[_SLIP], **_change)
 
 #: The best set at 15K (REPORT.md, issue 15 section): continuity + Fourtakas, Adami walls, α 0.02, σ 0.
 BEST = "+ adami walls, α 0.02, σ 0"

@@ -1,11 +1,19 @@
 """The hydrostatic tank under each density model and wall option (issue 15, target 3).
 
     python bench/validation/tank_study.py [--particles 3000] [--until 3] [--window 1] [--margin-spacings M]
+    python bench/validation/tank_study.py ... --balance    # and where the bias comes from
 
 A tank of water at rest (the built-in hydrostatic-tank), per option and scheme: the pressure
 averaged over the last second in three depth bins away from the walls against ρ0 g d, with d
 measured from the level that mass conservation gives (N m / (ρ0 A), A the tank's area); and
 the kinetic energy per particle in each 0.5 s window (decaying, or a limit cycle).
+
+`--balance` adds, for the bulk (farther than the margin from walls, floor and surface): the
+least-squares slope of p against y over the window in units of ρ0 g, and where that line
+reaches p = 0 against the mass-conservation level (in spacings); and, on the last snapshot,
+the two parts of the symmetric pressure acceleration −Σ_j m (p_i/ρ_i² + p_j/ρ_j²) ∇W_ij:
+the zeroth-order part −2 (p_i/ρ_i²) Σ_j m ∇W_ij (zero when the neighbours sit evenly around
+i) and the rest, with the gradient normalisation Σ_j V_j (y_j − y_i) ∂_y W_ij (1 when exact).
 """
 from __future__ import annotations
 
@@ -65,8 +73,29 @@ OPTIONS.update({"summation, reorder every 31": dict(reorder_every=31), "summatio
                 "summation, skin 1.5 r": dict(neighbor_skin=1.5)})
 
 
+def pressure_balance(sim, bulk: np.ndarray) -> dict:
+    """The symmetric pressure acceleration's vertical parts at the bulk rows (fluid neighbours
+    only: the rows are farther than h from every wall), in units of g."""
+    from itsph import _core
+    p = sim.params
+    h, g, m = p.support, float(np.linalg.norm(p.gravity)), sim.world.mass
+    x, rho, pr = np.array(sim.positions), np.array(sim.densities), np.array(sim.pressures)
+    total, zeroth, norm = [], [], []
+    for i in np.flatnonzero(bulk):
+        xij = x[i] - x
+        near = np.sum(xij * xij, axis=1) < h * h
+        near[i] = False
+        dw = np.asarray(_core.kernel_grad_w(xij[near], h, p.kernel))[:, 1]
+        total.append(-m * np.sum((pr[i] / rho[i] ** 2 + pr[near] / rho[near] ** 2) * dw))
+        zeroth.append(-2 * m * pr[i] / rho[i] ** 2 * np.sum(dw))
+        norm.append(np.sum(m / rho[near] * (x[near, 1] - x[i, 1]) * dw))
+    total, zeroth = np.mean(total) / g, np.mean(zeroth) / g
+    return {"acceleration_g": round(total, 4), "zeroth_order_g": round(zeroth, 4),
+            "gradient_part_g": round(total - zeroth, 4), "normalisation_yy": round(float(np.mean(norm)), 4)}
+
+
 def run(particles: int, until: float, scheme: str, settings: dict, window: float = 1.0,
-        margin_spacings: float | None = None) -> dict:
+        margin_spacings: float | None = None, balance: bool = False) -> dict:
     """The pressure is averaged over the last `window` seconds, in bins `margin` from the walls,
     the floor and the surface: 2h, or margin_spacings d (for kernels of another support)."""
     import itsph
@@ -81,6 +110,7 @@ def run(particles: int, until: float, scheme: str, settings: dict, window: float
     edges = np.linspace(margin, surface - lo[1] - margin, 4)
     sums, refs = np.zeros(3), np.zeros(3)
     ke, windows = [], []
+    fit = np.zeros(5)  # Σ 1, Σ y, Σ y², Σ p, Σ y p over the bulk rows of the window's snapshots
     start = time.perf_counter()
     while sim.time < until - 1e-9:
         sim.advance(min(until, sim.time + 0.01))
@@ -94,6 +124,17 @@ def run(particles: int, until: float, scheme: str, settings: dict, window: float
                 sel = away & (depth >= edges[k]) & (depth < edges[k + 1])
                 sums[k] += pr[sel].sum()
                 refs[k] += (p.rest_density * g * depth[sel]).sum()
+            bulk = away & (depth >= edges[0]) & (depth < edges[-1])
+            y, q = x[bulk, 1] - lo[1], pr[bulk]
+            fit += [y.size, y.sum(), (y * y).sum(), q.sum(), (y * q).sum()]
+    out = {}
+    if balance:
+        n, sy, syy, sp, syp = fit
+        slope = (n * syp - sy * sp) / (n * syy - sy * sy)
+        zero = -(sp - slope * sy) / n / slope  # y - lo where the line reaches p = 0
+        out = {"slope_rho0_g": round(-slope / (p.rest_density * g), 4),
+               "p_zero_above_mass_level_spacings": round((zero - (surface - lo[1])) / (2 * p.particle_radius), 3),
+               **pressure_balance(sim, bulk)}
     ke = np.array(ke)
     for a in np.arange(0, until, 0.5):
         sel = (ke[:, 0] > a) & (ke[:, 0] <= a + 0.5)
@@ -101,7 +142,7 @@ def run(particles: int, until: float, scheme: str, settings: dict, window: float
     return {"fluid": sim.world.fluid_count, "bins_m": edges.round(4).tolist(),
             "pressure_error": (sums / refs - 1).round(4).tolist(), "ke_per_particle_J_per_kg": windows,
             "corrections": int(sim.stats["boundary_corrections"]), "wall_s": time.perf_counter() - start,
-            "steps": int(sim.stats["steps"])}
+            "steps": int(sim.stats["steps"]), **out}
 
 
 def main(argv=None) -> int:
@@ -113,16 +154,23 @@ def main(argv=None) -> int:
     ap.add_argument("--window", type=float, default=1.0, help="seconds at the end the pressure is averaged over")
     ap.add_argument("--margin-spacings", type=float, help="bins this many spacings d from walls, floor and "
                     "surface (default 2h)")
+    ap.add_argument("--balance", action="store_true", help="also the bulk's pressure slope and the parts of "
+                    "its pressure acceleration (module docstring)")
     ap.add_argument("--json", help="write the results here")
     a = ap.parse_args(argv)
     out = {}
     for name in a.options:
         for scheme in a.schemes:
-            r = run(a.particles, a.until, scheme, OPTIONS[name], a.window, a.margin_spacings)
+            r = run(a.particles, a.until, scheme, OPTIONS[name], a.window, a.margin_spacings, a.balance)
             out[f"{name} / {scheme}"] = r
             print(f"{name:34s} {scheme:10s} N={r['fluid']} p/(rho0 g d)-1 = {r['pressure_error']}, "
                   f"KE per 0.5 s [J/kg] = {' '.join(f'{k:.2e}' for k in r['ke_per_particle_J_per_kg'])}, "
                   f"corrections {r['corrections']}, {r['steps']} steps, {r['wall_s']:.0f} s", flush=True)
+            if a.balance:
+                print(f"{'':45s} bulk: dp/dy = {r['slope_rho0_g']} rho0 g, p = 0 at "
+                      f"{r['p_zero_above_mass_level_spacings']:+} d from the mass level; pressure acceleration "
+                      f"{r['acceleration_g']} g = {r['gradient_part_g']} (gradient, normalisation "
+                      f"{r['normalisation_yy']}) {r['zeroth_order_g']:+} (zeroth order)", flush=True)
     if a.json:
         with open(a.json, "w") as f:
             json.dump(out, f, indent=1)

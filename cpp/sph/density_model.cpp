@@ -48,7 +48,10 @@ void initialize_density(FluidState& fluid, const SimParams& params, const WcsphC
 }
 
 void update_pressures(FluidState& fluid, const WcsphConstants& k) {
-    parallel_for(fluid.size(), [&](std::size_t i) { fluid.p[i] = k.pressure(fluid.rho[i]); });
+    parallel_for(fluid.size(), [&](std::size_t i) {
+        fluid.rho[i] = std::max(fluid.rho[i], k.min_density);  // the floor (density_model.hpp)
+        fluid.p[i] = k.pressure(fluid.rho[i]);
+    });
 }
 
 }  // namespace itsph

@@ -24,6 +24,17 @@
 // Fourtakas' ρ^H_ji removes the hydrostatic density difference, which Molteni's term
 // would otherwise diffuse (at rest it lifts the bottom layers' density, a pressure bias).
 //
+// The floor. Nothing in dρ/dt keeps ρ positive: a particle whose neighbours all leave it ends
+// at ρ(0) + Σ_j m (W_ij(end) − W_ij(0)), which for a particle that started at its summation
+// density is m W(0), its own share of Eq. 9 (ρ0/π for the cubic spline at h = 2d); but the
+// diffusion D_i, the boundary terms and the guard's displacements (which move x without
+// changing ρ) add up along the way, and in a thin sheet sliding along a wall the densities
+// of its particles were measured falling together from 790 to −58 kg/m³ in 20 ms (SPHERIC at
+// 110K, t ≈ 0.72 s; bench/validation/REPORT.md). A negative ρ makes the volume m/ρ of every
+// sum negative, and the run left at Mach 1 within 50 ms. So the density stage holds
+// ρ_i ≥ m W(0) (WcsphConstants::min_density), the lowest density any particle-based estimate
+// gives. It binds only in splashes and sheets (p is clamped to 0 long before, at ρ < ρ0).
+//
 // Under individual stepping the continuity density is the natural state of a sleeping
 // particle: Algorithm 1 already extrapolates ρ_i = ρ_last + (t − t_last) dρ/dt_last for it
 // (line 9). With continuity that extrapolation *is* the model: every particle's ρ is
@@ -93,7 +104,7 @@ struct WcsphConstants;
 void initialize_density(FluidState& fluid, const SimParams& params, const WcsphConstants& k,
                         const std::function<bool(const Vec3&)>* solid = nullptr);
 
-/// p_i from ρ_i (Tait) for every particle: the continuity model's density stage.
+/// ρ_i held at or above m W(0), then p_i from ρ_i (Tait), for every particle: the continuity model's density stage.
 void update_pressures(FluidState& fluid, const WcsphConstants& k);
 
 }  // namespace itsph

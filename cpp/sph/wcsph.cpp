@@ -22,6 +22,7 @@ Real lattice_kernel_sum(const SmoothingKernel& kernel, Real spacing) {
 WcsphConstants::WcsphConstants(const SimParams& p)
     : kernel(p.support(), p.kernel),
       mass(p.rest_density / lattice_kernel_sum(kernel, p.spacing())),
+      min_density(mass * kernel.w(0)),
       rest_density(p.rest_density),
       stiffness(p.tait_stiffness()),
       gamma(p.gamma),

@@ -36,6 +36,7 @@ struct WcsphConstants {
 
     SmoothingKernel kernel;
     Real mass;          ///< fluid particle mass m = ρ0 / Σ W on the initial lattice [kg]
+    Real min_density;   ///< m W(0), a particle's own share of Eq. 9: the continuity density's floor [kg/m^3]
     Real rest_density;  ///< ρ0 [kg/m^3]
     Real stiffness;     ///< B [Pa]
     Real gamma;         ///< γ [-]
