@@ -134,8 +134,9 @@ def test_continuity_density_of_a_particle_left_alone_stops_at_its_own_kernel(sch
     (j ≠ i), the NumPy reference, which is negative inside the block (down to −0.63 ρ0 here). The engine
     must give that where it is above m W(0) and hold ρ_i at m W(0), its own share of Eq. 9, where
     it is not. Catches a continuity density without a floor (the particles of a thin sheet went
-    to −58 kg/m³ at SPHERIC 110K and the run left at Mach 1), a floor at 0 or at ρ0, and a pressure
-    taken from the density before the floor."""
+    to −58 kg/m³ at SPHERIC 110K and the run left at Mach 1), a floor at 0 or at ρ0 (both miss m W(0)
+    on the 117 floored particles; a floor at ρ0 also moves the 8 above it), and a floor put in one
+    scheme's Euler step only (both schemes run it)."""
     d = 2 * R
     g = np.arange(5) * 0.8 * d
     X, Y, Z = np.meshgrid(g, g, g, indexing="ij")
@@ -166,4 +167,4 @@ def test_continuity_density_of_a_particle_left_alone_stops_at_its_own_kernel(sch
           f"{np.abs(rho - expected)[above].max():.2f} kg/m^3; lowest ρ {rho.min():.6f} ({own:.6f}); {w.step_count} steps")
     assert np.all(np.abs(rho - expected)[above] < 0.02 * RHO0)  # Euler's error on ∫ dW
     assert np.allclose(rho[~above], own, rtol=1e-12, atol=0)
-    assert np.all(np.array(w.pressures) == 0.0)
+    assert np.all(np.array(w.pressures) == 0.0)  # the setup: clamped at 0 throughout, so no pressure force
