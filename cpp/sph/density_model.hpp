@@ -33,7 +33,7 @@
 // 110K, t ≈ 0.72 s; bench/validation/REPORT.md). A negative ρ makes the volume m/ρ of every
 // sum negative, and the run left at Mach 1 within 50 ms. So the density stage holds
 // ρ_i ≥ m W(0) (WcsphConstants::min_density), the lowest density any particle-based estimate
-// gives. It binds only in splashes and sheets (p is clamped to 0 long before, at ρ < ρ0).
+// gives. It binds only in splashes and sheets (where, under the default clamp, p is 0 from ρ0 down).
 //
 // Under individual stepping the continuity density is the natural state of a sleeping
 // particle: Algorithm 1 already extrapolates ρ_i = ρ_last + (t − t_last) dρ/dt_last for it
