@@ -37,7 +37,6 @@ def test_surge_front_matches_martin_moyce():
     assert Z[-1] > 4  # the front did get past Z = 4
 
 
-
 def test_free_slip_walls_keep_the_front_at_the_measured_speed():
     """With free-slip walls (`boundary_friction_model = "normal"`, today's α 0.05 and σ 0.3) the front
     runs at Martin & Moyce's speed: dZ/dT over 2 <= T <= 3.4 within 5% of the data's (1.395, the

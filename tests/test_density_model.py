@@ -149,7 +149,7 @@ def test_continuity_density_of_a_particle_left_alone_stops_at_its_own_kernel(sch
     m = ref.lattice_mass(RHO0, H, d)
     own = m * ref.kernel_w(0.0, H)
     x0 = np.array(w.positions)
-    ids0 = np.array(w.ids)
+    row_of_id = np.argsort(np.array(w.ids))  # the row of x0 that holds each id
     r0 = np.linalg.norm(x0[:, None] - x0[None], axis=2)
     left = RHO0 - (m * ref.kernel_w(r0, H)).sum(axis=1) + own  # ρ0 − Σ_{j≠i} m W_ij(0)
     assert left.min() < -0.5 * RHO0 and left.max() > own  # both cases are in the block
@@ -159,9 +159,10 @@ def test_continuity_density_of_a_particle_left_alone_stops_at_its_own_kernel(sch
     gaps = np.linalg.norm(x[:, None] - x[None], axis=2)
     np.fill_diagonal(gaps, np.inf)
     assert gaps.min() > H  # everyone is alone
+    start = row_of_id[ids]  # each particle's row at t = 0
     assert np.allclose(np.linalg.norm(np.array(w.velocities), axis=1),
-                       k * np.linalg.norm(x0 - x0.mean(axis=0), axis=1)[np.argsort(ids0)][ids])  # no force acted
-    expected = np.maximum(left[np.argsort(ids0)][ids], own)
+                       k * np.linalg.norm(x0 - x0.mean(axis=0), axis=1)[start])  # no force acted
+    expected = np.maximum(left[start], own)
     above = expected > own
     print(f"{scheme}: {above.sum()} of {len(x)} above m W(0) = {own:.1f}; largest error there "
           f"{np.abs(rho - expected)[above].max():.2f} kg/m^3; lowest ρ {rho.min():.6f} ({own:.6f}); {w.step_count} steps")
