@@ -11,11 +11,11 @@ from test_wcsph import DOMAIN, R, cloud, rel_err
 H, RHO0, C = 4 * R, 1000.0, 20.0
 
 
-def stepped_cloud(seed, **settings):
+def stepped_cloud(seed, c=C, **settings):
     """A jittered cloud beside a boundary patch, one step of the global scheme under the
     continuity model (so that the densities differ), then fresh neighbour lists."""
     x, v, xb = cloud(seed)
-    params = make_params(particle_radius=R, speed_of_sound=C, density_model="continuity",
+    params = make_params(particle_radius=R, speed_of_sound=c, density_model="continuity",
                          initial_pressure="hydrostatic", **settings)
     w = _core.World(params, DOMAIN, x, v, xb)
     w.step()
@@ -25,20 +25,23 @@ def stepped_cloud(seed, **settings):
 
 
 @pytest.mark.parametrize("seed", [0, 1])
-@pytest.mark.parametrize("kind", ["none", "molteni", "fourtakas"])
-def test_density_rate_and_diffusion_match_reference(seed, kind):
+@pytest.mark.parametrize("kind,c", [("none", C), ("molteni", C), ("fourtakas", C), ("fourtakas", 12.0)])
+def test_density_rate_and_diffusion_match_reference(seed, kind, c):
     """dρ/dt = Σ_j m v_ij·∇W_ij + Σ_k Ψ_k v_ik·∇W_ik + D_i against the references, to 1e-10,
     and D_i alone (velocities set to zero). Catches a wrong sign or factor of the diffusion
     (δ h c against δ (h/2) c), ρ_i where ρ_j belongs, the hydrostatic correction of the wrong
-    sign or missing, diffusion from boundary particles, and a boundary term left out."""
+    sign or missing, diffusion from boundary particles, and a boundary term left out. The engine
+    takes ρ^H_ji from its binomial series where |u| = |ρ0 g·x_ji / B| ≤ 1/64 and from std::pow
+    beyond: c = 20 m/s keeps every pair within (u ≤ 0.0069, the series alone; a wrong or missing
+    term of it is caught), c = 12 takes pairs on both sides (u up to 0.019)."""
     delta = 0.1
-    w = stepped_cloud(seed, density_diffusion=kind, delta=delta)
+    w = stepped_cloud(seed, c=c, density_diffusion=kind, delta=delta)
     x, v, rho = np.array(w.positions), np.array(w.velocities), np.array(w.densities)
     xb = np.array(w.boundary_positions)
     psi = ref.boundary_psi(np.array(w.boundary_volumes), RHO0)
     m = ref.lattice_mass(RHO0, H, 2 * R)
     assert rho.std() > 1e-3 * RHO0  # the densities differ: the diffusion has something to act on
-    diffusion = np.zeros(len(x)) if kind == "none" else ref.density_diffusion(x, rho, m, H, C, delta, kind)
+    diffusion = np.zeros(len(x)) if kind == "none" else ref.density_diffusion(x, rho, m, H, c, delta, kind)
     expected = ref.density_rate(x, v, xb, np.zeros_like(xb), psi, m, H) + diffusion
     assert rel_err(w.compute_density_rates(), expected) < 1e-10
     if kind != "none":

@@ -42,9 +42,10 @@
 // Eqs. 23–24), the active ones record dρ/dt in it, and nothing is summed.
 #pragma once
 
-#include <functional>
-
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <functional>
 
 #include "core/params.hpp"
 #include "core/types.hpp"
@@ -62,14 +63,64 @@ struct DensityDiffusionTerms {
     Real rest_density = 0;   ///< ρ0 [kg/m^3]
     Vec3 g_over_b = Vec3::Zero();  ///< ρ0 g / B [1/m]
     Real inv_gamma = 1;      ///< 1/γ
+    /// At most this many terms of the series, taken while |u| ≤ kSeriesLimit (else std::pow).
+    static constexpr std::size_t kSeriesTerms = 10;
+    static constexpr Real kSeriesLimit = 1.0 / 64;
+    /// ρ0 C(1/γ, n), n = 1…terms: the binomial series of ρ0 ((1 + u)^(1/γ) − 1).
+    std::array<Real, kSeriesTerms> series{};
+    /// How many: the fewest whose first term left out, |C(1/γ, terms + 1)| u_max^(terms + 1), is below
+    /// 1e-17 of the leading one ρ0 u_max/γ, far below a double's rounding; u_max = ρ0 |g| h / B =
+    /// γ |g| h / c² is the largest |u| within a kernel support: 0.0062 for SPHERIC at 6K (7 terms),
+    /// 0.0023 at 110K (6), 0.0068 for the dam break at 2.7K (c = 10 √(2 g H)). At most
+    /// kSeriesTerms: at |u| = kSeriesLimit ten leave 5.1e-20.
+    std::size_t terms = kSeriesTerms;
 
     bool active() const { return kind != DensityDiffusion::None; }
+
+    /// The constants for `kind` with ρ0, ρ0 g / B, γ and the kernel support h.
+    static DensityDiffusionTerms make(DensityDiffusion kind, Real scale, Real rest_density, const Vec3& g_over_b, Real gamma,
+                                      Real h) {
+        DensityDiffusionTerms t;
+        t.kind = kind;
+        t.scale = scale;
+        t.rest_density = rest_density;
+        t.g_over_b = g_over_b;
+        t.inv_gamma = 1 / gamma;
+        Real c = rest_density;  // ρ0 C(a, n) = ρ0 C(a, n − 1) (a − n + 1) / n, a = 1/γ
+        for (std::size_t n = 1; n <= kSeriesTerms; ++n) {
+            c *= (t.inv_gamma - static_cast<Real>(n - 1)) / static_cast<Real>(n);
+            t.series[n - 1] = c;
+        }
+        const Real u_max = std::min(g_over_b.norm() * h, kSeriesLimit);
+        for (t.terms = 1; t.terms < kSeriesTerms; ++t.terms) {
+            const Real next = std::abs(c_next(t.inv_gamma, t.terms + 1) / t.inv_gamma) * std::pow(u_max, static_cast<Real>(t.terms));
+            if (next < 1e-17) break;
+        }
+        return t;
+    }
+
+    /// C(a, n).
+    static Real c_next(Real a, std::size_t n) {
+        Real c = 1;
+        for (std::size_t k = 0; k < n; ++k) c *= (a - static_cast<Real>(k)) / static_cast<Real>(k + 1);
+        return c;
+    }
+
+    /// ρ0 ((1 + u)^(1/γ) − 1). A std::pow per pair made the Fourtakas term cost 3× the rest of
+    /// the dρ/dt pass (SPHERIC 15K: 20 ms of the step against Molteni's 5 ms); within
+    /// kSeriesLimit the series by Horner's rule gives it to rounding, and more accurately than
+    /// pow(1 + u) − 1, which loses the digits of u below 1e-16 in 1 + u.
+    Real hydrostatic_of(Real u) const {
+        if (!(std::abs(u) <= kSeriesLimit)) return rest_density * (std::pow(1 + u, inv_gamma) - 1);
+        Real s = series[terms - 1];
+        for (std::size_t n = terms - 1; n-- > 0;) s = s * u + series[n];
+        return s * u;
+    }
 
     /// ρ^H_ji for x_ij = x_i − x_j (Fourtakas et al. 2019); 0 for Molteni's form.
     Real hydrostatic(Real xx, Real xy, Real xz) const {
         if (kind != DensityDiffusion::Fourtakas) return 0;
-        const Real gx = -(g_over_b[0] * xx + g_over_b[1] * xy + g_over_b[2] * xz);  // ρ0 g·x_ji / B
-        return rest_density * (std::pow(1 + gx, inv_gamma) - 1);
+        return hydrostatic_of(-(g_over_b[0] * xx + g_over_b[1] * xy + g_over_b[2] * xz));  // u = ρ0 g·x_ji / B
     }
 
     /// The pair's term of the sum: (ρ_j − ρ_i − ρ^H_ji) f_ij / ρ_j.
@@ -82,11 +133,23 @@ struct DensityDiffusionTerms {
     __m128d pair(__m128d rho_i, __m128d rho_j, __m128d f, __m128d xx, __m128d xy, __m128d xz) const {
         __m128d diff = _mm_sub_pd(rho_j, rho_i);
         if (kind == DensityDiffusion::Fourtakas) {
-            alignas(16) double x[2], y[2], z[2];
-            _mm_store_pd(x, xx);
-            _mm_store_pd(y, xy);
-            _mm_store_pd(z, xz);
-            diff = _mm_sub_pd(diff, _mm_set_pd(hydrostatic(x[1], y[1], z[1]), hydrostatic(x[0], y[0], z[0])));
+            // u = −(gx xx + gy xy + gz xz), in the scalar form's order
+            const __m128d gu = _mm_add_pd(_mm_add_pd(_mm_mul_pd(_mm_set1_pd(g_over_b[0]), xx),
+                                                     _mm_mul_pd(_mm_set1_pd(g_over_b[1]), xy)),
+                                          _mm_mul_pd(_mm_set1_pd(g_over_b[2]), xz));
+            const __m128d u = _mm_sub_pd(_mm_setzero_pd(), gu);
+            const __m128d abs_u = _mm_andnot_pd(_mm_set1_pd(-0.0), u);
+            __m128d h;
+            if (_mm_movemask_pd(_mm_cmple_pd(abs_u, _mm_set1_pd(kSeriesLimit))) == 3) {
+                h = _mm_set1_pd(series[terms - 1]);
+                for (std::size_t n = terms - 1; n-- > 0;) h = _mm_add_pd(_mm_mul_pd(h, u), _mm_set1_pd(series[n]));
+                h = _mm_mul_pd(h, u);
+            } else {
+                alignas(16) double uu[2];
+                _mm_store_pd(uu, u);
+                h = _mm_set_pd(hydrostatic_of(uu[1]), hydrostatic_of(uu[0]));
+            }
+            diff = _mm_sub_pd(diff, h);
         }
         return _mm_div_pd(_mm_mul_pd(diff, f), rho_j);
     }

@@ -37,11 +37,9 @@ WcsphConstants::WcsphConstants(const SimParams& p)
       gravity(p.gravity),
       density_model(p.density_model) {
     if (density_is_state() && p.density_diffusion != DensityDiffusion::None && p.delta > 0) {
-        diffusion.kind = p.density_diffusion;
-        diffusion.scale = -p.delta * kernel.h() * sound_speed * mass;  // −δ h c m = −2 δ ℓ c m
-        diffusion.rest_density = rest_density;
-        diffusion.g_over_b = gravity * (rest_density / stiffness);
-        diffusion.inv_gamma = 1 / gamma;
+        diffusion = DensityDiffusionTerms::make(p.density_diffusion,
+                                                -p.delta * kernel.h() * sound_speed * mass,  // −δ h c m = −2 δ ℓ c m
+                                                rest_density, gravity * (rest_density / stiffness), gamma, kernel.h());
     }
 }
 
