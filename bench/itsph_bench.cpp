@@ -12,6 +12,7 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "core/parallel.hpp"
 #include "neighbors/distance_filter.hpp"
@@ -24,7 +25,7 @@ namespace {
 
 void usage(std::ostream& out) {
     out << "usage: itsph-bench [--scene NAME] [--particles N] [--scheme constant|global|individual|individual-binned] [--until T]\n"
-           "                   [--dt SECONDS] [--skin R] [--quiet]\n\n"
+           "                   [--dt SECONDS] [--skin R] [--set NAME=VALUE ...] [--quiet]\n\n"
            "Runs a built-in scene and prints one line of JSON with timings on stdout.\n\n"
            "  --scene NAME      built-in scene (default dam-break):";
     for (const std::string& n : builtin_scene_names()) out << " " << n;
@@ -35,6 +36,8 @@ void usage(std::ostream& out) {
            "  --until T         simulated end time in seconds (default: the scene's)\n"
            "  --dt SECONDS      step of the constant scheme (default 1e-4)\n"
            "  --skin R          neighbor_skin, the Verlet skin in particle radii (default: the engine's)\n"
+           "  --set NAME=VALUE  any setting of the parameter table (README), after the scene's and the\n"
+           "                    scheme's defaults; repeatable: --set density_model=summation\n"
            "  --quiet           no progress lines on stderr\n"
            "  --table1          the paper's Table I: dam-break-obstacle with constant, global and\n"
            "                    individual steps to --until (JSON line per run, then the table)\n"
@@ -61,6 +64,54 @@ double parse_number(const std::string& flag, const std::string& text) {
     const double v = std::strtod(text.c_str(), &end);
     if (text.empty() || *end != '\0') fail(flag + " must be a number, got '" + text + "'");
     return v;
+}
+
+/// The value of setting `info` in `p` as text: a number, true/false, x,y,z or a choice's name.
+std::string setting_text(const SimParams& p, const ParamInfo& info) {
+    std::ostringstream t;
+    t.precision(9);
+    std::visit(Overloaded{[&](Real SimParams::*m) { t << p.*m; }, [&](int SimParams::*m) { t << p.*m; },
+                          [&](bool SimParams::*m) { t << (p.*m ? "true" : "false"); },
+                          [&](Vec3 SimParams::*m) { t << (p.*m)[0] << "," << (p.*m)[1] << "," << (p.*m)[2]; },
+                          [&](auto m) { t << choice_name(p.*m); }},
+               info.member);
+    return t.str();
+}
+
+/// --set NAME=VALUE: VALUE read as the setting's type; exits naming the flag and the value otherwise.
+void set_setting(SimParams& p, const std::string& text) {
+    const std::size_t eq = text.find('=');
+    const std::string name = text.substr(0, eq), value = eq == std::string::npos ? "" : text.substr(eq + 1);
+    for (const ParamInfo& info : parameter_table()) {
+        if (name != info.name) continue;
+        if (name == "scheme") fail("--set " + text + ": give the scheme with --scheme (it brings its step-size defaults)");
+        std::visit(Overloaded{[&](Real SimParams::*m) { p.*m = parse_number("--set " + name, value); },
+                              [&](int SimParams::*m) {
+                                  const double v = parse_number("--set " + name, value);
+                                  if (v != static_cast<int>(v)) fail("--set " + name + " must be an integer, got '" + value + "'");
+                                  p.*m = static_cast<int>(v);
+                              },
+                              [&](bool SimParams::*m) {
+                                  if (value != "true" && value != "false")
+                                      fail("--set " + name + " must be true or false, got '" + value + "'");
+                                  p.*m = value == "true";
+                              },
+                              [&](Vec3 SimParams::*m) {
+                                  std::istringstream in(value);
+                                  std::string part;
+                                  for (int a = 0; a < 3; ++a) {
+                                      if (!std::getline(in, part, ',')) fail("--set " + name + " must be x,y,z, got '" + value + "'");
+                                      (p.*m)[a] = parse_number("--set " + name, part);
+                                  }
+                              },
+                              [&](auto m) {
+                                  using E = typename MemberType<decltype(m)>::type;
+                                  p.*m = parse_choice<E>(info.name, value);
+                              }},
+                   info.member);
+        return;
+    }
+    fail("--set '" + text + "': NAME must be a setting of the parameter table (README), got '" + name + "'");
 }
 
 }  // namespace
@@ -122,7 +173,13 @@ RunResult run(const BuiltinScene& scene, Real t_end, bool quiet) {
       << ", \"dt_fixed\": " << scene.params.dt_fixed << ", \"neighbor_skin\": " << scene.params.neighbor_skin
       << ", \"list_builds\": " << world.list_builds() << ", \"simd\": \"" << simd_level() << "\""
       << ", \"neighbor_bytes_per_fluid_particle\": " << (world.fluid().size() ? static_cast<double>(world.neighbor_bytes()) / world.fluid().size() : 0)
-      << ", \"stage_s\": {";
+      << ", \"settings\": {";
+    bool first = true;
+    for (const ParamInfo& info : parameter_table()) {
+        j << (first ? "" : ", ") << "\"" << info.name << "\": \"" << setting_text(scene.params, info) << "\"";
+        first = false;
+    }
+    j << "}, \"stage_s\": {";
     for (int k = 0; k < kStageCount; ++k)
         j << (k ? ", " : "") << "\"" << stage_name(static_cast<Stage>(k)) << "\": " << s.stage_seconds[k];
     j << "}";
@@ -180,6 +237,7 @@ int main(int argc, char** argv) {
     std::string scene_name = "dam-break", scheme = "global";
     double particles = 0, until = -1, dt = -1, skin = -1;
     bool quiet = false, table = false;
+    std::vector<std::string> sets;
     for (int k = 1; k < argc; ++k) {
         const std::string a = argv[k];
         auto value = [&]() -> std::string {
@@ -203,6 +261,8 @@ int main(int argc, char** argv) {
             dt = parse_number(a, value());
         } else if (a == "--skin") {
             skin = parse_number(a, value());
+        } else if (a == "--set") {
+            sets.push_back(value());
         } else if (a == "--quiet") {
             quiet = true;
         } else if (a == "--table1") {
@@ -213,11 +273,14 @@ int main(int argc, char** argv) {
         }
     }
     try {
+        if (table && !sets.empty()) fail("--table1 runs the scene's own settings; it takes no --set");
         if (table) return table1(static_cast<std::size_t>(particles), until, skin, quiet);
         BuiltinScene scene = builtin_scene(scene_name, static_cast<std::size_t>(particles));
         apply_scheme_defaults(scene.params, parse_scheme(scheme));
         if (dt > 0) scene.params.dt_fixed = dt;
         if (skin >= 0) scene.params.neighbor_skin = skin;
+        for (const std::string& t : sets) set_setting(scene.params, t);
+        validate(scene.params);
         std::cout << run(scene, until > 0 ? until : scene.end_time, quiet).json << std::endl;
     } catch (const BlowUpError& e) {
         std::cerr << "itsph-bench: " << e.what() << "\n";

@@ -3,11 +3,14 @@
 
     python3 bench/peer.py --size 32K --t-end 0.5 --threads 2
     python3 bench/peer.py --size 98K --t-end 0.2 --schemes global,individual
+    python3 bench/peer.py --size 32K --variant "summation:density_model=summation,viscosity=0.05"
 
 Runs the peer harness (``../shared/peer/run_peer.py`` with its own venv: SPlisHSPlasH
 2.19 WCSPH and DFSPH, Akinci boundaries) and then ``itsph-bench --scene
-dam-break-obstacle`` with each itsph scheme at its defaults, one after the other, with
-the same thread count, end time and (the peer's) number of fluid particles. Writes
+dam-break-obstacle`` with each itsph scheme at its defaults (the scene's own settings, then
+the scheme's step factors), one after the other, with the same thread count, end time and
+(the peer's) number of fluid particles; each ``--variant LABEL:NAME=VALUE,...`` runs every
+scheme once more with those settings changed (itsph-bench ``--set``). Writes
 ``<out>/peer-<size>-<t_end>s.json`` (every run's record and the ratios) and ``.md``.
 
 The ratios are peer / itsph, so > 1 means itsph is faster:
@@ -33,6 +36,7 @@ import datetime
 import json
 import os
 import platform
+import shlex
 import shutil
 import subprocess
 import sys
@@ -87,9 +91,21 @@ def parse_skins(text: str) -> list[float]:
     return skins
 
 
-def run_name(scheme: str, skin: float | None) -> str:
-    """'global' at the engine's skin, 'global, skin 2' with --skins."""
-    return scheme if skin is None else f"{scheme}, skin {skin:g}"
+def parse_variant(text: str) -> tuple[str, list[str]]:
+    """'paper:density_model=summation,viscosity=0.05' -> ('paper', ['density_model=summation', 'viscosity=0.05']);
+    ValueError naming --variant and the value otherwise (itsph-bench checks the names and values)."""
+    label, _, body = text.partition(":")
+    sets = [t.strip() for t in body.split(",") if t.strip()]
+    if not label.strip() or "," in label or not sets or not all("=" in t for t in sets):
+        raise ValueError(f"--variant must be LABEL:NAME=VALUE[,NAME=VALUE...], got {text!r}")
+    return label.strip(), sets
+
+
+def run_name(scheme: str, skin: float | None, label: str | None = None) -> str:
+    """'global' at the engine's skin and the scene's settings, 'global, skin 2' with --skins,
+    'global, LABEL' with a --variant."""
+    name = scheme if skin is None else f"{scheme}, skin {skin:g}"
+    return name if label is None else f"{name}, {label}"
 
 
 def per_particle_second(run: dict) -> float:
@@ -169,10 +185,13 @@ def run_peer(peer_dir: str, peer_python: str, size: str, t_end: float, threads: 
     return {name: peer_record(next(r for r in runs if r["method"] == method)) for name, method in PEER_METHODS.items()}
 
 
-def run_itsph(bench: str, scheme: str, particles: int, t_end: float, threads: int, skin: float | None) -> dict:
+def run_itsph(bench: str, scheme: str, particles: int, t_end: float, threads: int, skin: float | None,
+              sets: list[str] = ()) -> dict:
     cmd = [bench, "--scene", ITSPH_SCENE, "--particles", str(particles), "--scheme", scheme, "--until", str(t_end), "--quiet"]
     if skin is not None:
         cmd += ["--skin", f"{skin:g}"]
+    for t in sets:
+        cmd += ["--set", t]
     print("itsph:", " ".join(cmd), flush=True)
     p = subprocess.run(cmd, env=omp_env(threads), capture_output=True, text=True)
     if p.returncode != 0:
@@ -216,6 +235,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--schemes", default="global,individual,individual-binned", help="itsph schemes, comma-separated")
     ap.add_argument("--skins", default=None,
                     help="itsph neighbor_skin values [r], comma-separated: each scheme runs with each (default: the engine's)")
+    ap.add_argument("--variant", action="append", default=[], metavar="LABEL:NAME=VALUE,...",
+                    help="every scheme once more with these settings (repeatable), e.g. "
+                         "'summation:density_model=summation,density_diffusion=none'")
     ap.add_argument("--timeout", type=float, default=1800, help="per peer run [s]")
     ap.add_argument("--out", default=os.path.join(REPO, "bench", "results"), help="folder for the JSON and markdown")
     args = ap.parse_args(argv)
@@ -228,6 +250,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.threads < 1:
             raise ValueError(f"--threads must be >= 1, got {args.threads}")
         skins = [None] if args.skins is None else parse_skins(args.skins)
+        variants = [(None, [])] + [parse_variant(v) for v in args.variant]
         t_end = SIZES[size][1] if args.t_end is None else args.t_end
         if not t_end > 0:
             raise ValueError(f"--t-end must be > 0, got {t_end}")
@@ -240,10 +263,11 @@ def main(argv: list[str] | None = None) -> int:
         print("peer.py: cannot compare with the peer:\n  - " + "\n  - ".join(missing), file=sys.stderr)
         return 2
     before = machine()
-    command = "python3 bench/peer.py " + " ".join(argv if argv is not None else sys.argv[1:])
+    command = "python3 bench/peer.py " + " ".join(shlex.quote(a) for a in (argv if argv is not None else sys.argv[1:]))
     peer = run_peer(args.peer_dir, args.peer_python, size, t_end, args.threads, args.timeout)
     particles = peer["wcsph"]["fluid_particles"]
-    itsph = {run_name(s, skin): run_itsph(bench, s, particles, t_end, args.threads, skin) for s in schemes for skin in skins}
+    itsph = {run_name(s, skin, label): run_itsph(bench, s, particles, t_end, args.threads, skin, sets)
+             for label, sets in variants for s in schemes for skin in skins}
     result = {"date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%MZ"), "commit": git_commit(),
               "command": command, "machine": before, "load_avg_after": list(os.getloadavg()), "size": size,
               "t_end": t_end, "threads": args.threads, "omp_wait_policy": omp_env(args.threads)["OMP_WAIT_POLICY"],

@@ -56,7 +56,8 @@ def test_without_the_peer_it_names_what_is_missing_and_stops(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("args, field", [(["--size", "50K"], "--size"), (["--schemes", "fast"], "--schemes"),
-                                         (["--skins", "9"], "--skins"), (["--t-end", "0"], "--t-end")])
+                                         (["--skins", "9"], "--skins"), (["--t-end", "0"], "--t-end"),
+                                         (["--variant", "summation"], "--variant"), (["--variant", ":viscosity=0"], "--variant")])
 def test_bad_options_name_the_option(args, field, capsys):
     """Catches a bad option that reaches the runs instead of being refused by name."""
     assert peer.main(args) == 2
