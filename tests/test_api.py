@@ -155,6 +155,28 @@ def test_bench_executable_prints_json():
     assert bad.returncode == 2 and "--particles" in bad.stderr
 
 
+def test_bench_executable_runs_the_scene_settings_and_set_changes_them():
+    """itsph-bench runs a built-in scene with the scene's own settings (SPHERIC's continuity set),
+    --set changes any of them (what bench/peer.py --variant relies on), and the record says what
+    ran. Catches a bench that drops the scene's settings, ignores --set, or takes a bad one."""
+    exe = shutil.which("itsph-bench", path=sysconfig.get_path("scripts")) or shutil.which("itsph-bench")
+    base = [exe, "--scene", "dam-break-obstacle", "--particles", "1000", "--until", "0.002", "--quiet"]
+    runs = {}
+    for label, extra in (("scene", []), ("set", ["--set", "density_model=summation", "--set", "viscosity=0.05",
+                                                 "--set", "gravity=0,-9.8,0"])):
+        proc = subprocess.run(base + extra, capture_output=True, text=True, check=True)
+        runs[label] = json.loads(proc.stdout.strip().splitlines()[-1])["settings"]
+    expected = itsph.Scene.builtin("dam-break-obstacle", particles=1000).params
+    assert runs["scene"]["density_model"] == expected.density_model == "continuity"
+    assert float(runs["scene"]["viscosity"]) == expected.viscosity
+    assert runs["set"]["density_model"] == "summation" and float(runs["set"]["viscosity"]) == 0.05
+    assert runs["set"]["gravity"] == "0,-9.8,0" and runs["set"]["wall_pressure"] == runs["scene"]["wall_pressure"]
+    for arg, field in (("density_model=sum", "density_model must be 'summation' or 'continuity', got 'sum'"),
+                       ("viscosity=-1", "viscosity must be"), ("nope=1", "got 'nope'"), ("viscosity=x", "--set viscosity")):
+        bad = subprocess.run(base + ["--set", arg], capture_output=True, text=True)
+        assert bad.returncode == 2 and field in bad.stderr, (arg, bad.stderr)
+
+
 @pytest.mark.parametrize("lo,hi,radius", [((1, 1, 1), (1.2, 1.2, 1.2), 0.01),  # outside the container
                                           ((0, 0, 0), (0.2, 0.1, 0.2), 0.5),    # thinner than one spacing
                                           ((0.05, 0, 0.05), (0.15, 0.05, 0.15), 0.01)])  # inside the obstacle
@@ -210,3 +232,23 @@ def test_raw_world_errors_name_the_particle_and_its_value():
         _core.World(params, domain, x, v, np.zeros((0, 3)))
     with pytest.raises(ValueError, match=r"boundary particle 0: x = \(nan, 0, 0\) must be finite"):
         _core.World(params, domain, x[:1], v[:1], np.array([[np.nan, 0.0, 0.0]]))
+
+
+def test_a_scene_brings_its_own_settings_and_the_user_overrides_them():
+    """SPHERIC's scene carries the study's settings (README, "Built-in scenes and their settings"),
+    the other engine scenes the engine's defaults, `itsph scenes` lists them, and a setting given
+    to Scene.builtin or Simulation wins over the scene's. Catches the scene's settings lost, leaking
+    into other scenes, or overriding what the user asked for."""
+    from itsph.scene import builtin_scene_settings
+    own = builtin_scene_settings("dam-break-obstacle")
+    assert own == {"viscosity": 0.02, "boundary_friction": 0.1, "boundary_friction_model": "normal",
+                   "wall_pressure": "extrapolated", "density_model": "continuity", "density_diffusion": "fourtakas",
+                   "outflow": "remove"}
+    for name in ("dam-break", "hydrostatic-tank", "floating-box", "sixteen-cubes"):
+        assert builtin_scene_settings(name) == {}, name
+    scene = itsph.Scene.builtin("dam-break-obstacle", particles=1000, density_model="summation", viscosity=0.05)
+    assert (scene.params.density_model, scene.params.viscosity, scene.params.wall_pressure) == ("summation", 0.05, "extrapolated")
+    sim = itsph.Simulation(itsph.Scene.builtin("dam-break-obstacle", particles=1000), boundary_friction_model="eq11")
+    assert sim.params.boundary_friction_model == "eq11" and sim.params.outflow == "remove"
+    out = subprocess.run([sys.executable, "-m", "itsph.cli", "scenes"], capture_output=True, text=True, check=True).stdout
+    assert "its own settings: viscosity=0.02" in out and out.count("its own settings") == 1

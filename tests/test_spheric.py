@@ -37,6 +37,8 @@ def run():
     exp = validation.spheric_experiment()
     measured = {h: arrival(exp["time"], exp[h]) for h in ("H2", "H3")}
     simulated = {h: arrival(data["time"], data[h]) for h in ("H1", "H2", "H3")}
+    measured["P1"] = validation.arrival(exp["time"], exp["P1"], validation.ARRIVAL_PA, never=math.inf)
+    simulated["P1"] = validation.arrival(data["time"], data["P1"], validation.ARRIVAL_PA, never=math.inf)
     print(f"SPHERIC, {sim.world.fluid_count} particles: arrival simulated {simulated}, measured {measured}")
     return data, simulated, measured, exp
 
@@ -52,19 +54,23 @@ def test_front_reaches_h3_then_h2_then_h1(run):
 
 
 def test_arrival_times_not_far_behind_the_experiment(run):
-    """A regression guard (currently H3 +50%, H2 +31% at this resolution; see the strict xfail below)."""
+    """A regression guard on the scene's own settings (continuity + Fourtakas, extrapolated and
+    free-slip walls, α 0.02): at this resolution H3 +34%, H2 +13%, P1 +12% late (0.260, 0.405,
+    0.438 s). Catches the scene losing its settings (the paper's summation set, the default of
+    the other scenes, is +50%, +31% here) and anything that slows the front by more than a few
+    samples."""
     _, simulated, measured, _ = run
-    for h in ("H3", "H2"):
-        assert measured[h] <= simulated[h] <= 1.6 * measured[h], h
+    for h, bound in (("H3", 1.40), ("H2", 1.20), ("P1", 1.20)):
+        assert measured[h] <= simulated[h] <= bound * measured[h], h
 
 
-@pytest.mark.xfail(strict=True, reason="itsph's front reaches H3 ~0.08 s late (0.27-0.29 s vs 0.194 s measured at "
-                   "5.5K-110K particles; friction, viscosity and resolution barely change it): see "
-                   "bench/validation/REPORT.md. Strict: passes -> XPASS fails, then drop this mark.")
-def test_arrival_times_within_25_percent_of_the_experiment(run):
+@pytest.mark.xfail(strict=True, reason="the front reaches H3 +34% late at 5.5K and +22.7% at 110K and 250K with the "
+                   "scene's settings: every instantaneous-release model found is +20…+25% late there (the measured "
+                   "front is fast only near the gate): see bench/validation/REPORT.md. Strict: passes -> XPASS "
+                   "fails, then drop this mark.")
+def test_h3_arrival_within_25_percent_of_the_experiment(run):
     _, simulated, measured, _ = run
-    for h in ("H3", "H2"):
-        assert simulated[h] == pytest.approx(measured[h], rel=0.25), h
+    assert simulated["H3"] == pytest.approx(measured["H3"], rel=0.25)
 
 
 def test_reservoir_level_h4_falls_below_0p3_between_0p7_and_1p2_s(run):

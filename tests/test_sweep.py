@@ -99,3 +99,29 @@ def test_sweep_command_writes_results_and_table(local_results, tmp_path):
     bad = subprocess.run([sys.executable, "-m", "itsph.cli", "sweep", "--workers", "0", "--out", str(tmp_path)],
                          capture_output=True, text=True, env=env)
     assert bad.returncode != 0 and "--workers must be >= 1, got 0" in bad.stderr
+
+
+def test_a_case_runs_on_the_engine_defaults_or_the_scene_settings_it_names():
+    """A case's `base`: "engine" gives back the engine's defaults of the settings a scene brings
+    (how the committed SPHERIC sweeps were made, and what a record without the field means),
+    "scene" keeps the scene's own; for a scene without settings of its own the two are one case.
+    Catches old records re-read as runs of the scene's settings (then a sweep would skip cases it
+    never ran on them) and a sweep that silently drops the scene's settings."""
+    from itsph.sweep import base_for, case_from_dict, cases, settings
+    old = dataclasses_asdict_without_base(Case("dam-break-obstacle", 300, UNTIL, "global"))
+    assert case_from_dict(old).base == "engine"
+    engine = settings(Case("dam-break-obstacle", 300, UNTIL, "global", base="engine"))
+    scene = settings(Case("dam-break-obstacle", 300, UNTIL, "global", base="scene"))
+    assert engine["density_model"] == "summation" and engine["outflow"] == "error"
+    assert "density_model" not in scene and scene["scheme"] == "global"
+    assert {c.base for c in cases("dam-break-obstacle", 300, UNTIL, quick=True)} == {"scene"}
+    assert base_for("dam-break", "scene") == "engine"
+    with pytest.raises(ValueError, match="base must be 'engine' or 'scene', got 'mine'"):
+        base_for("dam-break", "mine")
+
+
+def dataclasses_asdict_without_base(case):
+    import dataclasses
+    d = dataclasses.asdict(case)
+    del d["base"]
+    return d

@@ -15,6 +15,7 @@ import numpy as np
 
 import itsph
 from itsph import metrics
+from itsph.scene import engine_defaults_for
 
 LAMINAR = dict(viscosity_model="laminar", kinematic_viscosity=1e-6, viscosity=0.0, boundary_friction=0.0)
 
@@ -54,7 +55,8 @@ def main():
     for scheme in ["global", "individual"]:
         trace(f"dam-break 500, {scheme}, defaults", itsph.Simulation(itsph.Scene.builtin("dam-break", 500, scheme=scheme)), 1.0)
     for name, settings in [("default set", {}), ("laminar set", LAMINAR)]:
-        sim = itsph.Simulation(itsph.Scene.builtin("dam-break-obstacle", 4000), **settings)
+        # on the engine's defaults (outflow = "error" among them), as measured before the scene had its own
+        sim = itsph.Simulation(itsph.Scene.builtin("dam-break-obstacle", 4000), **dict(engine_defaults_for("dam-break-obstacle"), **settings))
         trace(f"SPHERIC 4000, global, {name}", sim, 1.0)
 
 

@@ -15,10 +15,12 @@ import sys
 
 import numpy as np
 
+from spheric_options import scene  # the engine's defaults (summation density), as measured
+
 
 def run(particles: int, precompress: bool) -> dict:
     import itsph
-    sim = itsph.Simulation(itsph.Scene.builtin("dam-break-obstacle", particles=particles, scheme="global"))
+    sim = itsph.Simulation(scene(particles))
     c, g = sim.params.speed_of_sound, abs(sim.params.gravity[1])
     x = sim.positions
     top = x[:, 1].max() + sim.params.particle_radius

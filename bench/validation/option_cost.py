@@ -14,6 +14,8 @@ import argparse
 import statistics
 import sys
 
+from spheric_options import scene  # every option on the engine's defaults, as measured
+
 OPTIONS = {
     "today (summation)": {},
     "continuity": dict(density_model="continuity"),
@@ -33,8 +35,7 @@ OPTIONS = {
 
 def cost(particles: int, steps: int, settings: dict) -> float:
     import itsph
-    sim = itsph.Simulation(itsph.Scene.builtin("dam-break-obstacle", particles=particles, scheme="constant",
-                                               dt_fixed=1e-4, **settings))
+    sim = itsph.Simulation(scene(particles, scheme="constant", dt_fixed=1e-4, **settings))
     sim.advance(0.02)
     before = sim.world.stats["wall_s"]
     for _ in range(steps):

@@ -14,7 +14,7 @@ import json
 import sys
 import time
 
-from spheric_options import CONTINUITY
+from spheric_options import CONTINUITY, scene
 
 ADAMI = dict(CONTINUITY, wall_pressure="extrapolated")
 OPTIONS = {
@@ -34,7 +34,7 @@ for _name in [n for n in OPTIONS if n.endswith("σ 0")]:
 
 def run(particles: int, until: float, settings: dict) -> dict:
     import itsph
-    sim = itsph.Simulation(itsph.Scene.builtin("dam-break-obstacle", particles=particles, scheme="global", **settings))
+    sim = itsph.Simulation(scene(particles, **settings))
     start = time.perf_counter()
     out = {"fluid": sim.world.fluid_count}
     try:

@@ -2,6 +2,8 @@
 first passes x and when H3 first reads > 0.01 m.
 
     python bench/validation/sensitivity.py [--particles 6000] '{}' '{"boundary_friction": 0.02}' '{"viscosity": 0.01}'
+
+Each set is a change to the engine's defaults (spheric_options.ENGINE), as when this was measured.
 """
 import argparse
 import json
@@ -9,6 +11,7 @@ import json
 import numpy as np
 
 import itsph
+from spheric_options import scene
 
 
 def main(argv=None):
@@ -18,7 +21,7 @@ def main(argv=None):
     a = ap.parse_args(argv)
     for text in a.settings:
         kw = json.loads(text)
-        sim = itsph.Simulation(itsph.Scene.builtin("dam-break-obstacle", particles=a.particles, **kw))
+        sim = itsph.Simulation(scene(a.particles, **kw))
         rows = []
         sim.advance(0.5, lambda s: rows.append((s.time, *[s.sample_probes()[k] for k in ("front", "H3")])), every=0.01)
         t, front, h3 = np.array(rows).T

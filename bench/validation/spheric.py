@@ -2,11 +2,16 @@
 
     python bench/validation/spheric.py run --particles 110000 --scheme global [--until 6] [--rate 500]
     python bench/validation/spheric.py run ... --set density_model=continuity --set viscosity=0.02
+    python bench/validation/spheric.py run ... --engine-defaults   # the runs made before the scene had its own settings
     python bench/validation/spheric.py run ... --checkpoint-every 0.25   # then, after a stop:
     python bench/validation/spheric.py resume RUN_DIR [--until 6]
     python bench/validation/spheric.py compare RUN_DIR [RUN_DIR ...] [--plots DIR]
 
-`run` runs the built-in scene `dam-break-obstacle` through the itsph Python API with its
+`run` runs the built-in scene `dam-break-obstacle` through the itsph Python API, on the
+scene's own settings (README, "Built-in scenes and their settings") or, with
+`--engine-defaults`, on the engine's defaults of those (how every run recorded here without
+that set was made: summation density, mirrored walls, α 0.05, σ 0.3 eq11, outflow error), with
+`--set` on top; summary.json records every setting that departs from the scene's. With its
 predefined probes (H1-H4, P1-P8, front) plus P1-P4 read 2r into the fluid (P1@2r ...,
 to show how much the sensor offset matters) and writes RUN_DIR = runs/spheric-N-SCHEME/
 with probes.csv (sampled RATE times per simulated second, whole lines, valid after an
@@ -182,9 +187,10 @@ def parse_settings(pairs: list[str]) -> dict:
 
 
 def run(particles: int, scheme: str, until: float, rate: float, out: str | None,
-        checkpoint_every: float | None = None, settings: dict | None = None) -> Path:
+        checkpoint_every: float | None = None, settings: dict | None = None, engine_defaults: bool = False) -> Path:
     import itsph
-    settings = settings or {}
+    from itsph.scene import engine_defaults_for
+    settings = dict(engine_defaults_for("dam-break-obstacle") if engine_defaults else {}, **(settings or {}))
     scene = itsph.Scene.builtin("dam-break-obstacle", particles=particles, scheme=scheme, **settings)
     _extra_probes(scene)
     sim = itsph.Simulation(scene)
@@ -296,6 +302,8 @@ def main(argv=None) -> int:
     r.add_argument("--checkpoint-every", type=float, help="write RUN_DIR/checkpoint.npz every T simulated seconds")
     r.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="a scene parameter other than the built-in's default (repeatable)")
+    r.add_argument("--engine-defaults", action="store_true",
+                   help="start from the engine's defaults instead of the scene's own settings")
     rs = sub.add_parser("resume")
     rs.add_argument("run_dir")
     rs.add_argument("--until", type=float)
@@ -306,7 +314,7 @@ def main(argv=None) -> int:
     c.add_argument("--markdown")
     a = ap.parse_args(argv)
     if a.cmd == "run":
-        run(a.particles, a.scheme, a.until, a.rate, a.out, a.checkpoint_every, parse_settings(a.set))
+        run(a.particles, a.scheme, a.until, a.rate, a.out, a.checkpoint_every, parse_settings(a.set), a.engine_defaults)
         return 0
     if a.cmd == "resume":
         resume(a.run_dir, a.until)

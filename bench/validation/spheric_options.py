@@ -5,6 +5,12 @@
 The built-in dam-break-obstacle (global stepping) to `until`, sampled every 2.5 ms: the H3 and H2
 arrivals (first sample above validation.ARRIVAL_M) and P1's (first above ARRIVAL_PA) against the
 experiment's, and the cost: wall seconds per particle-step of the run (the machine is shared).
+
+Every option is a change to the engine's defaults, as when the study was made: the scene now
+brings the set the study chose (README, "Built-in scenes and their settings"), so `scene()`
+first gives back the engine's defaults of those settings (ENGINE). "today" is therefore the
+engine's defaults, and "+ adami walls, α 0.02, σ 0.1 normal" with outflow = remove is the
+scene's own set.
 """
 from __future__ import annotations
 
@@ -15,6 +21,11 @@ import time
 
 import numpy as np
 
+from itsph.scene import Scene, engine_defaults_for
+
+SCENE = "dam-break-obstacle"
+#: The engine's defaults of the settings the scene brings: the base of every option here.
+ENGINE = engine_defaults_for(SCENE)
 CONTINUITY = dict(density_model="continuity", density_diffusion="fourtakas", delta=0.1)
 OPTIONS = {
     "today": {},
@@ -50,10 +61,15 @@ for _name, _change in (("laminar water, α 0", dict(viscosity_model="laminar", k
 BEST = "+ adami walls, α 0.02, σ 0"
 
 
+def scene(particles: int, scheme: str = "global", **settings) -> Scene:
+    """dam-break-obstacle at `particles` on the engine's defaults, with `settings` on top."""
+    return Scene.builtin(SCENE, particles=particles, scheme=scheme, **dict(ENGINE, **settings))
+
+
 def run(particles: int, until: float, settings: dict) -> dict:
     import itsph
     from itsph import validation
-    sim = itsph.Simulation(itsph.Scene.builtin("dam-break-obstacle", particles=particles, scheme="global", **settings))
+    sim = itsph.Simulation(scene(particles, **settings))
     rows, times = [sim.sample_probes()], [0.0]
 
     def sample(s):

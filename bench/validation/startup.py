@@ -39,7 +39,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from spheric import best_shift  # noqa: E402  (the coordinator's comparison, read only)
-from spheric_options import BEST, OPTIONS  # noqa: E402
+from spheric_options import BEST, OPTIONS, scene as spheric_scene  # noqa: E402
 
 OPTIONS = dict(OPTIONS, best=OPTIONS[BEST])
 REGIONS = ("bulk", "back wall", "floor", "open face")
@@ -79,7 +79,7 @@ def run(particles: int, until: float, settings: dict, start: str) -> dict:
         raise SystemExit("--starts released: the engine's released start is a continuity-model state "
                          "(summation's ρ comes from the positions)")
     extra = {} if summation or start == "zero" else {"initial_pressure": start}
-    scene = itsph.Scene.builtin("dam-break-obstacle", particles=particles, scheme="global", **settings, **extra)
+    scene = spheric_scene(particles, **settings, **extra)
     sim = itsph.Simulation(scene)
     r = sim.params.particle_radius
     x = sim.positions

@@ -37,6 +37,22 @@ SceneSetup dam_break_obstacle() {
     return s;
 }
 
+/// The settings that meet SPHERIC Test 2 best at 110K (bench/validation/REPORT.md, issue 15):
+/// continuity density with Fourtakas et al.'s diffusion (δ 0.1), the walls' pressure
+/// extrapolated (Adami et al.), α 0.02 and free-slip walls that keep σ 0.1's damping of the
+/// approach. The splash leaves over the open top (28 particles of 110K by 6 s), so particles
+/// that leave there are removed instead of ending the run.
+void dam_break_obstacle_settings(SimParams& p) {
+    p.density_model = DensityModel::Continuity;
+    p.density_diffusion = DensityDiffusion::Fourtakas;
+    p.delta = 0.1;
+    p.wall_pressure = WallPressure::Extrapolated;
+    p.viscosity = 0.02;
+    p.boundary_friction = 0.1;
+    p.boundary_friction_model = BoundaryFrictionModel::Normal;
+    p.outflow = Outflow::Remove;
+}
+
 ProbeSettings height_probe(const std::string& name, Real x, Real z, Real y_lo, Real y_hi) {
     ProbeSettings p;
     p.name = name;
@@ -129,12 +145,14 @@ struct Entry {
     std::size_t default_particles;
     Real end_time;
     std::vector<ProbeSettings> (*probes)() = nullptr;
+    void (*settings)(SimParams&) = nullptr;  ///< the scene's own defaults, where the study chose other than SimParams'
 };
 
 const Entry kScenes[] = {
     {"dam-break", "Martin & Moyce dam break, column twice as high as wide (a = 0.1 m)", dam_break, 20000, 1.0, dam_break_probes},
     {"hydrostatic-tank", "a tank of water at rest, 0.3 m deep", hydrostatic_tank, 5000, 3.0},
-    {"dam-break-obstacle", "SPHERIC Test 2: breaking dam with a box obstacle (MARIN)", dam_break_obstacle, 30000, 6.0, dam_break_obstacle_probes},
+    {"dam-break-obstacle", "SPHERIC Test 2: breaking dam with a box obstacle (MARIN)", dam_break_obstacle, 30000, 6.0, dam_break_obstacle_probes,
+     dam_break_obstacle_settings},
     {"floating-box", "a light box (500 kg/m^3) released at the surface of a tank of water", floating_box, 8640, 2.0},
     {"sixteen-cubes", "paper Fig. 2: a 4 x 4 array of light cubes dropped into water", sixteen_cubes, 50000, 3.0},
 };
@@ -169,6 +187,7 @@ BuiltinScene builtin_scene(const std::string& name, std::size_t particles) {
         s.setup = e.make();
         s.end_time = e.end_time;
         if (e.probes) s.probes = e.probes();
+        if (e.settings) e.settings(s.params);
         const std::size_t n = particles ? particles : e.default_particles;
         // Spacing from the wanted count, snapped so that the first fluid block is a
         // whole number of spacings wide (the column width a of the dam break is exact).

@@ -14,7 +14,7 @@ namespace itsph {
 struct BuiltinScene {
     std::string name;        ///< as on the command line
     std::string description; ///< one line
-    SimParams params;        ///< particle radius, speed of sound and defaults filled in
+    SimParams params;        ///< particle radius, speed of sound and the scene's own defaults filled in
     SceneSetup setup;        ///< geometry [m]
     Real end_time = 1;       ///< a sensible simulated duration [s]
     std::vector<ProbeSettings> probes;  ///< predefined probes (the experiment's gauges), may be empty

@@ -21,7 +21,8 @@ from pathlib import Path
 
 from . import _core, render
 from .output import FrameWriter, machine, write_json
-from .scene import PARAMETER_TABLE, PARAMETERS, Scene, builtin_scene_description, builtin_scene_names
+from .scene import (PARAMETER_TABLE, PARAMETERS, Scene, builtin_scene_description, builtin_scene_names,
+                    builtin_scene_settings)
 from .scenefile import read_scene
 from .simulation import Simulation, load_checkpoint
 from .version import __version__
@@ -459,6 +460,9 @@ def main(argv=None) -> int:
         if args.command == "scenes":
             for name in builtin_scene_names():
                 print(f"{name:20s} {builtin_scene_description(name)}")
+                own = builtin_scene_settings(name)
+                if own:
+                    print(f"{'':20s}   its own settings: " + ", ".join(f"{k}={v}" for k, v in own.items()))
             return 0
         return _run(args)
     except ValueError as err:

@@ -316,6 +316,28 @@ def builtin_scene_description(name: str) -> str:
     return MESH_SCENES[name][0] if name in MESH_SCENES else _core.builtin_scene(name).description
 
 
+def builtin_scene_settings(name: str) -> dict:
+    """The settings in which the built-in scene `name` departs from the engine's defaults
+    (besides particle_radius and speed_of_sound, which every scene sets from its size): name ->
+    value. Empty for a scene that runs on the defaults."""
+    params = Scene.builtin(name, particles=1000).params
+    defaults = _core.SimParams()
+    own = {}
+    for row in PARAMETER_TABLE:
+        key = row["name"]
+        if key not in ("particle_radius", "speed_of_sound") and getattr(params, key) != getattr(defaults, key):
+            own[key] = getattr(params, key)
+    return own
+
+
+def engine_defaults_for(name: str) -> dict:
+    """The engine's defaults of the settings the built-in scene `name` brings: given to
+    Scene.builtin, they undo the scene's own settings (how the studies made before the scene
+    had them are rerun: bench/validation)."""
+    defaults = _core.SimParams()
+    return {key: getattr(defaults, key) for key in builtin_scene_settings(name)}
+
+
 def builtin_scene(name: str, particles: int | None = None, **settings) -> Scene:
     """Shorthand for :meth:`Scene.builtin`."""
     return Scene.builtin(name, particles, **settings)

@@ -60,6 +60,10 @@ class Case:
     dt_fixed: float = 0.0       # the constant scheme's step (reference)
     every: float = 0.01         # sampling interval of the time series [s]
     lambda_f_scale: float | None = None  # λ_f's own scale when it differs from λ_v's (None: lambda_scale)
+    #: the settings under the step factors: "engine", the engine's defaults of those the scene
+    #: brings (every case recorded before the scenes had settings of their own reads back so), or
+    #: "scene", the scene's own (README, "Built-in scenes and their settings")
+    base: str = "engine"
 
     @property
     def name(self) -> str:
@@ -80,9 +84,20 @@ def case_from_dict(d: dict) -> Case:
     return Case(**d)
 
 
+def base_for(scene: str, base: str) -> str:
+    """The case's `base`: "engine" or "scene"; "engine" for a scene without settings of its own,
+    where the two are the same runs (and so the same cases)."""
+    from .scene import builtin_scene_settings
+    if base not in ("engine", "scene"):
+        raise ValueError(f"base must be 'engine' or 'scene', got {base!r}")
+    return "scene" if base == "scene" and builtin_scene_settings(scene) else "engine"
+
+
 def settings(case: Case) -> dict:
     import itsph
-    s: dict = {"scheme": case.scheme}
+    from .scene import engine_defaults_for
+    s: dict = engine_defaults_for(case.scene) if case.base == "engine" else {}
+    s["scheme"] = case.scheme
     if case.scheme == "constant":
         s["dt_fixed"] = case.dt_fixed
         return s
@@ -143,8 +158,10 @@ def errors(ref: dict, run: dict) -> dict:
     return e
 
 
-def cases(scene: str, particles: int, until: float, quick: bool = False) -> list[Case]:
-    """The sweep: scheme × λ scale × cap × Δt_max (quick: a subset that spans each axis)."""
+def cases(scene: str, particles: int, until: float, quick: bool = False, base: str = "scene") -> list[Case]:
+    """The sweep: scheme × λ scale × cap × Δt_max (quick: a subset that spans each axis), on the
+    scene's own settings or (base "engine") the engine's defaults."""
+    base = base_for(scene, base)
     out = []
     scales = (0.5, 1, 2, 4)
     caps = (True, False)
@@ -156,20 +173,20 @@ def cases(scene: str, particles: int, until: float, quick: bool = False) -> list
             axes_changed = (k != 1) + (cap != default_cap) + (dtm != 5e-3)
             if axes_changed > 1 or (k == 0.5):
                 continue
-        out.append(Case(scene, particles, until, scheme, k, cap, dtm))
+        out.append(Case(scene, particles, until, scheme, k, cap, dtm, base=base))
     if quick:  # for the individual schemes (global sits at its cap): λ_v and λ_f apart, each doubled
         # alone; the cap with larger factors; half the factors
         for scheme in ("individual", "individual-binned"):
-            out += [Case(scene, particles, until, scheme, 2, False, 5e-3, lambda_f_scale=1),
-                    Case(scene, particles, until, scheme, 1, False, 5e-3, lambda_f_scale=2),
-                    Case(scene, particles, until, scheme, 2, True, 5e-3),
-                    Case(scene, particles, until, scheme, 4, True, 5e-3),
-                    Case(scene, particles, until, scheme, 0.5, False, 5e-3)]
+            out += [Case(scene, particles, until, scheme, 2, False, 5e-3, lambda_f_scale=1, base=base),
+                    Case(scene, particles, until, scheme, 1, False, 5e-3, lambda_f_scale=2, base=base),
+                    Case(scene, particles, until, scheme, 2, True, 5e-3, base=base),
+                    Case(scene, particles, until, scheme, 4, True, 5e-3, base=base),
+                    Case(scene, particles, until, scheme, 0.5, False, 5e-3, base=base)]
     return out
 
 
-def reference_case(scene: str, particles: int, until: float, dt_fixed: float) -> Case:
-    return Case(scene, particles, until, "constant", dt_fixed=dt_fixed)
+def reference_case(scene: str, particles: int, until: float, dt_fixed: float, base: str = "scene") -> Case:
+    return Case(scene, particles, until, "constant", dt_fixed=dt_fixed, base=base_for(scene, base))
 
 
 class Results:
@@ -396,6 +413,10 @@ def main(argv=None, default_out: str = "sweep") -> int:
     ap.add_argument("--dask-workers", type=int, metavar="N", help="run the cases on a Dask LocalCluster of N processes")
     ap.add_argument("--quick", action="store_true", help="vary one axis at a time from each scheme's defaults "
                     "(and, for the individual schemes, λ_v and λ_f apart, the cap with ×2 and ×4, and ×0.5)")
+    ap.add_argument("--base", choices=["scene", "engine"], default="scene",
+                    help="the settings under the step factors: the scene's own (default) or the engine's defaults "
+                         "(how the committed dam-break-obstacle results were made); results/SCENE-N-scene-settings.jsonl "
+                         "for a scene's own where they differ")
     ap.add_argument("--out", default=default_out, help=f"folder of the results (default {default_out})")
     ap.add_argument("--report-only", action="store_true")
     args = ap.parse_args(argv)
@@ -405,11 +426,12 @@ def main(argv=None, default_out: str = "sweep") -> int:
             raise SystemExit(f"itsph sweep: error: --{name.replace('_', '-')} must be >= 1, got {value}")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    stem = f"{args.scene}-{args.particles}"
+    base = base_for(args.scene, args.base)
+    stem = f"{args.scene}-{args.particles}" + ("-scene-settings" if base == "scene" else "")
     path = out / f"{stem}.jsonl"
     if not args.report_only:
-        todo = [reference_case(args.scene, args.particles, args.until, args.reference_dt)]
-        todo += cases(args.scene, args.particles, args.until, quick=args.quick)
+        todo = [reference_case(args.scene, args.particles, args.until, args.reference_dt, base)]
+        todo += cases(args.scene, args.particles, args.until, quick=args.quick, base=base)
         before = len(Results(path).done() & {c.key() for c in todo})
         start = time.perf_counter()
 
