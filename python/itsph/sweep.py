@@ -357,10 +357,12 @@ def report(results: list[dict], out_dir: Path) -> tuple[str, list[str]]:
                 ax.set_yscale("log")
             ax.set_xlabel("wall time [s]")
             ax.set_ylabel(label)
-            ax.set_title(f"{ref['case']['scene']}, {ref['fluid_particles']} particles, to {ref['case']['until']} s")
+            own = ref["case"].get("base") == "scene"  # the scene's own settings (a results file of its own)
+            ax.set_title(f"{ref['case']['scene']}{' (its own settings)' if own else ''}, {ref['fluid_particles']} "
+                         f"particles, to {ref['case']['until']} s")
             ax.legend(fontsize=8)
             fig.tight_layout()
-            name = f"pareto_{ref['case']['scene']}-{ref['case']['particles']}_{m}.png"
+            name = f"pareto_{ref['case']['scene']}-{ref['case']['particles']}{'-scene-settings' if own else ''}_{m}.png"
             fig.savefig(out_dir / name, dpi=110)
             plt.close(fig)
             plots.append(name)
