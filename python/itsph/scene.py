@@ -123,7 +123,9 @@ class Scene:
 
     @classmethod
     def builtin(cls, name: str, particles: int | None = None, **settings) -> "Scene":
-        """A built-in scene (see :func:`builtin_scene_names`) at about `particles` fluid particles."""
+        """A built-in scene (see :func:`builtin_scene_names`) at about `particles` fluid particles, with
+        the settings the scene brings (:func:`builtin_scene_settings`; SPHERIC's continuity set) and
+        `settings` over them."""
         if particles is not None and (not isinstance(particles, (int, np.integer)) or particles < 1):
             raise ValueError(f"particles must be a positive integer, got {particles!r}")
         from .mesh_scenes import MESH_SCENES, mesh_scene_layout
