@@ -70,8 +70,8 @@ struct DensityDiffusionTerms {
     std::array<Real, kSeriesTerms> series{};
     /// How many: the fewest whose first term left out, |C(1/γ, terms + 1)| u_max^(terms + 1), is below
     /// 1e-17 of the leading one ρ0 u_max/γ, far below a double's rounding; u_max = ρ0 |g| h / B =
-    /// γ |g| h / c² is the largest |u| within a kernel support: 0.0062 for SPHERIC at 6K (7 terms),
-    /// 0.0023 at 110K (6), 0.0068 for the dam break at 2.7K (c = 10 √(2 g H)). At most
+    /// γ |g| h / c² is the largest |u| within a kernel support: 0.0062 for SPHERIC at 6K (8 terms),
+    /// 0.0023 at 110K (7), 0.0068 for the dam break at 2.7K (8; c = 10 √(2 g H)). At most
     /// kSeriesTerms: at |u| = kSeriesLimit ten leave 5.1e-20.
     std::size_t terms = kSeriesTerms;
 
@@ -93,14 +93,14 @@ struct DensityDiffusionTerms {
         }
         const Real u_max = std::min(g_over_b.norm() * h, kSeriesLimit);
         for (t.terms = 1; t.terms < kSeriesTerms; ++t.terms) {
-            const Real next = std::abs(c_next(t.inv_gamma, t.terms + 1) / t.inv_gamma) * std::pow(u_max, static_cast<Real>(t.terms));
+            const Real next = std::abs(binomial(t.inv_gamma, t.terms + 1) / t.inv_gamma) * std::pow(u_max, static_cast<Real>(t.terms));
             if (next < 1e-17) break;
         }
         return t;
     }
 
-    /// C(a, n).
-    static Real c_next(Real a, std::size_t n) {
+    /// The binomial coefficient C(a, n) of a real a.
+    static Real binomial(Real a, std::size_t n) {
         Real c = 1;
         for (std::size_t k = 0; k < n; ++k) c *= (a - static_cast<Real>(k)) / static_cast<Real>(k + 1);
         return c;

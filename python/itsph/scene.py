@@ -321,8 +321,11 @@ def builtin_scene_description(name: str) -> str:
 def builtin_scene_settings(name: str) -> dict:
     """The settings in which the built-in scene `name` departs from the engine's defaults
     (besides particle_radius and speed_of_sound, which every scene sets from its size): name ->
-    value. Empty for a scene that runs on the defaults."""
-    params = Scene.builtin(name, particles=1000).params
+    value. Empty for a scene that runs on the defaults (the mesh scenes all do)."""
+    from .mesh_scenes import MESH_SCENES
+    if name in MESH_SCENES:
+        return {}
+    params = _core.builtin_scene(name, 1000).params
     defaults = _core.SimParams()
     own = {}
     for row in PARAMETER_TABLE:
