@@ -56,8 +56,8 @@ def test_front_reaches_h3_then_h2_then_h1(run):
 def test_arrival_times_not_far_behind_the_experiment(run):
     """A regression guard on the scene's own settings (continuity + Fourtakas, extrapolated and
     free-slip walls, α 0.02): at this resolution H3 +34%, H2 +13%, P1 +12% late (0.260, 0.405,
-    0.438 s). Catches the scene losing its settings (the paper's summation set, the default of
-    the other scenes, is +50%, +31% here) and anything that slows the front by more than a few
+    0.440 s). Catches the scene losing its settings (the paper's summation set, the default of
+    the other scenes, is +47%, +31%, +40% here) and anything that slows the front by more than a few
     samples."""
     _, simulated, measured, _ = run
     for h, bound in (("H3", 1.40), ("H2", 1.20), ("P1", 1.20)):

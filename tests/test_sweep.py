@@ -1,4 +1,5 @@
 """itsph.sweep: the trade sweep's cases on a local pool and on Dask, and a stopped sweep continued."""
+import dataclasses
 import json
 import os
 import subprocess
@@ -108,7 +109,8 @@ def test_a_case_runs_on_the_engine_defaults_or_the_scene_settings_it_names():
     Catches old records re-read as runs of the scene's settings (then a sweep would skip cases it
     never ran on them) and a sweep that silently drops the scene's settings."""
     from itsph.sweep import base_for, case_from_dict, cases, settings
-    old = dataclasses_asdict_without_base(Case("dam-break-obstacle", 300, UNTIL, "global"))
+    old = dataclasses.asdict(Case("dam-break-obstacle", 300, UNTIL, "global"))
+    del old["base"]  # a record written before the field existed
     assert case_from_dict(old).base == "engine"
     engine = settings(Case("dam-break-obstacle", 300, UNTIL, "global", base="engine"))
     scene = settings(Case("dam-break-obstacle", 300, UNTIL, "global", base="scene"))
@@ -118,10 +120,3 @@ def test_a_case_runs_on_the_engine_defaults_or_the_scene_settings_it_names():
     assert base_for("dam-break", "scene") == "engine"
     with pytest.raises(ValueError, match="base must be 'engine' or 'scene', got 'mine'"):
         base_for("dam-break", "mine")
-
-
-def dataclasses_asdict_without_base(case):
-    import dataclasses
-    d = dataclasses.asdict(case)
-    del d["base"]
-    return d

@@ -92,18 +92,10 @@ struct DensityDiffusionTerms {
             t.series[n - 1] = c;
         }
         const Real u_max = std::min(g_over_b.norm() * h, kSeriesLimit);
-        for (t.terms = 1; t.terms < kSeriesTerms; ++t.terms) {
-            const Real next = std::abs(binomial(t.inv_gamma, t.terms + 1) / t.inv_gamma) * std::pow(u_max, static_cast<Real>(t.terms));
-            if (next < 1e-17) break;
-        }
+        // the first term left out over the leading one: series[terms] u^(terms+1) / (series[0] u)
+        for (t.terms = 1; t.terms < kSeriesTerms; ++t.terms)
+            if (std::abs(t.series[t.terms] / t.series[0]) * std::pow(u_max, static_cast<Real>(t.terms)) < 1e-17) break;
         return t;
-    }
-
-    /// The binomial coefficient C(a, n) of a real a.
-    static Real binomial(Real a, std::size_t n) {
-        Real c = 1;
-        for (std::size_t k = 0; k < n; ++k) c *= (a - static_cast<Real>(k)) / static_cast<Real>(k + 1);
-        return c;
     }
 
     /// ρ0 ((1 + u)^(1/γ) − 1). A std::pow per pair made the Fourtakas term cost 3× the rest of
