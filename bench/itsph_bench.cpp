@@ -4,7 +4,9 @@
 //
 // Progress goes to stderr; the last line on stdout is the JSON record. Threads
 // follow OMP_NUM_THREADS.
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <ctime>
 #include <cstdio>
 #include <cstdlib>
@@ -79,6 +81,7 @@ std::string setting_text(const SimParams& p, const ParamInfo& info) {
 }
 
 /// --set NAME=VALUE: VALUE read as the setting's type; exits naming the flag and the value otherwise.
+/// density_model also sets lambda_c to the scheme's default under it (apply_density_model_defaults).
 void set_setting(SimParams& p, const std::string& text) {
     const std::size_t eq = text.find('=');
     const std::string name = text.substr(0, eq), value = eq == std::string::npos ? "" : text.substr(eq + 1);
@@ -109,12 +112,22 @@ void set_setting(SimParams& p, const std::string& text) {
                                   p.*m = parse_choice<E>(info.name, value);
                               }},
                    info.member);
+        if (name == "density_model") apply_density_model_defaults(p);
         return;
     }
     fail("--set '" + text + "': NAME must be a setting of the parameter table (README), got '" + name + "'");
 }
 
 }  // namespace
+
+/// A JSON number, or null for a value that is not finite (min_dt when --until cut every step).
+std::string number_or_null(double v) {
+    if (!std::isfinite(v)) return "null";
+    std::ostringstream t;
+    t.precision(9);
+    t << v;
+    return t.str();
+}
 
 struct RunResult {
     std::string json;    ///< the one-line record
@@ -165,7 +178,7 @@ RunResult run(const BuiltinScene& scene, Real t_end, bool quiet) {
       << "\", \"fluid_particles\": " << world.fluid().size() << ", \"boundary_particles\": " << world.boundary().size()
       << ", \"particle_radius\": " << scene.params.particle_radius << ", \"threads\": " << thread_count()
       << ", \"steps\": " << s.steps << ", \"sim_time\": " << s.sim_time << ", \"wall_s\": " << out.wall << ", \"cpu_s\": " << cpu
-      << ", \"avg_dt\": " << s.avg_dt() << ", \"min_dt\": " << out.min_dt
+      << ", \"avg_dt\": " << s.avg_dt() << ", \"min_dt\": " << number_or_null(out.min_dt)
       << ", \"avg_active_fraction\": " << s.avg_active_fraction() << ", \"evaluations\": " << s.evaluations
       << ", \"ns_per_particle_step\": " << (particle_steps > 0 ? out.wall * 1e9 / particle_steps : 0)
       << ", \"max_density_error\": " << s.max_density_error << ", \"lambda_v\": " << scene.params.lambda_v
@@ -279,6 +292,9 @@ int main(int argc, char** argv) {
         apply_scheme_defaults(scene.params, parse_scheme(scheme));
         if (dt > 0) scene.params.dt_fixed = dt;
         if (skin >= 0) scene.params.neighbor_skin = skin;
+        // density_model first: it brings lambda_c's default, which an explicit --set lambda_c overrides in any order
+        std::stable_partition(sets.begin(), sets.end(),
+                              [](const std::string& t) { return t.rfind("density_model=", 0) == 0; });
         for (const std::string& t : sets) set_setting(scene.params, t);
         validate(scene.params);
         std::cout << run(scene, until > 0 ? until : scene.end_time, quiet).json << std::endl;

@@ -171,10 +171,40 @@ def test_bench_executable_runs_the_scene_settings_and_set_changes_them():
     assert float(runs["scene"]["viscosity"]) == expected.viscosity
     assert runs["set"]["density_model"] == "summation" and float(runs["set"]["viscosity"]) == 0.05
     assert runs["set"]["gravity"] == "0,-9.8,0" and runs["set"]["wall_pressure"] == runs["scene"]["wall_pressure"]
+    # under --scheme individual the cap follows the density model; an explicit lambda_c wins in any order
+    for extra, cap in ((["--set", "density_model=summation"], "0"), ([], "0.2"),
+                       (["--set", "lambda_c=0.05", "--set", "density_model=continuity"], "0.05")):
+        proc = subprocess.run(base + ["--scheme", "individual"] + extra, capture_output=True, text=True, check=True)
+        assert json.loads(proc.stdout.strip().splitlines()[-1])["settings"]["lambda_c"] == cap, extra
     for arg, field in (("density_model=sum", "density_model must be 'summation' or 'continuity', got 'sum'"),
                        ("viscosity=-1", "viscosity must be"), ("nope=1", "got 'nope'"), ("viscosity=x", "--set viscosity")):
         bad = subprocess.run(base + ["--set", arg], capture_output=True, text=True)
         assert bad.returncode == 2 and field in bad.stderr, (arg, bad.stderr)
+
+
+def test_the_acoustic_cap_default_follows_the_scheme_and_the_density_model():
+    """lambda_c's default: 0.2 under global; under the individual schemes 0 with summation density
+    (a particle at rest sleeps to dt_max) and 0.2 with continuity density (its integrated rho
+    drifts when stepped past the acoustic limit). The same whatever order the settings come in,
+    on top of a scene's own settings, and an explicit lambda_c always wins. Catches a cap fixed by
+    the scheme alone (the SPHERIC scene's continuity set under `individual` then ran uncapped and
+    drifted), a make_params whose result depends on the settings' order, and a default that
+    overrides the user's lambda_c."""
+    make = itsph.scene.make_params
+    assert make(scheme="individual").lambda_c == 0
+    assert make(scheme="global", density_model="continuity").lambda_c == 0.2
+    for settings in (dict(scheme="individual", density_model="continuity"),
+                     dict(density_model="continuity", scheme="individual")):
+        p = make(**settings)
+        assert (p.lambda_c, p.lambda_v, p.lambda_f) == (0.2, 0.05, 0.025), settings
+        assert make(lambda_c=0.1, **settings).lambda_c == 0.1
+        assert make(**settings, lambda_c=0.1).lambda_c == 0.1
+    assert make(make(scheme="individual"), density_model="continuity").lambda_c == 0.2
+    assert make(make(scheme="individual", density_model="continuity"), density_model="summation").lambda_c == 0
+    assert make(make(scheme="individual", lambda_v=0.1), density_model="continuity").lambda_v == 0.1
+    for name, cap in (("dam-break-obstacle", 0.2), ("dam-break", 0.0)):  # the SPHERIC scene runs continuity
+        for scheme in ("individual", "individual-binned"):
+            assert itsph.Scene.builtin(name, particles=500, scheme=scheme).params.lambda_c == cap, (name, scheme)
 
 
 @pytest.mark.parametrize("lo,hi,radius", [((1, 1, 1), (1.2, 1.2, 1.2), 0.01),  # outside the container

@@ -71,12 +71,12 @@ def continuity_tank(scheme):
     """The tank under density_model = continuity (Fourtakas diffusion, hydrostatic start), 1500
     particles to 2 s: p/(rho0 g d) - 1 averaged over the last half second in three depth bins away
     from the walls (d from the level mass conservation gives), the kinetic energy per unit mass
-    every 0.01 s, and the guard's corrections. The individual scheme with the acoustic cap
-    lambda_c = 0.2 (the global scheme's; its own default 0 lets a particle at rest step dt_max,
-    c dt / h = 2.5, and the tank rings: measured KE 3.8e-3 J/kg, p -3...-4%)."""
-    extra = dict(lambda_c=0.2) if scheme == "individual" else {}
+    every 0.01 s, and the guard's corrections. Each scheme at its defaults: under continuity the
+    individual schemes' acoustic cap defaults to lambda_c = 0.2, as the global scheme's (at 0, a
+    particle at rest steps dt_max, c dt / h = 2.5, and the tank rings: measured KE 3.8e-3 J/kg,
+    p -3...-4%)."""
     scene = itsph.Scene.builtin("hydrostatic-tank", particles=1500, scheme=scheme, density_model="continuity",
-                                density_diffusion="fourtakas", initial_pressure="hydrostatic", **extra)
+                                density_diffusion="fourtakas", initial_pressure="hydrostatic")
     sim = itsph.Simulation(scene)
     p = sim.params
     h = p.support
@@ -107,7 +107,8 @@ def test_continuity_tank_settles_near_hydrostatic(scheme):
     """Under the continuity model the tank stays near hydrostatic and its kinetic energy stays
     low: p within 10% of rho0 g d in every bin (measured +5.8...+6.9% global, +6.3...+7.6%
     individual), KE over the last half second below 1e-3 J/kg (measured 3.1e-4 and 3.3e-4), no guard
-    correction. Catches dρ/dt taken from v(t) instead of the step's new velocities (forward
+    correction. Catches an individual scheme whose acoustic cap stays off under continuity
+    (lambda_c 0: KE 3.8e-3 J/kg), dρ/dt taken from v(t) instead of the step's new velocities (forward
     Euler for ρ and v, every acoustic mode amplified: measured +10...+19% and KE 5.8e-3 global,
     +47% and 1.7e-2 with 16,470 corrections individual), and a non-conservative or mis-signed
     boundary term of dρ/dt (the column sinks into the floor or lifts off it)."""

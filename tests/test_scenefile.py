@@ -97,12 +97,16 @@ def test_round_trip(tmp_path, suffix):
     assert (tmp_path / f"again{suffix}").read_text() == path.read_text()  # written back identically
 
 
-@pytest.mark.parametrize("name", ["dam-break-obstacle", "sixteen-cubes"])
-def test_builtin_scene_round_trips(tmp_path, name):
+@pytest.mark.parametrize("name,settings", [("dam-break-obstacle", {}), ("sixteen-cubes", {}),
+                                           ("dam-break-obstacle", {"scheme": "individual"}),
+                                           ("dam-break-obstacle", {"scheme": "individual", "lambda_c": 0.0})])
+def test_builtin_scene_round_trips(tmp_path, name, settings):
     """A built-in scene (obstacle and probes; sixteen bodies) read back equals the Scene
     written, field by field, and its World starts from the same particles, bodies and probe
-    readings. Catches a lost or altered obstacle, body, probe or setting."""
-    scene = itsph.Scene.builtin(name, particles=2000)
+    readings. Catches a lost or altered obstacle, body, probe or setting; under `individual`
+    with the scene's continuity density, an explicit lambda_c = 0 dropped because it equals the
+    scheme's default under summation (read back, the continuity default 0.2 replaced it)."""
+    scene = itsph.Scene.builtin(name, particles=2000, **settings)
     write_scene(tmp_path / "s.toml", scene)
     again, _ = read_scene(tmp_path / "s.toml")
     assert_scene_equals(again, scene)

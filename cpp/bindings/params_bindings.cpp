@@ -98,6 +98,9 @@ void register_params(py::module_& m) {
     params
         .def("apply_scheme_defaults", [](SimParams& p, const std::string& s) { apply_scheme_defaults(p, parse_scheme(s)); },
              py::arg("scheme"), "set the scheme and its step-size defaults (lambda_v, lambda_f, lambda_c)")
+        .def("apply_density_model_defaults", [](SimParams& p) { apply_density_model_defaults(p); },
+             "set lambda_c to the default of the scheme under the density model (individual schemes: 0 under "
+             "summation, 0.2 under continuity; others 0.2)")
         .def_property_readonly("spacing", &SimParams::spacing, "d = 2r [m]")
         .def_property_readonly("support", &SimParams::support, "h = support_factor · 2r [m]")
         .def("validate", [](const SimParams& p) { validate(p); },

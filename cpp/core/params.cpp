@@ -190,7 +190,7 @@ const std::vector<ParamInfo>& parameter_table() {
         {"scheme", &P::scheme, "", none(),
          "time stepping: constant (Δt = dt_fixed), global (adaptive, Eqs. 15–19), individual (Algorithm 1) or "
          "individual-binned (Algorithm 1 in power-of-two bins); setting it sets lambda_v, lambda_f and lambda_c "
-         "to the scheme's defaults"},
+         "to the scheme's defaults (lambda_c: under its density model)"},
         {"dt_fixed", &P::dt_fixed, "s", above(0), "Δt of the constant scheme"},
         {"dt_max", &P::dt_max, "s", above(0), "upper bound of the adaptive steps"},
         {"lambda_v", &P::lambda_v, "-", above(0),
@@ -198,7 +198,8 @@ const std::vector<ParamInfo>& parameter_table() {
         {"lambda_f", &P::lambda_f, "-", above(0),
          "force factor λ_f: Δt ≤ λ_f √(h/a_max) (Eqs. 18, 20); its default depends on the scheme"},
         {"lambda_c", &P::lambda_c, "-", at_least(0, "0: off"),
-         "acoustic factor λ_c: Δt ≤ λ_c h/c; its default depends on the scheme"},
+         "acoustic factor λ_c: Δt ≤ λ_c h/c; its default depends on the scheme, and under the individual "
+         "schemes on the density model (continuity: 0.2); setting density_model sets it to that default"},
         {"reorder_every", &P::reorder_every, "steps", count_from(0, "0: never"),
          "steps between Z-order reorderings of the particle arrays, for locality (with neighbor_skin > 0: at the "
          "first rebuild of the lists after that many steps)"},
@@ -211,7 +212,8 @@ const std::vector<ParamInfo>& parameter_table() {
          "scheme)"},
         {"density_model", &P::density_model, "", none(),
          "summation: ρ from the kernel sum every step (Eq. 9); continuity: ρ integrated from dρ/dt (Eq. 1) with "
-         "the schemes' Euler step, from initial_pressure at t = 0"},
+         "the schemes' Euler step, from initial_pressure at t = 0; setting it sets lambda_c to the scheme's default "
+         "under it"},
         {"density_diffusion", &P::density_diffusion, "", none(),
          "continuity only: density diffusion in dρ/dt, none, molteni (Molteni & Colagrossi 2009) or fourtakas "
          "(its hydrostatic part removed, Fourtakas et al. 2019)"},
@@ -237,16 +239,15 @@ const std::vector<ParamInfo>& parameter_table() {
 
 void apply_scheme_defaults(SimParams& p, Scheme s) {
     p.scheme = s;
-    if (is_individual(s)) {
-        p.lambda_v = 0.05;
-        p.lambda_f = 0.025;
-        p.lambda_c = 0;
-    } else {  // the SimParams defaults are the global scheme's
-        const SimParams defaults;
-        p.lambda_v = defaults.lambda_v;
-        p.lambda_f = defaults.lambda_f;
-        p.lambda_c = defaults.lambda_c;
-    }
+    const SimParams defaults;  // the global scheme's
+    p.lambda_v = is_individual(s) ? 0.05 : defaults.lambda_v;
+    p.lambda_f = is_individual(s) ? 0.025 : defaults.lambda_f;
+    apply_density_model_defaults(p);
+}
+
+void apply_density_model_defaults(SimParams& p) {
+    const bool sleeps = is_individual(p.scheme) && p.density_model == DensityModel::Summation;
+    p.lambda_c = sleeps ? 0 : SimParams().lambda_c;
 }
 
 void validate(const SimParams& p) {

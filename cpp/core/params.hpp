@@ -165,7 +165,7 @@ struct SimParams {
     Real dt_fixed = 1e-4;
     Real dt_max = 5e-3;
     /// λ_v, λ_f, λ_c: the global scheme's defaults; apply_scheme_defaults() sets each
-    /// scheme's own.
+    /// scheme's own, apply_density_model_defaults() λ_c for the density model.
     Real lambda_v = 0.4;
     Real lambda_f = 0.25;
     Real lambda_c = 0.2;
@@ -260,9 +260,18 @@ const std::vector<Scheme>& all_schemes();
 
 /// The step-size defaults of a scheme. Global and constant: λ_v = 0.4, λ_f = 0.25 (Becker
 /// & Teschner) with the acoustic cap λ_c = 0.2. Individual: the paper's λ_v = 0.05,
-/// λ_f = 0.025 ("the method needs small parameters for the asynchrony mechanism"),
-/// acoustic cap off, so that particles at rest may sleep up to dt_max.
+/// λ_f = 0.025 ("the method needs small parameters for the asynchrony mechanism"), and
+/// λ_c as apply_density_model_defaults gives it for p.density_model.
 void apply_scheme_defaults(SimParams& p, Scheme s);
+
+/// The acoustic cap's default for p.scheme under p.density_model. Off (0) for the individual
+/// schemes under summation density, so that particles at rest may sleep up to dt_max: ρ is
+/// recomputed from positions and no acoustic condition bounds a sleeping particle. 0.2 under
+/// continuity density, as the global scheme's: ρ is then state, integrated over a particle's
+/// whole step, and the continuity equation with the pressure is an acoustic oscillator
+/// (a sleeping particle stepped at c Δt/h = 2.5 drifts; bench/validation/REPORT.md, seventh
+/// session).
+void apply_density_model_defaults(SimParams& p);
 
 /// Throws std::invalid_argument naming the first field (in table order) out of its
 /// rule, its value and the rule: "dt_max must be finite and > 0 [s], got -1".

@@ -13,6 +13,10 @@ class SimParams:
     """
     def __init__(self) -> None:
         ...
+    def apply_density_model_defaults(self) -> None:
+        """
+        set lambda_c to the default of the scheme under the density model (individual schemes: 0 under summation, 0.2 under continuity; others 0.2)
+        """
     def apply_scheme_defaults(self, scheme: str) -> None:
         """
         set the scheme and its step-size defaults (lambda_v, lambda_f, lambda_c)
@@ -88,7 +92,7 @@ class SimParams:
     @property
     def density_model(self) -> str:
         """
-        summation: ρ from the kernel sum every step (Eq. 9); continuity: ρ integrated from dρ/dt (Eq. 1) with the schemes' Euler step, from initial_pressure at t = 0
+        summation: ρ from the kernel sum every step (Eq. 9); continuity: ρ integrated from dρ/dt (Eq. 1) with the schemes' Euler step, from initial_pressure at t = 0; setting it sets lambda_c to the scheme's default under it
         """
     @density_model.setter
     def density_model(self, arg1: str) -> None:
@@ -168,7 +172,7 @@ class SimParams:
     @property
     def lambda_c(self) -> float:
         """
-        acoustic factor λ_c: Δt ≤ λ_c h/c; its default depends on the scheme [-]
+        acoustic factor λ_c: Δt ≤ λ_c h/c; its default depends on the scheme, and under the individual schemes on the density model (continuity: 0.2); setting density_model sets it to that default [-]
         """
     @lambda_c.setter
     def lambda_c(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -232,7 +236,7 @@ class SimParams:
     @property
     def scheme(self) -> str:
         """
-        time stepping: constant (Δt = dt_fixed), global (adaptive, Eqs. 15–19), individual (Algorithm 1) or individual-binned (Algorithm 1 in power-of-two bins); setting it sets lambda_v, lambda_f and lambda_c to the scheme's defaults
+        time stepping: constant (Δt = dt_fixed), global (adaptive, Eqs. 15–19), individual (Algorithm 1) or individual-binned (Algorithm 1 in power-of-two bins); setting it sets lambda_v, lambda_f and lambda_c to the scheme's defaults (lambda_c: under its density model)
         """
     @scheme.setter
     def scheme(self, arg1: str) -> None:

@@ -50,22 +50,33 @@ def make_params(base: _core.SimParams | None = None, **settings) -> _core.SimPar
     if base is not None:
         for name in PARAMETERS:
             setattr(p, name, getattr(base, name))
-    if "scheme" in settings:  # the scheme first: it brings its own step-size defaults
-        settings = dict(settings)
-        scheme = settings.pop("scheme")
+    # The density model, then the scheme, before the rest: they bring step-size defaults (the
+    # scheme's λ_v, λ_f, λ_c; λ_c under the density model), which an explicit λ then overrides,
+    # whatever order the settings come in.
+    settings = dict(settings)
+    model, scheme = settings.pop("density_model", None), settings.pop("scheme", None)
+    if model is not None:
+        _set(p, "density_model", model)
+        if scheme is None:
+            p.apply_density_model_defaults()
+    if scheme is not None:
         try:
             p.apply_scheme_defaults(scheme)
         except (TypeError, ValueError) as err:
             raise ValueError(f"scheme: {err} (got {scheme!r})") from None
     for name, value in settings.items():
-        if name not in PARAMETERS:
-            raise ValueError(f"unknown parameter {name!r}; known: {', '.join(PARAMETERS)}")
-        try:
-            setattr(p, name, value)
-        except (TypeError, ValueError) as err:
-            raise ValueError(f"{name}: {err} (got {value!r})") from None
+        _set(p, name, value)
     p.validate()
     return p
+
+
+def _set(p: _core.SimParams, name: str, value) -> None:
+    if name not in PARAMETERS:
+        raise ValueError(f"unknown parameter {name!r}; known: {', '.join(PARAMETERS)}")
+    try:
+        setattr(p, name, value)
+    except (TypeError, ValueError) as err:
+        raise ValueError(f"{name}: {err} (got {value!r})") from None
 
 
 def _vec3(value, field_name: str) -> tuple[float, float, float]:

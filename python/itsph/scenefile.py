@@ -253,6 +253,11 @@ def scene_to_dict(scene: Scene, fps: float = 30.0) -> dict:
     defaults = _core.SimParams()
     default_scheme = defaults.scheme
     defaults.apply_scheme_defaults(scene.params.scheme)
+    # λ_c's default also follows the density model, which reading the file sets before the scheme
+    steps = _core.SimParams()
+    steps.density_model = scene.params.density_model
+    steps.apply_scheme_defaults(scene.params.scheme)
+    defaults.lambda_c = steps.lambda_c
     params = {k: getattr(scene.params, k) for k in PARAMETERS
               if k not in ("particle_radius", "scheme") and getattr(scene.params, k) != getattr(defaults, k)}
     if scene.params.scheme != default_scheme:
