@@ -360,3 +360,23 @@ def mesh_distances(points, vertices, triangles):
         inside &= (np.cross(v - u, q - u) * n).sum(-1) >= 0
     edges = np.minimum(np.minimum(_segment_distance(p, a, b), _segment_distance(p, b, c)), _segment_distance(p, c, a))
     return np.where(inside, np.abs(s), edges).min(axis=1)
+
+
+def submerged_volume(v, f, level, axis=1):
+    """Volume of a closed mesh below the plane x[axis] = level, one triangle at a time: each
+    clipped to the half-space below (Sutherland-Hodgman on one plane), its polygon's cone from a
+    point on the plane summed as a fan of tetrahedra."""
+    origin = np.zeros(3)
+    origin[axis] = level
+    total = 0.0
+    for tri in np.asarray(v, float)[np.asarray(f)] - origin:
+        poly = []
+        for k in range(3):
+            p, q = tri[k], tri[(k + 1) % 3]
+            if p[axis] < 0:
+                poly.append(p)
+            if (p[axis] < 0) != (q[axis] < 0):
+                poly.append(p + p[axis] / (p[axis] - q[axis]) * (q - p))
+        for k in range(1, len(poly) - 1):
+            total += np.dot(poly[0], np.cross(poly[k], poly[k + 1])) / 6
+    return total

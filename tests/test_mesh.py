@@ -75,6 +75,36 @@ def test_winding_number_and_distance_match_numpy():
     assert np.allclose(dist, ref.mesh_distances(points, v, f), rtol=1e-10, atol=1e-14)
 
 
+def test_submerged_volume_matches_the_clipped_triangles_and_a_turned_cube():
+    """mesh.submerged_volume (vectorised: the floating-body tests and studies call it some 120 times per
+    sample) against tests/reference.py's triangle-by-triangle clipping on the sphere, the bowl and the
+    duck, turned and cut at planes through them, to 1e-12 of the volume; and against geometry: a unit
+    cube turned 45 deg about z holds below y = c the diamond's area below c times its depth, and the
+    whole sphere mesh below a plane above it is its volume. Catches a cut triangle rotated out of its
+    vertex order (the sign of its cone flips), a crossing interpolated from the wrong end, and the
+    one-below and two-below cases swapped."""
+    rng = np.random.default_rng(3)
+    for path in (SPHERE, BOWL, DUCK):
+        v, f = mesh.read_mesh(path)
+        q = rng.normal(size=4)
+        v = v @ mesh.quat_matrix(q / np.linalg.norm(q)).T
+        size = np.ptp(v[:, 1])
+        for level in v[:, 1].min() + size * np.array([0.13, 0.5, 0.87]):
+            got, want = mesh.submerged_volume(v, f, level), ref.submerged_volume(v, f, level)
+            assert abs(got - want) < 1e-12 * abs(ref.submerged_volume(v, f, v[:, 1].max() + 1)), (path.name, level)
+    v, f = mesh.read_mesh(SPHERE)
+    assert mesh.submerged_volume(v, f, v[:, 1].max() + 0.1) == pytest.approx(ref.submerged_volume(v, f, 10.0), rel=1e-12)
+    v, f = mesh.read_mesh(CUBE)
+    v = (v - v.mean(0)) / np.ptp(v[:, 0])  # the unit cube about the origin
+    c = np.cos(np.pi / 4)
+    v = v @ np.array([[c, -c, 0], [c, c, 0], [0, 0, 1]]).T
+    half = np.sqrt(0.5)  # the diamond's half-diagonal
+    for level in (-0.5, 0.0, 0.3):
+        a = level + half
+        below = a * a if a <= half else 1 - (2 * half - a) ** 2  # the diamond's area below the level
+        assert mesh.submerged_volume(v, f, level) == pytest.approx(below, rel=1e-12, abs=1e-15), level
+
+
 def test_fluid_inside_a_static_mesh_is_not_created():
     """A static duck in a fluid block: exactly the lattice points outside the mesh (winding
     number < 1/2) and at least r from it are fluid particles (NumPy reference). Catches a

@@ -419,23 +419,27 @@ class MeshBody:
 
 def submerged_volume(v: np.ndarray, f: np.ndarray, level: float, axis: int = 1) -> float:
     """Volume [m^3] of the closed mesh below the plane x[axis] = level: the triangles clipped at the plane,
-    their tetrahedra taken from a point on it (the cut face then spans none)."""
+    their tetrahedra taken from a point on it (the cut face then spans none). Vectorised over the
+    triangles: a cut one is rotated (its vertex order kept) so that vertex 0 is the one alone on its
+    side; one vertex below leaves the triangle (p0, e01, e20), two leave the quad (e01, p1, p2, e20),
+    e the crossings of the plane."""
     origin = np.zeros(3)
     origin[axis] = level
-    total = 0.0
-    for tri in v[f] - origin:
-        below = tri[:, axis] < 0
-        if below.all():
-            total += np.dot(tri[0], np.cross(tri[1], tri[2])) / 6
-        elif below.any():
-            poly = []
-            for k in range(3):
-                p, q = tri[k], tri[(k + 1) % 3]
-                if p[axis] < 0:
-                    poly.append(p)
-                if (p[axis] < 0) != (q[axis] < 0):
-                    t = p[axis] / (p[axis] - q[axis])
-                    poly.append(p + t * (q - p))
-            for k in range(1, len(poly) - 1):
-                total += np.dot(poly[0], np.cross(poly[k], poly[k + 1])) / 6
+    tri = np.asarray(v, float)[np.asarray(f)] - origin
+    below = tri[:, :, axis] < 0
+    count = below.sum(axis=1)
+    triple = lambda a, b, c: np.einsum("ij,ij->i", a, np.cross(b, c)) / 6  # noqa: E731
+    whole = tri[count == 3]
+    total = triple(whole[:, 0], whole[:, 1], whole[:, 2]).sum()
+    for n_below in (1, 2):
+        cut, side = tri[count == n_below], below[count == n_below]
+        alone = np.argmax(side if n_below == 1 else ~side, axis=1)  # the vertex alone on its side
+        order = (alone[:, None] + np.arange(3)) % 3
+        p0, p1, p2 = (cut[np.arange(len(cut)), order[:, k]] for k in range(3))
+        e01 = p0 + (p0[:, axis] / (p0[:, axis] - p1[:, axis]))[:, None] * (p1 - p0)
+        e20 = p2 + (p2[:, axis] / (p2[:, axis] - p0[:, axis]))[:, None] * (p0 - p2)
+        if n_below == 1:
+            total += triple(p0, e01, e20).sum()
+        else:
+            total += (triple(e01, p1, p2) + triple(e01, p2, e20)).sum()
     return float(total)
