@@ -295,7 +295,7 @@ def main(argv=None) -> int:
     sub = ap.add_subparsers(dest="cmd", required=True)
     r = sub.add_parser("run")
     r.add_argument("--particles", type=int, required=True)
-    r.add_argument("--scheme", choices=["global", "individual", "constant"], default="global")
+    r.add_argument("--scheme", choices=["global", "individual", "individual-binned", "constant"], default="global")
     r.add_argument("--until", type=float, default=6.0)
     r.add_argument("--rate", type=float, default=500.0)
     r.add_argument("--out")
