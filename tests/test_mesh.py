@@ -93,7 +93,7 @@ def test_submerged_volume_matches_the_clipped_triangles_and_a_turned_cube():
             got, want = mesh.submerged_volume(v, f, level), ref.submerged_volume(v, f, level)
             assert abs(got - want) < 1e-12 * abs(ref.submerged_volume(v, f, v[:, 1].max() + 1)), (path.name, level)
     v, f = mesh.read_mesh(SPHERE)
-    assert mesh.submerged_volume(v, f, v[:, 1].max() + 0.1) == pytest.approx(ref.submerged_volume(v, f, 10.0), rel=1e-12)
+    assert mesh.submerged_volume(v, f, v[:, 1].max() + 0.1) == pytest.approx(mesh.mass_properties(v, f)[0], rel=1e-12)
     v, f = mesh.read_mesh(CUBE)
     v = (v - v.mean(0)) / np.ptp(v[:, 0])  # the unit cube about the origin
     c = np.cos(np.pi / 4)

@@ -428,7 +428,10 @@ def submerged_volume(v: np.ndarray, f: np.ndarray, level: float, axis: int = 1) 
     tri = np.asarray(v, float)[np.asarray(f)] - origin
     below = tri[:, :, axis] < 0
     count = below.sum(axis=1)
-    triple = lambda a, b, c: np.einsum("ij,ij->i", a, np.cross(b, c)) / 6  # noqa: E731
+
+    def triple(a, b, c):  # the tetrahedra (origin, a, b, c), row by row
+        return np.einsum("ij,ij->i", a, np.cross(b, c)) / 6
+
     whole = tri[count == 3]
     total = triple(whole[:, 0], whole[:, 1], whole[:, 2]).sum()
     for n_below in (1, 2):
