@@ -380,3 +380,41 @@ def submerged_volume(v, f, level, axis=1):
         for k in range(1, len(poly) - 1):
             total += np.dot(poly[0], np.cross(poly[k], poly[k + 1])) / 6
     return total
+
+
+def compressible_column(mass_per_area, rest_density, speed_of_sound, gamma, g, steps=20000):
+    """A Tait fluid column at rest, integrated numerically from its free surface down: dp/dz = g ρ,
+    dM/dz = ρ, ρ = ρ0 (1 + p/B)^(1/γ), B = ρ0 c²/γ, by classical Runge-Kutta in z until the mass
+    above, M, reaches mass_per_area (the last step cut to land on it, the same RK4 in M). Returns
+    the height and the depths and pressures of the steps."""
+    b = rest_density * speed_of_sound ** 2 / gamma
+
+    def rate(p):
+        return rest_density * (1 + p / b) ** (1 / gamma)  # ρ(p): dM/dz, and dp/dz over g
+
+    def rk4(f, y, h):
+        k1 = f(y)
+        k2 = f(y + h / 2 * k1)
+        k3 = f(y + h / 2 * k2)
+        k4 = f(y + h * k3)
+        return y + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+
+    dz = mass_per_area / rest_density / steps
+    z, state, depths, pressures = 0.0, np.zeros(2), [0.0], [0.0]  # state: p, M
+
+    def f(y):
+        rho = rate(y[0])
+        return np.array([g * rho, rho])
+
+    while True:
+        nxt = rk4(f, state, dz)
+        if nxt[1] >= mass_per_area:
+            break
+        state, z = nxt, z + dz
+        depths.append(z)
+        pressures.append(state[0])
+    # the rest in M: dz/dM = 1/ρ, dp/dM = g
+    rest = rk4(lambda y: np.array([1 / rate(y[1]), g]), np.array([z, state[0]]), mass_per_area - state[1])
+    depths.append(rest[0])
+    pressures.append(rest[1])
+    return rest[0], np.array(depths), np.array(pressures)

@@ -132,3 +132,38 @@ def test_continuity_tank_is_hydrostatic_within_1_percent(scheme):
     rel, ke, _ = continuity_tank(scheme)
     assert np.all(np.abs(rel) < 0.01)
     assert np.mean(ke[-50:]) < 0.5 * np.mean(ke[:50])
+
+
+def test_compressible_column_matches_a_numerical_integration():
+    """validation.CompressibleColumn, the tank's pressure oracle for the model's own Tait fluid,
+    against a Runge-Kutta integration of dp/dz = g ρ(p) and dM/dz = ρ(p) (tests/reference.py): its
+    height and pressures to 1e-9, its density to 1e-9, in the incompressible limit (c large) the
+    height mass/ρ0 and p = ρ0 g z, and the drop below the incompressible level about H g/(2c²) of
+    H. Catches a wrong exponent (1/γ for 1/(γ−1), γ for γ/(γ−1)), B taken as ρ0 c² instead of
+    ρ0 c²/γ (the drop then 7× smaller), a depth measured from the floor, and a column that holds
+    another mass than it was given."""
+    from itsph.validation import CompressibleColumn
+    from reference import compressible_column
+
+    g, rho0 = 9.81, 1000.0
+    for mass, c, gamma in ((300.009, 24.26, 7.0), (550.0, 32.85, 7.0), (300.0, 5.0, 7.0), (300.0, 10.0, 1.5)):
+        column = CompressibleColumn(mass, rho0, c, gamma, g)
+        height, depths, pressures = compressible_column(mass, rho0, c, gamma, g)
+        assert column.height == pytest.approx(height, rel=1e-9), (mass, c, gamma)
+        assert np.allclose(column.pressure(depths), pressures, rtol=1e-9, atol=1e-9 * g * mass)
+        assert column.pressure(column.height) == pytest.approx(g * mass, rel=1e-12)  # the weight of the column
+        b = rho0 * c * c / gamma
+        assert np.allclose(column.density(depths), rho0 * (1 + pressures / b) ** (1 / gamma), rtol=1e-9)
+        drop = mass / rho0 - column.height
+        assert drop > 0
+        if c > 20:  # weakly compressible: the first-order drop
+            assert drop == pytest.approx(height * g * height / (2 * c * c), rel=0.02)
+    stiff = CompressibleColumn(300.0, rho0, 1e6, 7.0, g)
+    assert stiff.height == pytest.approx(0.3, rel=1e-9)
+    assert np.allclose(stiff.pressure([0.0, 0.1, 0.3]), rho0 * g * np.array([0.0, 0.1, 0.3]), rtol=1e-8)
+    assert stiff.pressure(-0.1) == 0
+    for bad, field in ((dict(mass_per_area=-1.0), "mass_per_area"), (dict(gamma=1.0), "gamma"),
+                       (dict(speed_of_sound=float("nan")), "speed_of_sound")):
+        kwargs = {**dict(mass_per_area=300.0, rest_density=rho0, speed_of_sound=24.0, gamma=7.0, g=g), **bad}
+        with pytest.raises(ValueError, match=field):
+            CompressibleColumn(**kwargs)

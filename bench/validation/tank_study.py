@@ -5,7 +5,9 @@
 
 A tank of water at rest (the built-in hydrostatic-tank), per option and scheme: the pressure
 averaged over the last second in three depth bins away from the walls against ρ0 g d, with d
-measured from the level that mass conservation gives (N m / (ρ0 A), A the tank's area); and
+measured from the level that mass conservation gives (N m / (ρ0 A), A the tank's area), and
+against the model's own compressible fluid at rest (`itsph.validation.CompressibleColumn`: the
+Tait fluid of the run's c holding the same mass, which stands 0.74 mm lower in this tank); and
 the kinetic energy per particle in each 0.5 s window (decaying, or a limit cycle).
 
 `--balance` adds, for the bulk (farther than the margin from walls, floor and surface): the
@@ -99,6 +101,7 @@ def run(particles: int, until: float, scheme: str, settings: dict, window: float
     """The pressure is averaged over the last `window` seconds, in bins `margin` from the walls,
     the floor and the surface: 2h, or margin_spacings d (for kernels of another support)."""
     import itsph
+    from itsph.validation import CompressibleColumn
     scene = itsph.Scene.builtin("hydrostatic-tank", particles=particles, scheme=scheme, **settings)
     sim = itsph.Simulation(scene)
     p = sim.params
@@ -106,9 +109,12 @@ def run(particles: int, until: float, scheme: str, settings: dict, window: float
     lo, hi = np.array(scene.container.lo), np.array(scene.container.hi)
     area = (hi[0] - lo[0]) * (hi[2] - lo[2])
     surface = lo[1] + sim.world.total_mass / (p.rest_density * area)
+    # the model's own fluid at rest (Tait, c): it stands lower than `surface` by its compression
+    column = CompressibleColumn(sim.world.total_mass / area, p.rest_density, p.speed_of_sound, p.gamma, g)
+    surface_c = lo[1] + column.height
     margin = 2 * h if margin_spacings is None else margin_spacings * 2 * p.particle_radius
     edges = np.linspace(margin, surface - lo[1] - margin, 4)
-    sums, refs = np.zeros(3), np.zeros(3)
+    sums, refs, refs_c = np.zeros(3), np.zeros(3), np.zeros(3)
     ke, windows = [], []
     fit = np.zeros(5)  # Σ 1, Σ y, Σ y², Σ p, Σ y p over the bulk rows of the window's snapshots
     start = time.perf_counter()
@@ -124,6 +130,7 @@ def run(particles: int, until: float, scheme: str, settings: dict, window: float
                 sel = away & (depth >= edges[k]) & (depth < edges[k + 1])
                 sums[k] += pr[sel].sum()
                 refs[k] += (p.rest_density * g * depth[sel]).sum()
+                refs_c[k] += column.pressure(surface_c - x[sel, 1]).sum()
             bulk = away & (depth >= edges[0]) & (depth < edges[-1])
             y, q = x[bulk, 1] - lo[1], pr[bulk]
             fit += [y.size, y.sum(), (y * y).sum(), q.sum(), (y * q).sum()]
@@ -134,13 +141,17 @@ def run(particles: int, until: float, scheme: str, settings: dict, window: float
         zero = -(sp - slope * sy) / n / slope  # y - lo where the line reaches p = 0
         out = {"slope_rho0_g": round(-slope / (p.rest_density * g), 4),
                "p_zero_above_mass_level_spacings": round((zero - (surface - lo[1])) / (2 * p.particle_radius), 3),
+               "p_zero_above_compressible_level_spacings": round((zero - column.height) / (2 * p.particle_radius), 3),
                **pressure_balance(sim, bulk)}
     ke = np.array(ke)
     for a in np.arange(0, until, 0.5):
         sel = (ke[:, 0] > a) & (ke[:, 0] <= a + 0.5)
         windows.append(float(ke[sel, 1].mean()))
     return {"fluid": sim.world.fluid_count, "bins_m": edges.round(4).tolist(),
-            "pressure_error": (sums / refs - 1).round(4).tolist(), "ke_per_particle_J_per_kg": windows,
+            "pressure_error": (sums / refs - 1).round(4).tolist(),
+            "pressure_error_compressible": (sums / refs_c - 1).round(4).tolist(),
+            "compressible_level_below_mass_level_mm": round((surface - surface_c) * 1e3, 4),
+            "ke_per_particle_J_per_kg": windows,
             "corrections": int(sim.stats["boundary_corrections"]), "wall_s": time.perf_counter() - start,
             "steps": int(sim.stats["steps"]), **out}
 
@@ -163,12 +174,15 @@ def main(argv=None) -> int:
         for scheme in a.schemes:
             r = run(a.particles, a.until, scheme, OPTIONS[name], a.window, a.margin_spacings, a.balance)
             out[f"{name} / {scheme}"] = r
-            print(f"{name:34s} {scheme:10s} N={r['fluid']} p/(rho0 g d)-1 = {r['pressure_error']}, "
+            print(f"{name:34s} {scheme:10s} N={r['fluid']} p/(rho0 g d)-1 = {r['pressure_error']} "
+                  f"(against the compressible column: {r['pressure_error_compressible']}), "
                   f"KE per 0.5 s [J/kg] = {' '.join(f'{k:.2e}' for k in r['ke_per_particle_J_per_kg'])}, "
                   f"corrections {r['corrections']}, {r['steps']} steps, {r['wall_s']:.0f} s", flush=True)
             if a.balance:
                 print(f"{'':45s} bulk: dp/dy = {r['slope_rho0_g']} rho0 g, p = 0 at "
-                      f"{r['p_zero_above_mass_level_spacings']:+} d from the mass level; pressure acceleration "
+                      f"{r['p_zero_above_mass_level_spacings']:+} d from the mass level "
+                      f"({r['p_zero_above_compressible_level_spacings']:+} d from the compressible column's); "
+                      f"pressure acceleration "
                       f"{r['acceleration_g']} g = {r['gradient_part_g']} (gradient, normalisation "
                       f"{r['normalisation_yy']}) {r['zeroth_order_g']:+} (zeroth order)", flush=True)
     if a.json:

@@ -1,6 +1,7 @@
 """What the validation tests (tests/) and studies (bench/) share: experimental data, how an
 arrival is read off a signal, the floating-box scene and its submerged fraction (against the level
-mass conservation gives too), the Taylor–Green scene, and Shepard sums along arbitrary points.
+mass conservation gives too), the Taylor–Green scene, a column of the model's compressible fluid
+at rest (the tank's pressure oracle), and Shepard sums along arbitrary points.
 
 The data files ship with the package in ``itsph/data/`` (provenance in its README.md and in
 each CSV's header)::
@@ -232,6 +233,49 @@ def conserved_fraction(fluid_volume: float, width: float, position, orientation,
             break
         fraction = new
     return new
+
+
+class CompressibleColumn:
+    """A column of the model's own fluid at rest, the oracle of a tank's pressure: the Tait
+    equation of state p = B((ρ/ρ0)^γ − 1), B = ρ0 c²/γ, in hydrostatic balance dp/dz = ρ g (z the
+    depth below the column's free surface), holding `mass_per_area` [kg/m²] above its floor.
+
+    Integrated in closed form: with u = 1 + (γ − 1) g z / c², ρ/ρ0 = u^(1/(γ−1)) and
+    p(z) = B (u^(γ/(γ−1)) − 1), which is g times the mass above depth z; the height H is where
+    that mass is all of it, p(H) = g mass_per_area. A weakly compressible fluid is denser below,
+    so it stands lower than the incompressible height mass_per_area/ρ0: by about H g/(2c²) of
+    its height (0.74 mm, 0.25%, for the built-in tank's 0.3 m at c = 24.3 m/s). Its pressure at
+    a depth measured from the incompressible level is short by ρ0 g times that drop, which is
+    1% of ρ0 g d at d = 7.4 cm there.
+
+        column = CompressibleColumn(mass / area, p.rest_density, p.speed_of_sound, p.gamma, 9.81)
+        column.pressure(floor + column.height - y)   # p at heights y [Pa]
+    """
+
+    def __init__(self, mass_per_area: float, rest_density: float, speed_of_sound: float, gamma: float, g: float):
+        for name, value in (("mass_per_area", mass_per_area), ("rest_density", rest_density),
+                            ("speed_of_sound", speed_of_sound), ("gamma", gamma), ("g", g)):
+            if not (math.isfinite(value) and value > 0):
+                raise ValueError(f"{name} must be finite and > 0, got {value!r}")
+        if not gamma > 1:
+            raise ValueError(f"gamma must be > 1, got {gamma!r}")
+        self.rest_density, self.c2, self.gamma, self.g = rest_density, speed_of_sound ** 2, gamma, g
+        self.stiffness = rest_density * self.c2 / gamma  # B [Pa]
+        # u − 1 and u^k − 1 through log1p / expm1: near-incompressible columns (c large) keep their digits
+        u_floor_minus_1 = math.expm1((gamma - 1) / gamma * math.log1p(g * mass_per_area / self.stiffness))
+        self.height = u_floor_minus_1 * self.c2 / ((gamma - 1) * g)  # [m]
+
+    def _log_u(self, depth) -> np.ndarray:
+        z = np.clip(np.asarray(depth, dtype=np.float64), 0, None)
+        return np.log1p((self.gamma - 1) * self.g * z / self.c2)
+
+    def pressure(self, depth) -> np.ndarray:
+        """p [Pa] at `depth` [m] below the column's surface (0 above it)."""
+        return self.stiffness * np.expm1(self.gamma / (self.gamma - 1) * self._log_u(depth))
+
+    def density(self, depth) -> np.ndarray:
+        """ρ [kg/m³] at `depth` [m] below the column's surface (ρ0 above it)."""
+        return self.rest_density * np.exp(self._log_u(depth) / (self.gamma - 1))
 
 
 def tilt_deg(orientation) -> float:
