@@ -69,6 +69,9 @@ _BEST = dict(density_model="continuity", density_diffusion="fourtakas", wall_pre
              boundary_friction=0.1)
 OPTIONS["continuity+fourtakas+adami walls, α 0.02, σ 0.1"] = _BEST
 OPTIONS["continuity+fourtakas+adami walls, α 0.02, σ 0.1 normal"] = dict(_BEST, boundary_friction_model="normal")
+#: the continuity set with twice the scene's sound speed (10 √(2 g 0.3) = 24.26 m/s): a quarter of its compression
+OPTIONS["continuity+fourtakas+adami walls, c ×2"] = dict(OPTIONS["continuity+fourtakas+adami walls"],
+                                                          speed_of_sound=2 * 10 * (2 * 9.81 * 0.3) ** 0.5)
 #: today's model with only the order of the sums changed (issue 14's fifth round: how far rounding moves the tank)
 OPTIONS.update({"summation, reorder every 31": dict(reorder_every=31), "summation, reorder every 33": dict(reorder_every=33),
                 "summation, skin 0.5 r": dict(neighbor_skin=0.5), "summation, skin 1 r": dict(neighbor_skin=1.0),
