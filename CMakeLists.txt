@@ -36,6 +36,7 @@ add_library(itsph_engine STATIC
   cpp/sph/fluid_state.cpp
   cpp/sph/boundary.cpp
   cpp/sph/wcsph.cpp
+  cpp/sph/dfsph.cpp
   cpp/sph/density_model.cpp
   cpp/sph/released_pressure.cpp
   cpp/stepping/time_stepping.cpp

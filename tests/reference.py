@@ -418,3 +418,78 @@ def compressible_column(mass_per_area, rest_density, speed_of_sound, gamma, g, s
     depths.append(rest[0])
     pressures.append(rest[1])
     return rest[0], np.array(depths), np.array(pressures)
+
+
+def dfsph_operator(x, xb, psi, mass, h):
+    """DFSPH's linear operator as dense matrices, from the pressure acceleration and Eq. 1:
+    a^p = -M pi (3N x N) with a^p_i = -sum_j m (pi_i + pi_j) grad W_ij - 2 pi_i sum_k Psi_k grad W_ik,
+    and the density change the accelerations cause, K a (N x 3N), with
+    (K a)_i = a_i . D_i - sum_j m a_j . grad W_ij, D_i = sum_j m grad W_ij + sum_k Psi_k grad W_ik.
+    A = -tau K M is the matrix both solves invert (tau = dt^2, or 1 for the divergence solve)."""
+    n = len(x)
+    g = _grads(pair_offsets(x, x), h)  # (N, N, 3), g[i, j] = grad_i W_ij
+    b = np.einsum("j,ijk->ik", psi, _grads(pair_offsets(x, xb), h)) if len(xb) else np.zeros((n, 3))
+    d = mass * g.sum(axis=1) + b
+    M = np.zeros((n, 3, n))
+    for i in range(n):
+        M[i, :, i] += mass * g[i].sum(axis=0) + 2.0 * b[i]
+        M[i, :, :] += mass * g[i].T
+    K = np.zeros((n, n, 3))
+    for i in range(n):
+        K[i, i, :] += d[i]
+        K[i, :, :] -= mass * g[i]
+    return M.reshape(3 * n, n), K.reshape(n, 3 * n)
+
+
+def dfsph_jacobi(A, source, pi, tolerance, min_iterations, max_iterations, omega=0.5):
+    """Projected, relaxed Jacobi on A pi = source with pi >= 0: pi_i <- max(pi_i + omega r_i / A_ii, 0),
+    r = source - A pi. The error of an iteration is the average over the particles of |r_i| where
+    pi_i > 0 and max(-r_i, 0) where pi_i = 0 (before its update); it stops when that is at most
+    `tolerance` after at least min_iterations, or after max_iterations. Returns (pi, iterations, error)."""
+    pi = np.array(pi, float)
+    diag = np.diag(A)
+    it, err = 0, 0.0
+    while it < max_iterations:
+        r = source - A @ pi
+        err = np.mean(np.where(pi > 0, np.abs(r), np.maximum(-r, 0.0)))
+        pi = np.where(diag < 0, np.maximum(pi + omega * r / np.where(diag < 0, diag, 1.0), 0.0), 0.0)
+        it += 1
+        if it >= min_iterations and err <= tolerance:
+            break
+    return pi, it, err
+
+
+def dfsph_step(x, v, xb, psi, mass, h, dt, a_np, p_warm, pv_warm, rho0=1000.0, max_error=0.05, max_error_v=0.1,
+               iterations=(2, 100), iterations_v=(1, 100), dt_tolerance=None):
+    """One DFSPH step (Bender & Koschier 2017) with static boundaries, for fluid at x, v:
+    the divergence solve on v (P = p dt, tau = 1, source -Drho/Dt, 0 for particles with fewer
+    than 20 fluid neighbours besides themselves), v* = v + dt a_np, the density solve (tau = dt^2,
+    source rho0 - rho*, rho* = rho + dt Drho/Dt(v*)), v' = v* + dt a^p, x' = x + dt v'.
+    pi = p / rho^2 throughout; a_np may be a function of the velocities after the divergence
+    solve (the viscosity's). The divergence tolerance is max_error_v % of rho0 per dt_tolerance.
+    Returns dict(x, v, p, pv, rho, iterations_v, iterations)."""
+    vb = np.zeros_like(xb)
+    rho = density(x, xb, psi, mass, h)
+    M, K = dfsph_operator(x, xb, psi, mass, h)
+    rho2 = rho**2
+    out = {"rho": rho}
+    # divergence solve
+    rate = density_rate(x, v, xb, vb, psi, mass, h)
+    count = within_support(x, x, h).sum(axis=1) - 1
+    source = np.where(count < 20, 0.0, -rate)
+    tol_v = max_error_v / 100 * rho0 / (dt_tolerance or dt)
+    if iterations_v[1] > 0:
+        pi_v, out["iterations_v"], _ = dfsph_jacobi(-(K @ M), source, pv_warm / rho2, tol_v, *iterations_v)
+        v = v - (M @ pi_v).reshape(-1, 3)
+        out["pv"] = pi_v * rho2
+    else:
+        out["iterations_v"], out["pv"] = 0, np.array(pv_warm, float)
+    # density solve
+    vstar = v + dt * (a_np(v) if callable(a_np) else a_np)
+    rho_star = rho + dt * density_rate(x, vstar, xb, vb, psi, mass, h)
+    pi, out["iterations"], _ = dfsph_jacobi(-dt * dt * (K @ M), rho0 - rho_star, p_warm / rho2,
+                                            max_error / 100 * rho0, *iterations)
+    out["v"] = vstar - dt * (M @ pi).reshape(-1, 3)
+    out["x"] = x + dt * out["v"]
+    out["p"] = pi * rho2
+    return out

@@ -77,6 +77,21 @@ def test_restored_floating_box_is_bit_exact(scheme):
     assert np.array_equal(ha[-len(hb):], hb)  # the whole per-step series after the restore
 
 
+@pytest.mark.parametrize("scene, particles, until", [("dam-break", 1000, 0.2), ("floating-box", 3000, 0.1)])
+def test_restored_dfsph_run_is_bit_exact_and_needs_its_warm_starts(scene, particles, until):
+    """pressure_solver = dfsph: the solves' warm starts (dfsph_p, dfsph_pv) are state. Restored,
+    the run continues bit for bit; restored with the density solve's warm start zeroed, it does
+    not (a checkpoint that forgot them would pass the first assert only by luck)."""
+    a, b, contacts = halves(itsph.Scene.builtin(scene, particles, pressure_solver="dfsph"), until)
+    assert contacts == 0 and equal(a, b)
+    assert a.stats["density_iterations"] == b.stats["density_iterations"] > 0
+
+    def cold(state):
+        state["dfsph_p"][:] = 0.0
+    c, d, _ = halves(itsph.Scene.builtin(scene, particles, pressure_solver="dfsph"), until, cold)
+    assert not equal(c, d)
+
+
 def test_one_ulp_in_one_position_changes_the_result():
     # under the individual scheme x is integrated from x_last (Algorithm 1 line 26): that is the state
     # (a 1-ulp change of a velocity may vanish below the ulp of x + dt v). Every particle's x_last is
@@ -184,7 +199,7 @@ def meta_with(arrays, **changes):
     (lambda a: {"id": a["id"].astype(np.float64)}, "'id' must have dtype uint32, got float64"),
     (lambda a: {"id": np.zeros_like(a["id"])}, "'id' must be a permutation"),
     (lambda a: {"nbr_indices": a["nbr_indices"] + 10**6}, "'nbr_indices' must be < 294"),
-    (lambda a: {"version": np.array(99)}, "'version' must be 2 (this itsph), got 99"),
+    (lambda a: {"version": np.array(99)}, "'version' must be 3 (this itsph), got 99"),
     (lambda a: {"meta": meta_with(a, version=2)}, "'meta.version' must be 1 (this itsph), got 2"),
     (lambda a: {"meta": None}, "missing the field 'meta'"),
     (lambda a: {"v": np.full_like(a["v"], np.nan)}, "'v' must be finite"),

@@ -32,6 +32,9 @@ def run(threads, path, scene, particles, scheme, until, settings):
     ("dam-break", 600, "individual", 0.05, 100, 0.3, {}),
     ("dam-break", 600, "individual", 0.05, 100, 0.3, {"neighbor_skin": 1.0}),  # Verlet lists, filtered in parallel
     ("floating-box", 600, "individual", 0.04, 20, 0.05, {}),  # a body: Bullet and Eqs. 12-14 in the loop
+    # DFSPH: the solves' average errors are summed in fixed blocks (their stops too)
+    ("dam-break", 4000, "global", 0.08, 20, 0.5, {"pressure_solver": "dfsph", "dfsph_max_error": 0.01}),
+    ("floating-box", 600, "global", 0.04, 8, 0.05, {"pressure_solver": "dfsph"}),
 ])
 def test_one_and_two_threads_agree_bit_for_bit(tmp_path, scene, particles, scheme, until, min_steps, min_speed,
                                                settings):

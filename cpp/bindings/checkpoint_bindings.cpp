@@ -95,14 +95,21 @@ void unpack(const py::dict& d, const char* key, Tuple members) {
 }
 
 template <class S>
-auto stats_int(S& s) { return std::tie(s.steps, s.boundary_corrections, s.evaluations, s.escaped); }
+auto stats_int(S& s) {
+    return std::tie(s.steps, s.boundary_corrections, s.evaluations, s.escaped, s.divergence_iterations,
+                    s.density_iterations);
+}
 template <class S>
 auto stats_real(S& s) { return std::tie(s.sim_time, s.max_density_error, s.active_fraction_sum, s.escaped_energy); }
 template <class R>
-auto report_int(R& r) { return std::tie(r.step, r.boundary_corrections, r.active, r.escaped); }
+auto report_int(R& r) {
+    return std::tie(r.step, r.boundary_corrections, r.active, r.escaped, r.divergence_solve.iterations,
+                    r.density_solve.iterations);
+}
 template <class R>
 auto report_real(R& r) {
-    return std::tie(r.t, r.dt, r.extrema.v_max, r.extrema.a_max, r.extrema.max_density_error, r.active_fraction);
+    return std::tie(r.t, r.dt, r.extrema.v_max, r.extrema.a_max, r.extrema.max_density_error, r.active_fraction,
+                    r.divergence_solve.error, r.density_solve.error);
 }
 
 }  // namespace

@@ -30,6 +30,10 @@ py::dict report_dict(const StepReport& r) {
     d["escaped"] = r.escaped;
     d["active"] = r.active;
     d["active_fraction"] = r.active_fraction;
+    d["divergence_iterations"] = r.divergence_solve.iterations;
+    d["divergence_error"] = r.divergence_solve.error;
+    d["density_iterations"] = r.density_solve.iterations;
+    d["density_error"] = r.density_solve.error;
     d["stage_s"] = stage_dict(r.stage_seconds);
     return d;
 }
@@ -160,6 +164,17 @@ void register_world(py::module_& m) {
         .def_property_readonly("boundary_count", [](const World& w) { return w.boundary().size(); })
         .def_property_readonly("positions", [](py::object self) { return vec3_view(self.cast<World&>().fluid().x, self, true); })
         .def_property_readonly("velocities", [](py::object self) { return vec3_view(self.cast<World&>().fluid().v, self, true); })
+        .def_property_readonly("dfsph_pressures", [](py::object self) {
+            const DfsphSolver* s = self.cast<World&>().dfsph();
+            static std::vector<Real> none;
+            return scalar_view(s ? const_cast<std::vector<Real>&>(s->pressure()) : none, self, false);
+        }, "pressure_solver = dfsph: p of the last density solve, the next one's warm start [Pa], (N,) (empty under wcsph)")
+        .def_property_readonly("dfsph_divergence_pressures", [](py::object self) {
+            const DfsphSolver* s = self.cast<World&>().dfsph();
+            static std::vector<Real> none;
+            return scalar_view(s ? const_cast<std::vector<Real>&>(s->divergence_pressure()) : none, self, false);
+        }, "pressure_solver = dfsph: P = p dt of the last divergence solve, the next one's warm start [Pa s], (N,) "
+           "(empty under wcsph)")
         .def_property_readonly("accelerations", [](py::object self) { return vec3_view(self.cast<World&>().fluid().a, self, false); })
         .def_property_readonly("densities", [](py::object self) { return scalar_view(self.cast<World&>().fluid().rho, self, false); })
         .def_property_readonly("pressures", [](py::object self) { return scalar_view(self.cast<World&>().fluid().p, self, false); })
@@ -258,6 +273,8 @@ void register_world(py::module_& m) {
             d["escaped_energy"] = s.escaped_energy;
             d["evaluations"] = s.evaluations;
             d["avg_active_fraction"] = s.avg_active_fraction();
+            d["divergence_iterations"] = s.divergence_iterations;
+            d["density_iterations"] = s.density_iterations;
             d["wall_s"] = s.wall_seconds();
             d["stage_s"] = stage_dict(s.stage_seconds);
             return d;

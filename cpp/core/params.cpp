@@ -55,6 +55,12 @@ const std::vector<std::string>& choice_names<Outflow>() {
     return names;
 }
 
+template <>
+const std::vector<std::string>& choice_names<PressureSolver>() {
+    static const std::vector<std::string> names = {"wcsph", "dfsph"};
+    return names;
+}
+
 std::string choice_list(const std::vector<std::string>& names) {
     std::string t;
     for (std::size_t k = 0; k < names.size(); ++k)
@@ -233,6 +239,23 @@ const std::vector<ParamInfo>& parameter_table() {
          "the simulation, counted in stats['escaped'], with its mass, when it left through the domain's top face "
          "over an open top; through another face, or at speed_of_sound or faster, or the fluid's mechanical "
          "energy up by half its initial potential range, a BlowUpError)"},
+        {"pressure_solver", &P::pressure_solver, "", none(),
+         "wcsph (p from ρ by the Tait equation, c bounds the step: lambda_c) or dfsph (divergence-free SPH, Bender "
+         "& Koschier 2017: p solved by relaxed Jacobi iterations so that Dρ/Dt = 0 and ρ = ρ0; the step is bound "
+         "by the flow alone, lambda_c unused; c only scales the viscosity and friction); dfsph needs summation "
+         "density and the constant or global scheme, and mirrors p_i at every boundary"},
+        {"dfsph_max_error", &P::dfsph_max_error, "%", above(0),
+         "dfsph: the density solve stops when the average compression is at most this percentage of ρ0"},
+        {"dfsph_max_error_v", &P::dfsph_max_error_v, "%", above(0),
+         "dfsph: the divergence solve stops when the average Dρ/Dt is at most this percentage of ρ0 per Δt"},
+        {"dfsph_min_iterations", &P::dfsph_min_iterations, "", count_from(1, nullptr),
+         "dfsph: density solve iterations at least"},
+        {"dfsph_max_iterations", &P::dfsph_max_iterations, "", count_from(1, nullptr),
+         "dfsph: density solve iterations at most"},
+        {"dfsph_min_iterations_v", &P::dfsph_min_iterations_v, "", count_from(0, nullptr),
+         "dfsph: divergence solve iterations at least"},
+        {"dfsph_max_iterations_v", &P::dfsph_max_iterations_v, "", count_from(0, nullptr),
+         "dfsph: divergence solve iterations at most (0: no divergence solve)"},
     };
     return table;
 }
@@ -266,6 +289,24 @@ void validate(const SimParams& p) {
                               [](bool SimParams::*) {}, [](auto) {}},
                    info.member);
     }
+    if (p.pressure_solver != PressureSolver::Dfsph) return;
+    const auto conflict = [](const std::string& field, const std::string& value, const std::string& rule) {
+        throw std::invalid_argument(field + " = '" + value + "' must not be used with pressure_solver = 'dfsph': " + rule);
+    };
+    if (p.density_model != DensityModel::Summation)
+        conflict("density_model", choice_name(p.density_model), "DFSPH solves for the summation density (Eq. 9)");
+    if (p.scheme != Scheme::Constant && p.scheme != Scheme::Global)
+        conflict("scheme", choice_name(p.scheme), "DFSPH runs under the constant and global schemes");
+    if (p.wall_pressure != WallPressure::Mirrored)
+        conflict("wall_pressure", choice_name(p.wall_pressure), "DFSPH mirrors p_i at the walls");
+    if (p.dfsph_min_iterations > p.dfsph_max_iterations)
+        throw std::invalid_argument("dfsph_min_iterations must be at most dfsph_max_iterations (" +
+                                    std::to_string(p.dfsph_max_iterations) + "), got " +
+                                    std::to_string(p.dfsph_min_iterations));
+    if (p.dfsph_min_iterations_v > p.dfsph_max_iterations_v)
+        throw std::invalid_argument("dfsph_min_iterations_v must be at most dfsph_max_iterations_v (" +
+                                    std::to_string(p.dfsph_max_iterations_v) + "), got " +
+                                    std::to_string(p.dfsph_min_iterations_v));
 }
 
 }  // namespace itsph

@@ -73,6 +73,12 @@ enum class ViscosityModel {
     Laminar,     ///< + ν ∇²v with the kinematic viscosity ν (Morris et al. 1997), on every pair
 };
 
+/// How the pressure forces are found (sph/pressure_solver.hpp).
+enum class PressureSolver {
+    Wcsph,  ///< weakly compressible: p from ρ by the Tait equation (Becker & Teschner 2007)
+    Dfsph,  ///< divergence-free SPH: p solved so that ρ = ρ0 and Dρ/Dt = 0 (Bender & Koschier 2015, 2017)
+};
+
 /// What happens to a fluid particle that ends a step outside the domain (world/outflow.hpp).
 enum class Outflow {
     Error,   ///< a BlowUpError, wherever it left
@@ -100,6 +106,8 @@ template <>
 const std::vector<std::string>& choice_names<ViscosityModel>();  ///< "artificial" | "laminar"
 template <>
 const std::vector<std::string>& choice_names<Outflow>();  ///< "error" | "remove"
+template <>
+const std::vector<std::string>& choice_names<PressureSolver>();  ///< "wcsph" | "dfsph"
 
 template <class E>
 std::string choice_name(E e) {
@@ -183,6 +191,20 @@ struct SimParams {
     Real support_factor = 2;
     /// error: the domain's faces catch every runaway particle, as before the setting existed.
     Outflow outflow = Outflow::Error;
+    /// wcsph: nothing WCSPH did before the setting existed moves.
+    PressureSolver pressure_solver = PressureSolver::Wcsph;
+    /// The average density error the density solve stops at, in % of ρ0: 0.05, the peer
+    /// harness's maxError (SPlisHSPlasH's own default is 0.01).
+    Real dfsph_max_error = 0.05;
+    /// The average divergence error the divergence solve stops at, in % of ρ0 per Δt:
+    /// 0.1, SPlisHSPlasH's maxErrorV.
+    Real dfsph_max_error_v = 0.1;
+    /// Iteration bounds of the density solve (SPlisHSPlasH: 2 and 100).
+    int dfsph_min_iterations = 2;
+    int dfsph_max_iterations = 100;
+    /// Iteration bounds of the divergence solve (SPlisHSPlasH: 1 and 100; 0 and 0: no divergence solve).
+    int dfsph_min_iterations_v = 1;
+    int dfsph_max_iterations_v = 100;
 
     Real spacing() const { return 2 * particle_radius; }        ///< d [m]
     Real support() const { return support_factor * spacing(); }  ///< h [m]
@@ -209,7 +231,8 @@ struct ParamRule {
 using ParamMember = std::variant<Real SimParams::*, int SimParams::*, bool SimParams::*, Vec3 SimParams::*,
                                  Scheme SimParams::*, DensityModel SimParams::*, DensityDiffusion SimParams::*,
                                  InitialPressure SimParams::*, WallPressure SimParams::*, KernelKind SimParams::*,
-                                 ViscosityModel SimParams::*, Outflow SimParams::*, BoundaryFrictionModel SimParams::*>;
+                                 ViscosityModel SimParams::*, Outflow SimParams::*, BoundaryFrictionModel SimParams::*,
+                                 PressureSolver SimParams::*>;
 
 /// The type of the field a member pointer names: MemberType<DensityModel SimParams::*> is DensityModel.
 template <class M>
@@ -274,7 +297,9 @@ void apply_scheme_defaults(SimParams& p, Scheme s);
 void apply_density_model_defaults(SimParams& p);
 
 /// Throws std::invalid_argument naming the first field (in table order) out of its
-/// rule, its value and the rule: "dt_max must be finite and > 0 [s], got -1".
+/// rule, its value and the rule: "dt_max must be finite and > 0 [s], got -1"; then the
+/// rules between fields (pressure_solver = dfsph: summation density, constant or global
+/// scheme, no extrapolated walls; each minimum iteration count at most its maximum).
 void validate(const SimParams& p);
 
 }  // namespace itsph

@@ -19,6 +19,7 @@ WorldCheckpoint World::save_checkpoint() const {
     c.report = m_report;
     save_fields(m_fluid, c.fields);
     m_scheme->save(c.fields);
+    if (m_dfsph) m_dfsph->save(c.fields);
     c.fields.push_back(NamedField{"body_particle_x", body_rows(m_boundary.x, m_boundary.static_count)});
     c.fields.push_back(NamedField{"body_particle_v", body_rows(m_boundary.v, m_boundary.static_count)});
     if (m_bodies) c.bodies = m_bodies->save();
@@ -48,6 +49,7 @@ void World::restore_checkpoint(const WorldCheckpoint& c) {
         seen[id[i]] = 1;
     }
     m_scheme->check(c.fields, n);
+    if (m_dfsph) m_dfsph->check(c.fields, n);
     const std::size_t dynamic = m_boundary.size() - m_boundary.static_count;
     for (const char* name : {"body_particle_x", "body_particle_v"}) {
         check_rows(field_of<Vec3>(c.fields, name), dynamic, name);
@@ -72,6 +74,7 @@ void World::restore_checkpoint(const WorldCheckpoint& c) {
     // Then copy, element-wise: the arrays keep their addresses (NumPy views stay valid).
     restore_fields(m_fluid, c.fields);
     m_scheme->restore(c.fields);
+    if (m_dfsph) m_dfsph->restore(c.fields);
     const auto& bx = field_of<Vec3>(c.fields, "body_particle_x");
     const auto& bv = field_of<Vec3>(c.fields, "body_particle_v");
     const auto offset = static_cast<std::ptrdiff_t>(m_boundary.static_count);

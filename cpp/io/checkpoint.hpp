@@ -3,7 +3,7 @@
 // A World is rebuilt from its settings and scene (the immutable part: boundary
 // particles, Akinci volumes, grids, the Bullet world's static bodies), then given a
 // WorldCheckpoint: every per-particle array of the fluid in its current row order
-// (ids and the individual-stepping state included), the clock and the run totals,
+// (ids, the individual-stepping state and the DFSPH warm starts included), the clock and the run totals,
 // the persistent neighbour lists of the individual scheme (inactive particles keep
 // the lists of their last update, so results depend on them), the positions and
 // velocities of the bodies' boundary particles, and each Bullet body as Bullet holds
@@ -19,7 +19,9 @@
 namespace itsph {
 
 struct WorldCheckpoint {
-    static constexpr int kVersion = 2;  ///< the layout below; bumped on any change (2: escaped particles)
+    /// The layout below; bumped on any change (2: escaped particles; 3: the pressure_solve stage,
+    /// the DFSPH warm starts and iteration counts).
+    static constexpr int kVersion = 3;
     Real time = 0;                      ///< t [s]
     RunStats stats;                     ///< totals so far (stats.steps drives the reorder schedule)
     StepReport report;                  ///< the last step's report

@@ -87,10 +87,12 @@ void BodyCoupling::extrapolate_pressures(const FluidState& fluid, BoundarySet& b
     });
 }
 
-void BodyCoupling::compute_forces(const FluidState& fluid, BoundarySet& bs) const {
+void BodyCoupling::compute_forces(const FluidState& fluid, BoundarySet& bs, bool with_pressure) const {
     const SmoothingKernel& W = m_constants.kernel;
     const AkinciTerms akinci = m_constants.akinci_terms();
-    const BoundaryPressure pressure = m_constants.boundary_pressure(bs);
+    // Without the pressure every pair carries p̃ = 0: the mirror of p_i = 0.
+    const BoundaryPressure pressure =
+        with_pressure ? m_constants.boundary_pressure(bs) : BoundaryPressure(nullptr, nullptr, bs.static_count);
     const Real m = m_constants.mass;
     parallel_for(m_rows.size(), [&](std::size_t r) {
         const Index k = m_rows[r];
@@ -100,11 +102,31 @@ void BodyCoupling::compute_forces(const FluidState& fluid, BoundarySet& bs) cons
             const Vec3 xik = fluid.x[i] - bs.x[k];
             const Real rhoi = fluid.rho[i];
             const Real vx = (fluid.v[i] - bs.v[k]).dot(xik);
-            const Real coeff = akinci_pair_coefficient(pressure.pr2(k, fluid.p[i] / (rhoi * rhoi), rhoi), rhoi, vx,
-                                                       xik.squaredNorm(), akinci);
+            const Real pi_rho2 = with_pressure ? fluid.p[i] / (rhoi * rhoi) : Real(0);
+            const Real coeff =
+                akinci_pair_coefficient(pressure.pr2(k, pi_rho2, rhoi), rhoi, vx, xik.squaredNorm(), akinci);
             f += (m * coeff) * W.grad_w(xik);
         }
         bs.force[r] = bs.psi[k] * f;
+    });
+}
+
+void BodyCoupling::add_pressure_forces(const FluidState& fluid, BoundarySet& bs, const std::vector<Real>& p) const {
+    const SmoothingKernel& W = m_constants.kernel;
+    const AkinciTerms akinci = m_constants.akinci_terms();
+    const Real m = m_constants.mass;
+    parallel_for(m_rows.size(), [&](std::size_t r) {
+        const Index k = m_rows[r];
+        Vec3 f = Vec3::Zero();
+        for (Index n = m_fluid_nbrs.begin(r); n < m_fluid_nbrs.end(r); ++n) {
+            const Index i = m_fluid_nbrs.indices[n];
+            const Vec3 xik = fluid.x[i] - bs.x[k];
+            const Real rhoi = fluid.rho[i];
+            // The pair term with no approach (v·x = 0): its pressure part k_b p_i/ρ_i² alone.
+            const Real coeff = akinci_pair_coefficient(p[i] / (rhoi * rhoi), rhoi, 0, xik.squaredNorm(), akinci);
+            f += (m * coeff) * W.grad_w(xik);
+        }
+        bs.force[r] += bs.psi[k] * f;
     });
 }
 

@@ -292,13 +292,15 @@ struct RowStart {
 template <class PRho2>
 void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
                         const NeighborList& boundary_nbrs, const std::vector<Index>* rows, const WcsphConstants& k,
-                        PRho2&& pr2, Real* rate) {
+                        PRho2&& pr2, Real* rate, bool with_pressure) {
     const SmoothingKernel& W = k.kernel;
     const KernelTerms K(W);
     (void)K;
     const ViscosityTerms& viscosity = k.viscosity;
     const AkinciTerms akinci = k.akinci_terms();
-    const BoundaryPressure boundary_pressure = k.boundary_pressure(boundary);
+    // Without the pressure every pair carries p̃ = 0: the mirror of p_i = 0.
+    const BoundaryPressure boundary_pressure =
+        with_pressure ? k.boundary_pressure(boundary) : BoundaryPressure(nullptr, nullptr, boundary.static_count);
     const bool normal_friction = k.normal_friction;  // Π_ik on (v_ik·n_k) n_k at the static particles
     if (normal_friction && boundary.normal.size() != boundary.static_count)
         throw std::logic_error("boundary_friction_model = normal needs a normal per static boundary particle");
@@ -307,7 +309,7 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
         const Index i = row.i;
         const Vec3 xi = row.xi, vi = row.vi;
         const Real rhoi = row.rhoi;
-        const Real pi_rho2 = fluid.p[i] / (rhoi * rhoi);
+        const Real pi_rho2 = with_pressure ? fluid.p[i] / (rhoi * rhoi) : Real(0);
         Vec3 a_fluid = Vec3::Zero();  // Σ_j (...) ∇W_ij, times −m below
         Vec3 a_laminar = Vec3::Zero();  // laminar model: Σ_j (...) v_ij, times m below (sph/viscosity.hpp)
         Real rate_fluid = 0, rate_boundary = 0;  // with rate: Σ_j v_ij·∇W_ij, Σ_k Ψ_k v_ik·∇W_ik
@@ -391,14 +393,19 @@ void accelerations_impl(FluidState& fluid, const BoundarySet& boundary, const Ne
 
 void compute_accelerations(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
                            const NeighborList& boundary_nbrs, const std::vector<Index>* rows,
-                           const WcsphConstants& k, std::vector<Real>* rate) {
+                           const WcsphConstants& k, std::vector<Real>* rate, bool with_pressure) {
+    if (rate) rate->resize(fluid_nbrs.rows());
+    if (!with_pressure) {
+        accelerations_impl(fluid, boundary, fluid_nbrs, boundary_nbrs, rows, k, [](Index) { return Real(0); },
+                           rate ? rate->data() : nullptr, false);
+        return;
+    }
     // p_j / ρ_j² once per particle instead of once per pair (the same value); O(N)
     // divisions, against some 40 per evaluated row.
     std::vector<Real> p_rho2(fluid.size());
     parallel_for(fluid.size(), [&](std::size_t j) { p_rho2[j] = fluid.p[j] / (fluid.rho[j] * fluid.rho[j]); });
-    if (rate) rate->resize(fluid_nbrs.rows());
     accelerations_impl(fluid, boundary, fluid_nbrs, boundary_nbrs, rows, k, [&](Index j) { return p_rho2[j]; },
-                       rate ? rate->data() : nullptr);
+                       rate ? rate->data() : nullptr, true);
 }
 
 void compute_density_rates(const FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,

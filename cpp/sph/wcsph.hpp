@@ -80,10 +80,12 @@ void compute_density_pressure(FluidState& fluid, const BoundarySet& boundary, co
 /// a of the particles in `rows` (all when null), Eqs. 5, 10, 11, viscosity, gravity. With
 /// `rate`, in the same pass, compute_density_rates' sums without diffusion from the same x,
 /// v (the summation model's dρ/dt of individual stepping, which is taken from v(t)), row r
-/// to (*rate)[r], bit for bit those of compute_density_rates.
+/// to (*rate)[r], bit for bit those of compute_density_rates. Without `with_pressure`, the
+/// non-pressure accelerations alone (p = 0 in every pair: viscosity, friction, gravity), the
+/// part DFSPH takes before it solves for the pressure (sph/dfsph.hpp).
 void compute_accelerations(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
                            const NeighborList& boundary_nbrs, const std::vector<Index>* rows,
-                           const WcsphConstants& k, std::vector<Real>* rate = nullptr);
+                           const WcsphConstants& k, std::vector<Real>* rate = nullptr, bool with_pressure = true);
 
 /// The continuity equation (Eq. 1) of the particles in `rows` (all when null), row r to drho[r]:
 ///   dρ_i/dt = Σ_j m (v_i − v_j)·∇W_ij + Σ_k Ψ_k (v_i − v_k)·∇W_ik + D_i

@@ -9,20 +9,22 @@ Real GlobalScheme::step(World& w, Real max_dt) {
     Real dt = 0;
     w.timed(Stage::Grid, [&] { w.build_grid(); });                     // 1. grid, counting sort in Z-order
     w.timed(Stage::NeighborLists, [&] { w.find_neighbors(nullptr); });  // 2. fluid, boundary, body neighbours
-    w.timed(Stage::DensityPressure, [&] {                              // 3. ρ (Eq. 9), p (Tait), p_k
-        w.compute_density_pressure(nullptr);
+    w.timed(Stage::DensityPressure, [&] {                              // 3. ρ (Eq. 9), p (Tait), p_k;
+        w.compute_density_pressure(nullptr);                           //    DFSPH: α, the divergence solve
         w.compute_body_pressures();
+        w.solve_divergence();
     });
     w.timed(Stage::Accelerations, [&] {                                // 4. dv/dt (Eqs. 5, 10, 11), Eq. 12
-        w.compute_accelerations(nullptr);
+        w.compute_accelerations(nullptr);                              //    (DFSPH: the non-pressure part)
         w.compute_body_forces();
     });
     w.timed(Stage::TimeStep, [&] {                                     // 5. Δt (constant or Eq. 19)
         w.update_extrema();
         dt = choose_dt(w, max_dt);
     });
-    w.timed(Stage::RigidBodies, [&] { w.advance_bodies(dt); });         // 6. Eqs. 13–14, Bullet by Δt
-    w.timed(Stage::Integrate, [&] {                                    // 7. v, ρ, x (Eqs. 23, 1, 24; Δt' = Δt)
+    w.timed(Stage::PressureSolve, [&] { w.solve_pressure(dt); });      // 6. DFSPH: the density solve
+    w.timed(Stage::RigidBodies, [&] { w.advance_bodies(dt); });         // 7. Eqs. 13–14, Bullet by Δt
+    w.timed(Stage::Integrate, [&] {                                    // 8. v, ρ, x (Eqs. 23, 1, 24; Δt' = Δt)
         FluidState& f = w.fluid();
         parallel_for(f.size(), [&](std::size_t i) { f.v[i] += dt * f.a[i]; });  // Eq. 23
         const bool continuity = w.density_is_state();

@@ -19,7 +19,9 @@ Real condition_dt(const SimParams& p, Real v, Real a) {
 
 Real capped_condition_dt(const SimParams& p, Real v, Real a) {
     Real dt = std::min(condition_dt(p, v, a), p.dt_max);
-    if (p.lambda_c > 0) dt = std::min(dt, p.lambda_c * p.support() / p.speed_of_sound);
+    // The acoustic bound is the weakly compressible solver's: DFSPH's step is bound by the flow alone.
+    if (p.lambda_c > 0 && p.pressure_solver == PressureSolver::Wcsph)
+        dt = std::min(dt, p.lambda_c * p.support() / p.speed_of_sound);
     return dt;
 }
 

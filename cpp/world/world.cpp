@@ -19,6 +19,7 @@ const char* stage_name(Stage s) {
         case Stage::DensityPressure: return "density_pressure";
         case Stage::Accelerations: return "accelerations";
         case Stage::TimeStep: return "time_step";
+        case Stage::PressureSolve: return "pressure_solve";
         case Stage::RigidBodies: return "rigid_bodies";
         case Stage::Integrate: return "integrate";
         case Stage::Count: break;
@@ -134,6 +135,10 @@ void World::init_boundary(std::vector<Vec3> xb) {
         for (std::size_t k = 0; k < m_wall_rows.size(); ++k) m_wall_rows[k] = static_cast<Index>(k);
     }
     m_scheme = make_scheme(m_params, m_fluid.x, m_fluid.v);
+    if (m_params.pressure_solver == PressureSolver::Dfsph) {
+        m_dfsph = std::make_unique<DfsphSolver>(m_params, m_constants);
+        m_dfsph->resize(m_fluid.size());
+    }
 }
 
 const IndividualState* World::individual_state() const {
@@ -158,6 +163,8 @@ void World::step(Real max_dt) {
     m_stats.max_density_error = std::max(m_stats.max_density_error, m_report.extrema.max_density_error);
     m_stats.evaluations += m_report.active;
     m_stats.active_fraction_sum += m_report.active_fraction;
+    m_stats.divergence_iterations += m_report.divergence_solve.iterations;
+    m_stats.density_iterations += m_report.density_solve.iterations;
     log_bodies();
 }
 
@@ -220,6 +227,7 @@ void World::permute_fluid() {
     const std::vector<Index> order = m_fluid_grid->locality_order();
     m_fluid.permute(order);
     m_scheme->permute(order);
+    if (m_dfsph) m_dfsph->permute(order);
     m_fluid_grid->renumber(order);
 }
 
@@ -283,6 +291,7 @@ void World::compute_density_pressure(const std::vector<Index>* rows) {
 }
 
 void World::compute_body_pressures() {
+    if (m_dfsph) return;  // DFSPH mirrors p_i at every boundary
     if (m_bodies) m_bodies->extrapolate_pressures(m_fluid, m_boundary);
     if (!m_constants.extrapolate_wall_pressure) return;
     parallel_for(m_wall_rows.size(), [&](std::size_t k) {  // the static particles are rows 0 .. static_count − 1
@@ -291,8 +300,24 @@ void World::compute_body_pressures() {
     });
 }
 
+void World::solve_divergence() {
+    if (!m_dfsph) return;
+    m_dfsph->compute_factors(m_fluid, m_boundary, m_fluid_nbrs, m_boundary_nbrs);
+    // The tolerance is per Δt: the last step's (the first step's: dt_max, or dt_fixed).
+    const Real dt = m_report.dt > 0 ? m_report.dt
+                                    : (m_params.scheme == Scheme::Constant ? m_params.dt_fixed : m_params.dt_max);
+    m_report.divergence_solve = m_dfsph->solve_divergence(m_fluid, m_boundary, m_fluid_nbrs, m_boundary_nbrs, dt);
+}
+
 void World::compute_accelerations(const std::vector<Index>* rows, std::vector<Real>* rate) {
-    itsph::compute_accelerations(m_fluid, m_boundary, m_fluid_nbrs, m_boundary_nbrs, rows, m_constants, rate);
+    itsph::compute_accelerations(m_fluid, m_boundary, m_fluid_nbrs, m_boundary_nbrs, rows, m_constants, rate,
+                                 /*with_pressure=*/!m_dfsph);
+}
+
+void World::solve_pressure(Real dt) {
+    if (!m_dfsph) return;
+    m_report.density_solve = m_dfsph->solve_density(m_fluid, m_boundary, m_fluid_nbrs, m_boundary_nbrs, dt);
+    if (m_bodies) m_bodies->add_pressure_forces(m_fluid, m_boundary, m_dfsph->body_pressure(dt));
 }
 
 void World::compute_density_rates(const std::vector<Index>* rows, std::vector<Real>& drho) const {
@@ -300,7 +325,7 @@ void World::compute_density_rates(const std::vector<Index>* rows, std::vector<Re
 }
 
 void World::compute_body_forces() {
-    if (m_bodies) m_bodies->compute_forces(m_fluid, m_boundary);
+    if (m_bodies) m_bodies->compute_forces(m_fluid, m_boundary, /*with_pressure=*/!m_dfsph);
 }
 
 Real World::body_cfl_dt() const {
@@ -343,6 +368,7 @@ void World::remove_escaped() {
     m_stats.escaped_energy += m_constants.mass * energy;
     m_fluid.permute(kept);
     m_scheme->keep(kept);
+    if (m_dfsph) m_dfsph->permute(kept);
     // Everything else that holds fluid indices is rebuilt at the next step: the grid and the
     // Verlet candidates (marked as not built), this step's lists (emptied here).
     m_fluid_verlet.clear();

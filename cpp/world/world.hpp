@@ -23,13 +23,14 @@
 #include "scenes/scene_setup.hpp"
 #include "stepping/scheme.hpp"
 #include "stepping/time_stepping.hpp"
+#include "sph/dfsph.hpp"
 #include "sph/wcsph.hpp"
 #include "world/outflow.hpp"
 
 namespace itsph {
 
 /// The stages of one step; their timers are what the bench prints.
-enum class Stage : int { Grid, NeighborLists, DensityPressure, Accelerations, TimeStep, RigidBodies, Integrate, Count };
+enum class Stage : int { Grid, NeighborLists, DensityPressure, Accelerations, TimeStep, PressureSolve, RigidBodies, Integrate, Count };
 constexpr int kStageCount = static_cast<int>(Stage::Count);
 const char* stage_name(Stage s);
 
@@ -45,6 +46,8 @@ struct StepReport {
     std::uint64_t escaped = 0;      ///< fluid particles taken out (outflow = remove)
     std::size_t active = 0;         ///< particles whose density and forces were evaluated
     Real active_fraction = 0;       ///< active / fluid particles [-]
+    SolveReport divergence_solve;   ///< pressure_solver = dfsph: the divergence solve's iterations and error
+    SolveReport density_solve;      ///< pressure_solver = dfsph: the density solve's iterations and error
     StageSeconds stage_seconds{};   ///< wall time per stage [s]
 };
 
@@ -58,6 +61,8 @@ struct RunStats {
     Real escaped_energy = 0;        ///< their mechanical energy when they left, ½ m v² − m g·x [J]
     std::uint64_t evaluations = 0;  ///< density and force evaluations, summed over steps
     Real active_fraction_sum = 0;   ///< Σ over steps of the active fraction
+    std::uint64_t divergence_iterations = 0;  ///< pressure_solver = dfsph: divergence solve iterations, summed
+    std::uint64_t density_iterations = 0;     ///< pressure_solver = dfsph: density solve iterations, summed
     Real avg_active_fraction() const { return steps ? active_fraction_sum / static_cast<Real>(steps) : 0; }
     StageSeconds stage_seconds{};   ///< wall time per stage [s]
     Real avg_dt() const { return steps ? sim_time / static_cast<Real>(steps) : 0; }
@@ -109,9 +114,11 @@ class World {
     /// 3. p_k of the body particles (with extrapolate_body_pressure; no-op without bodies) and
     ///    of the static walls' (with wall_pressure = extrapolated), Adami et al. 2012
     void compute_body_pressures();
-    /// 4. Eqs. 5, 10, 11, viscosity, gravity for `rows`
+    /// 3. pressure_solver = dfsph: the DFSPH factors and the divergence solve on v (no-op under wcsph)
+    void solve_divergence();
+    /// 4. Eqs. 5, 10, 11, viscosity, gravity for `rows`; under dfsph without the pressure terms
     void compute_accelerations(const std::vector<Index>* rows = nullptr, std::vector<Real>* rate = nullptr);
-    /// 7. dρ/dt (Eq. 1 and the density diffusion) of `rows` (all when null) from the current
+    /// 8. dρ/dt (Eq. 1 and the density diffusion) of `rows` (all when null) from the current
     ///    x, v, ρ over this step's lists; the schemes call it after their velocity update
     void compute_density_rates(const std::vector<Index>* rows, std::vector<Real>& drho) const;
     /// 4. Eq. 12 on every body particle (no-op without bodies)
@@ -122,9 +129,12 @@ class World {
     Real body_cfl_dt() const;
     /// 5. individual schemes: line 17 with moving boundary neighbours
     void wake_near_bodies(std::vector<Real>& individual_dt) const;
-    /// 6. Eqs. 13–14, Bullet by dt, body particles follow (no-op without bodies)
+    /// 6. pressure_solver = dfsph: the density solve for the step dt, its pressure acceleration
+    ///    added to a, and both solves' pressure forces added to the bodies' (no-op under wcsph)
+    void solve_pressure(Real dt);
+    /// 7. Eqs. 13–14, Bullet by dt, body particles follow (no-op without bodies)
     void advance_bodies(Real dt);
-    /// 7. For every particle: move(i) (the scheme's Euler step), then the non-penetration
+    /// 8. For every particle: move(i) (the scheme's Euler step), then the non-penetration
     ///    guard (restart(i) for each particle it put back) and the blow-up check; then, with
     ///    outflow = remove, the escaped particles taken out and the energy bound checked.
     template <class Move, class Restart>
@@ -156,6 +166,8 @@ class World {
     const IndividualState* individual_state() const;
     /// The binned scheme's bins (null under the other schemes).
     const BinState* bin_state() const;
+    /// The DFSPH solver (null under pressure_solver = wcsph).
+    const DfsphSolver* dfsph() const { return m_dfsph.get(); }
     Real time() const { return m_time; }
     std::uint64_t step_count() const { return m_stats.steps; }
     const StepReport& last_report() const { return m_report; }
@@ -225,6 +237,7 @@ class World {
     NeighborList m_wall_nbrs;                    ///< the fluid neighbours of every static boundary particle
     std::unique_ptr<BodyCoupling> m_bodies;      ///< null without dynamic bodies
     std::unique_ptr<SteppingScheme> m_scheme;
+    std::unique_ptr<DfsphSolver> m_dfsph;        ///< null under pressure_solver = wcsph
     std::vector<Real> m_body_log;                ///< rows of kBodyLogColumns not yet taken
     bool m_record_body_log = true;
     Real m_time = 0;

@@ -98,6 +98,54 @@ class SimParams:
     def density_model(self, arg1: str) -> None:
         ...
     @property
+    def dfsph_max_error(self) -> float:
+        """
+        dfsph: the density solve stops when the average compression is at most this percentage of ρ0 [%]
+        """
+    @dfsph_max_error.setter
+    def dfsph_max_error(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def dfsph_max_error_v(self) -> float:
+        """
+        dfsph: the divergence solve stops when the average Dρ/Dt is at most this percentage of ρ0 per Δt [%]
+        """
+    @dfsph_max_error_v.setter
+    def dfsph_max_error_v(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def dfsph_max_iterations(self) -> int:
+        """
+        dfsph: density solve iterations at most
+        """
+    @dfsph_max_iterations.setter
+    def dfsph_max_iterations(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def dfsph_max_iterations_v(self) -> int:
+        """
+        dfsph: divergence solve iterations at most (0: no divergence solve)
+        """
+    @dfsph_max_iterations_v.setter
+    def dfsph_max_iterations_v(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def dfsph_min_iterations(self) -> int:
+        """
+        dfsph: density solve iterations at least
+        """
+    @dfsph_min_iterations.setter
+    def dfsph_min_iterations(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def dfsph_min_iterations_v(self) -> int:
+        """
+        dfsph: divergence solve iterations at least
+        """
+    @dfsph_min_iterations_v.setter
+    def dfsph_min_iterations_v(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
     def dt_fixed(self) -> float:
         """
         Δt of the constant scheme [s]
@@ -216,6 +264,14 @@ class SimParams:
         """
     @particle_radius.setter
     def particle_radius(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def pressure_solver(self) -> str:
+        """
+        wcsph (p from ρ by the Tait equation, c bounds the step: lambda_c) or dfsph (divergence-free SPH, Bender & Koschier 2017: p solved by relaxed Jacobi iterations so that Dρ/Dt = 0 and ρ = ρ0; the step is bound by the flow alone, lambda_c unused; c only scales the viscosity and friction); dfsph needs summation density and the constant or global scheme, and mirrors p_i at every boundary
+        """
+    @pressure_solver.setter
+    def pressure_solver(self, arg1: str) -> None:
         ...
     @property
     def reorder_every(self) -> int:
@@ -614,6 +670,16 @@ class World:
     def density_rate(self) -> numpy.ndarray:
         """
         (N,) dρ/dt at each particle's last update [kg/m^3/s] (individual scheme; empty otherwise)
+        """
+    @property
+    def dfsph_divergence_pressures(self) -> numpy.ndarray:
+        """
+        pressure_solver = dfsph: P = p dt of the last divergence solve, the next one's warm start [Pa s], (N,) (empty under wcsph)
+        """
+    @property
+    def dfsph_pressures(self) -> numpy.ndarray:
+        """
+        pressure_solver = dfsph: p of the last density solve, the next one's warm start [Pa], (N,) (empty under wcsph)
         """
     @property
     def domain(self) -> Box:

@@ -1,0 +1,138 @@
+// itsph — divergence-free SPH (Bender & Koschier 2015, 2017): the pressure solved, not
+// stated. Used with SimParams::pressure_solver = dfsph.
+//
+// With π_i = p_i/ρ_i², the pressure acceleration is the symmetric form of Eq. 5 with the
+// Akinci boundary term of Eq. 10 (k_b = 2, p_i mirrored onto every boundary particle):
+//   a^p_i = − Σ_j m (π_i + π_j) ∇W_ij − 2 π_i Σ_k Ψ_k ∇W_ik
+// and the rate of density change of Eq. 1 is
+//   Dρ_i/Dt = Σ_j m (v_i − v_j)·∇W_ij + Σ_k Ψ_k (v_i − v_k)·∇W_ik.
+// Both solves ask that a^p applied over the step cancel a source s_i:
+//   (A π)_i = τ [ a^p_i·D_i − Σ_j m a^p_j·∇W_ij ],   D_i = Σ_j m ∇W_ij + Σ_k Ψ_k ∇W_ik,
+//   density solve:    τ = Δt²,  s_i = ρ0 − ρ*_i,  ρ*_i = ρ_i + Δt Dρ_i/Dt(v*)
+//   divergence solve: τ = 1 on P = p Δt [Pa s], s_i = −Dρ_i/Dt(v) (0 below 20 neighbours)
+// with π ≥ 0 (no tension): a complementarity problem — a particle under pressure ends at its
+// target, one without may end below it (expanded) — solved by projected, relaxed Jacobi
+// iterations, ω = 0.5, π_i ← max(π_i − ω (s_i − (A π)_i) / (−A_ii), 0), on the diagonal of A,
+// the DFSPH factor:
+//   −A_ii / τ = (D_i + Σ_k Ψ_k ∇W_ik)·D_i + Σ_j m² |∇W_ij|²
+// (0 for a particle without neighbours: it is skipped). SPlisHSPlasH instead clamps the source,
+// s_i = ρ0 − max(ρ*_i, ρ0): an expanded particle then resists any compression from where it
+// is, so a fluid that overshoots once never settles back (a tank at rest measured rising 7 cm
+// in 0.8 s); the projection lets it fall back to ρ0. Each solve stops on the average error of
+// that complementarity over the fluid — |residual| under pressure, the compression left
+// without — at most dfsph_max_error % of ρ0 (per Δt for the divergence), between its
+// iteration bounds.
+// Warm starts: the density solve starts from the last step's p [Pa], the divergence solve
+// from the last P [Pa s]; neither depends on Δt, so a changed Δt keeps them valid.
+//
+// The gradients ∇W_ij of the step's lists are computed once per step (compute_factors) and
+// reused by every iteration: an iteration is two passes over the fluid pairs and none over
+// the boundary pairs, whose sums are per particle (B_i = Σ_k Ψ_k ∇W_ik).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/fields.hpp"
+#include "neighbors/neighbor_grid.hpp"
+#include "sph/boundary.hpp"
+#include "sph/fluid_state.hpp"
+#include "sph/wcsph.hpp"
+
+namespace itsph {
+
+/// What one solve did.
+struct SolveReport {
+    std::uint32_t iterations = 0;  ///< Jacobi iterations
+    Real error = 0;                ///< the average error it stopped at, in % of ρ0 (divergence: per Δt)
+};
+
+class DfsphSolver {
+   public:
+    DfsphSolver(const SimParams& params, const WcsphConstants& constants);
+
+    /// ∇W_ij and Ψ_k ∇W_ik of the lists, D_i, B_i and the diagonal of A, at the current x.
+    void compute_factors(const FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
+                         const NeighborList& boundary_nbrs);
+    /// The divergence solve on v: v += a^p(P). `dt` is the tolerance's Δt (the last step's).
+    SolveReport solve_divergence(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
+                                 const NeighborList& boundary_nbrs, Real dt);
+    /// The density solve for the step dt: a += a^p(p) with v* = v + Δt a (a: the non-pressure
+    /// acceleration); fluid.p becomes the solved p.
+    SolveReport solve_density(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
+                              const NeighborList& boundary_nbrs, Real dt);
+    /// The pressure whose mirrored Eq. 12 pushes the bodies as the two solves pushed the fluid
+    /// over the step dt: p_i + P_i / dt [Pa], (N,).
+    const std::vector<Real>& body_pressure(Real dt);
+
+    /// The warm starts: last density-solve pressure p [Pa] and divergence-solve P [Pa s], (N,).
+    const std::vector<Real>& pressure() const { return m_p; }
+    const std::vector<Real>& divergence_pressure() const { return m_pv; }
+
+    // The hooks of a per-particle state (as the schemes'): reordering, removal, checkpoints.
+    void resize(std::size_t n);
+    void permute(const std::vector<Index>& order);
+    void save(FieldSet& out) const;
+    void check(const FieldSet& in, std::size_t particles) const;
+    void restore(const FieldSet& in);
+
+   private:
+    /// Relaxed Jacobi on (A π) = s with factor τ; returns the report; π in m_pi, a^p in m_ap.
+    SolveReport iterate(const NeighborList& fluid_nbrs, Real tau, Real tolerance, int min_iterations,
+                        int max_iterations);
+    /// a^p of every particle from m_pi.
+    void pressure_accelerations(const NeighborList& fluid_nbrs);
+    /// Dρ_i/Dt of every particle from the velocities `v` (fluid) and the boundary's.
+    void density_rates(const std::vector<Vec3>& v, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
+                       const NeighborList& boundary_nbrs, std::vector<Real>& rate) const;
+
+    Real m_mass;         ///< m [kg]
+    Real m_rest_density; ///< ρ0 [kg/m^3]
+    const SimParams& m_params;
+    const WcsphConstants& m_constants;
+    // Per step (rebuilt by compute_factors; not state)
+    std::vector<Vec3> m_grad;     ///< ∇W_ij per fluid pair of the lists [1/m^4]
+    std::vector<Vec3> m_bgrad;    ///< Ψ_k ∇W_ik per boundary pair [kg/m^4]
+    std::vector<Vec3> m_d;        ///< D_i [kg/m^4], (N,)
+    std::vector<Vec3> m_b;        ///< B_i = Σ_k Ψ_k ∇W_ik [kg/m^4], (N,)
+    std::vector<Real> m_diag;     ///< −A_ii / τ [kg^2/m^8], (N,)
+    std::vector<Real> m_rho2;     ///< ρ_i² [kg^2/m^6], (N,)
+    std::vector<Real> m_source;   ///< s_i [kg/m^3 or kg/m^3/s], (N,)
+    std::vector<Real> m_pi;       ///< π_i of the iteration, (N,)
+    std::vector<Vec3> m_ap;       ///< a^p_i of the iteration, (N,)
+    std::vector<Real> m_error;    ///< the error of each particle in the last iteration, (N,)
+    std::vector<Real> m_rate;     ///< Dρ/Dt scratch, (N,)
+    std::vector<Vec3> m_vstar;    ///< v* scratch, (N,)
+    std::vector<Real> m_body_p;   ///< body_pressure's result, (N,)
+    // State (warm starts; reordered, checkpointed)
+    std::vector<Real> m_p;   ///< p of the last density solve [Pa], (N,)
+    std::vector<Real> m_pv;  ///< P of the last divergence solve [Pa s], (N,)
+};
+
+/// Σ of f(i) over i in [0, n) in blocks of a fixed size, the blocks summed in order: the same
+/// bits for any thread count.
+template <class F>
+Real ordered_sum(std::size_t n, F&& f);
+
+}  // namespace itsph
+
+#include "core/parallel.hpp"
+
+namespace itsph {
+
+template <class F>
+Real ordered_sum(std::size_t n, F&& f) {
+    constexpr std::size_t kBlock = 1024;
+    const std::size_t blocks = (n + kBlock - 1) / kBlock;
+    std::vector<Real> partial(blocks, 0);
+    parallel_for(blocks, [&](std::size_t b) {
+        Real s = 0;
+        for (std::size_t i = b * kBlock, e = std::min(n, i + kBlock); i < e; ++i) s += f(i);
+        partial[b] = s;
+    });
+    Real total = 0;
+    for (Real s : partial) total += s;
+    return total;
+}
+
+}  // namespace itsph
