@@ -81,7 +81,8 @@ std::string setting_text(const SimParams& p, const ParamInfo& info) {
 }
 
 /// --set NAME=VALUE: VALUE read as the setting's type; exits naming the flag and the value otherwise.
-/// density_model also sets lambda_c to the scheme's default under it (apply_density_model_defaults).
+/// density_model also sets lambda_c to the scheme's default under it (apply_density_model_defaults);
+/// pressure_solver the settings it brings (apply_pressure_solver_defaults), so give it before the others.
 void set_setting(SimParams& p, const std::string& text) {
     const std::size_t eq = text.find('=');
     const std::string name = text.substr(0, eq), value = eq == std::string::npos ? "" : text.substr(eq + 1);
@@ -113,6 +114,7 @@ void set_setting(SimParams& p, const std::string& text) {
                               }},
                    info.member);
         if (name == "density_model") apply_density_model_defaults(p);
+        if (name == "pressure_solver") apply_pressure_solver_defaults(p, p.pressure_solver);
         return;
     }
     fail("--set '" + text + "': NAME must be a setting of the parameter table (README), got '" + name + "'");
@@ -174,8 +176,12 @@ RunResult run(const BuiltinScene& scene, Real t_end, bool quiet) {
     const double particle_steps = static_cast<double>(world.fluid().size()) * static_cast<double>(s.steps);
     std::ostringstream j;
     j.precision(9);
+    const double steps_or_1 = s.steps ? static_cast<double>(s.steps) : 1.0;
     j << "{\"scene\": \"" << json_escape(scene.name) << "\", \"scheme\": \"" << scheme
-      << "\", \"fluid_particles\": " << world.fluid().size() << ", \"boundary_particles\": " << world.boundary().size()
+      << "\", \"pressure_solver\": \"" << choice_name(scene.params.pressure_solver)
+      << "\", \"density_iterations_per_step\": " << static_cast<double>(s.density_iterations) / steps_or_1
+      << ", \"divergence_iterations_per_step\": " << static_cast<double>(s.divergence_iterations) / steps_or_1
+      << ", \"fluid_particles\": " << world.fluid().size() << ", \"boundary_particles\": " << world.boundary().size()
       << ", \"particle_radius\": " << scene.params.particle_radius << ", \"threads\": " << thread_count()
       << ", \"steps\": " << s.steps << ", \"sim_time\": " << s.sim_time << ", \"wall_s\": " << out.wall << ", \"cpu_s\": " << cpu
       << ", \"avg_dt\": " << s.avg_dt() << ", \"min_dt\": " << number_or_null(out.min_dt)

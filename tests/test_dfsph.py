@@ -74,7 +74,8 @@ def test_two_steps_match_the_dense_reference(seed, stopping):
         assert np.abs(in_start_order(w, w.positions) - out["x"]).max() < 1e-12
         assert np.abs(in_start_order(w, w.dfsph_pressures) - out["p"]).max() < 1e-8 * out["p"].max()
         assert np.abs(in_start_order(w, w.dfsph_divergence_pressures) - out["pv"]).max() < 1e-8 * out["pv"].max()
-        assert np.allclose(in_start_order(w, w.pressures), out["p"], rtol=0, atol=1e-8 * out["p"].max())
+        acting = out["p"] + out["pv"] / dt  # the frames' pressure: both solves' over the step
+        assert np.allclose(in_start_order(w, w.pressures), acting, rtol=0, atol=1e-8 * acting.max())
         X, V, p, pv = out["x"], out["v"], out["p"], out["pv"]
     assert out["p"].max() > 0 and out["p"].min() == 0  # both sides of the projection are exercised
     if stopping == "tolerance":
@@ -143,3 +144,21 @@ def test_wcsph_world_has_no_dfsph_state():
     w.step()
     assert w.dfsph_pressures.size == 0 and w.last_report["density_iterations"] == 0
     assert w.last_report["stage_s"]["pressure_solve"] < 1e-3
+
+
+def test_naming_dfsph_brings_its_settings_and_explicit_ones_win():
+    """pressure_solver = dfsph resets the weakly compressible set a scene brings (SPHERIC's
+    continuity + Fourtakas + extrapolated walls) and sets lambda_v to the peer's CFL; settings
+    given beside it win, in any order; under wcsph nothing changes."""
+    s = Scene.builtin("dam-break-obstacle", 2000)
+    assert (s.params.density_model, s.params.wall_pressure) == ("continuity", "extrapolated")
+    d = Scene.builtin("dam-break-obstacle", 2000, pressure_solver="dfsph")
+    assert (d.params.density_model, d.params.density_diffusion, d.params.wall_pressure) == \
+        ("summation", "none", "mirrored")
+    assert d.params.lambda_v == 0.2 and d.params.viscosity == s.params.viscosity  # the rest of the set stays
+    assert make_params(lambda_v=0.3, pressure_solver="dfsph").lambda_v == 0.3
+    assert make_params(pressure_solver="dfsph", scheme="global").lambda_v == 0.2
+    assert make_params(scheme="global").lambda_v == 0.4
+    assert make_params(pressure_solver="wcsph", density_model="continuity").density_model == "continuity"
+    with pytest.raises(ValueError, match="pressure_solver must be 'wcsph' or 'dfsph', got 'iisph'"):
+        make_params(pressure_solver="iisph")

@@ -63,6 +63,11 @@ OPTIONS = {
                                                           boundary_friction=0.0),
     # the free-slip wall friction (issue 15): σ's Π_ik on the approach to a static wall only
     "summation, free-slip walls": dict(boundary_friction_model="normal"),
+    # DFSPH (pressure_solver = dfsph; the global scheme: --schemes global): its oracle is the
+    # incompressible level ("issue's level"); at the peer's tolerance and at SPlisHSPlasH's default
+    "dfsph": dict(pressure_solver="dfsph"),
+    "dfsph, max error 0.01%": dict(pressure_solver="dfsph", dfsph_max_error=0.01),
+    "dfsph, max error 0.001%": dict(pressure_solver="dfsph", dfsph_max_error=0.001),
 }
 #: SPHERIC's best set (spheric_options.BEST, zero start) at σ 0.1, with Eq. 11 and with the free-slip form
 _BEST = dict(density_model="continuity", density_diffusion="fourtakas", wall_pressure="extrapolated", viscosity=0.02,

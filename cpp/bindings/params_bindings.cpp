@@ -98,6 +98,11 @@ void register_params(py::module_& m) {
     params
         .def("apply_scheme_defaults", [](SimParams& p, const std::string& s) { apply_scheme_defaults(p, parse_scheme(s)); },
              py::arg("scheme"), "set the scheme and its step-size defaults (lambda_v, lambda_f, lambda_c)")
+        .def("apply_pressure_solver_defaults",
+             [](SimParams& p, const std::string& s) { apply_pressure_solver_defaults(p, parse_choice<PressureSolver>("pressure_solver", s)); },
+             py::arg("pressure_solver"),
+             "set the pressure solver and the settings it brings (dfsph: the weakly compressible model's own "
+             "settings back to their defaults)")
         .def("apply_density_model_defaults", [](SimParams& p) { apply_density_model_defaults(p); },
              "set lambda_c to the default of the scheme under the density model (individual schemes: 0 under "
              "summation, 0.2 under continuity; others 0.2)")

@@ -200,7 +200,7 @@ const std::vector<ParamInfo>& parameter_table() {
         {"dt_fixed", &P::dt_fixed, "s", above(0), "Δt of the constant scheme"},
         {"dt_max", &P::dt_max, "s", above(0), "upper bound of the adaptive steps"},
         {"lambda_v", &P::lambda_v, "-", above(0),
-         "CFL factor λ_v: Δt ≤ λ_v h/v_max (Eq. 15); its default depends on the scheme"},
+         "CFL factor λ_v: Δt ≤ λ_v h/v_max (Eq. 15); its default depends on the scheme (and under dfsph: 0.2)"},
         {"lambda_f", &P::lambda_f, "-", above(0),
          "force factor λ_f: Δt ≤ λ_f √(h/a_max) (Eqs. 18, 20); its default depends on the scheme"},
         {"lambda_c", &P::lambda_c, "-", at_least(0, "0: off"),
@@ -243,7 +243,8 @@ const std::vector<ParamInfo>& parameter_table() {
          "wcsph (p from ρ by the Tait equation, c bounds the step: lambda_c) or dfsph (divergence-free SPH, Bender "
          "& Koschier 2017: p solved by relaxed Jacobi iterations so that Dρ/Dt = 0 and ρ = ρ0; the step is bound "
          "by the flow alone, lambda_c unused; c only scales the viscosity and friction); dfsph needs summation "
-         "density and the constant or global scheme, and mirrors p_i at every boundary"},
+         "density and the constant or global scheme, and mirrors p_i at every boundary; setting it to dfsph sets "
+         "density_model, density_diffusion, initial_pressure and wall_pressure to their defaults and lambda_v to 0.2"},
         {"dfsph_max_error", &P::dfsph_max_error, "%", above(0),
          "dfsph: the density solve stops when the average compression is at most this percentage of ρ0"},
         {"dfsph_max_error_v", &P::dfsph_max_error_v, "%", above(0),
@@ -263,7 +264,7 @@ const std::vector<ParamInfo>& parameter_table() {
 void apply_scheme_defaults(SimParams& p, Scheme s) {
     p.scheme = s;
     const SimParams defaults;  // the global scheme's
-    p.lambda_v = is_individual(s) ? 0.05 : defaults.lambda_v;
+    p.lambda_v = is_individual(s) ? 0.05 : p.pressure_solver == PressureSolver::Dfsph ? kDfsphLambdaV : defaults.lambda_v;
     p.lambda_f = is_individual(s) ? 0.025 : defaults.lambda_f;
     apply_density_model_defaults(p);
 }
@@ -271,6 +272,17 @@ void apply_scheme_defaults(SimParams& p, Scheme s) {
 void apply_density_model_defaults(SimParams& p) {
     const bool sleeps = is_individual(p.scheme) && p.density_model == DensityModel::Summation;
     p.lambda_c = sleeps ? 0 : SimParams().lambda_c;
+}
+
+void apply_pressure_solver_defaults(SimParams& p, PressureSolver s) {
+    p.pressure_solver = s;
+    if (s != PressureSolver::Dfsph) return;
+    const SimParams defaults;
+    p.density_model = defaults.density_model;
+    p.density_diffusion = defaults.density_diffusion;
+    p.initial_pressure = defaults.initial_pressure;
+    p.wall_pressure = defaults.wall_pressure;
+    if (!is_individual(p.scheme)) p.lambda_v = kDfsphLambdaV;
 }
 
 void validate(const SimParams& p) {

@@ -296,6 +296,18 @@ void apply_scheme_defaults(SimParams& p, Scheme s);
 /// session).
 void apply_density_model_defaults(SimParams& p);
 
+/// λ_v of the global scheme under DFSPH: 0.2, SPlisHSPlasH's cflFactor 1 (Δt = 0.4 d / v_max);
+/// at 0.4, the WCSPH default, SPHERIC Test 2 at 15K blew up at 1.07 s (a spray particle at
+/// 257 m/s), at 0.2 it ran to 6 s.
+constexpr Real kDfsphLambdaV = 0.2;
+
+/// Set p.pressure_solver to s with the settings it brings. Under dfsph the weakly
+/// compressible model's own settings go back to the engine's defaults (density_model summation,
+/// density_diffusion none, initial_pressure zero, wall_pressure mirrored), so that a scene tuned
+/// for WCSPH (dam-break-obstacle's continuity set) runs under DFSPH by naming the solver alone,
+/// and λ_v becomes kDfsphLambdaV (apply_scheme_defaults likewise under dfsph).
+void apply_pressure_solver_defaults(SimParams& p, PressureSolver s);
+
 /// Throws std::invalid_argument naming the first field (in table order) out of its
 /// rule, its value and the rule: "dt_max must be finite and > 0 [s], got -1"; then the
 /// rules between fields (pressure_solver = dfsph: summation density, constant or global

@@ -171,7 +171,7 @@ SolveReport DfsphSolver::solve_density(FluidState& fluid, const BoundarySet& bou
     parallel_for(n, [&](std::size_t i) {
         fluid.a[i] += m_ap[i];
         m_p[i] = m_pi[i] * m_rho2[i];
-        fluid.p[i] = m_p[i];
+        fluid.p[i] = m_p[i] + m_pv[i] / dt;  // the pressure that acts over the step: both solves'
     });
     return r;
 }

@@ -58,7 +58,9 @@ class DfsphSolver {
     SolveReport solve_divergence(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
                                  const NeighborList& boundary_nbrs, Real dt);
     /// The density solve for the step dt: a += a^p(p) with v* = v + Δt a (a: the non-pressure
-    /// acceleration); fluid.p becomes the solved p.
+    /// acceleration); fluid.p becomes the pressure that acted over the step, p + P/Δt (both
+    /// solves': at rest the divergence solve carries part of the weight when the density solve
+    /// stops early — the tank at 3K measured 0.51 g from p alone), what probes and frames show.
     SolveReport solve_density(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
                               const NeighborList& boundary_nbrs, Real dt);
     /// The pressure whose mirrored Eq. 12 pushes the bodies as the two solves pushed the fluid

@@ -17,6 +17,10 @@ class SimParams:
         """
         set lambda_c to the default of the scheme under the density model (individual schemes: 0 under summation, 0.2 under continuity; others 0.2)
         """
+    def apply_pressure_solver_defaults(self, pressure_solver: str) -> None:
+        """
+        set the pressure solver and the settings it brings (dfsph: the weakly compressible model's own settings back to their defaults)
+        """
     def apply_scheme_defaults(self, scheme: str) -> None:
         """
         set the scheme and its step-size defaults (lambda_v, lambda_f, lambda_c)
@@ -236,7 +240,7 @@ class SimParams:
     @property
     def lambda_v(self) -> float:
         """
-        CFL factor λ_v: Δt ≤ λ_v h/v_max (Eq. 15); its default depends on the scheme [-]
+        CFL factor λ_v: Δt ≤ λ_v h/v_max (Eq. 15); its default depends on the scheme (and under dfsph: 0.2) [-]
         """
     @lambda_v.setter
     def lambda_v(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -268,7 +272,7 @@ class SimParams:
     @property
     def pressure_solver(self) -> str:
         """
-        wcsph (p from ρ by the Tait equation, c bounds the step: lambda_c) or dfsph (divergence-free SPH, Bender & Koschier 2017: p solved by relaxed Jacobi iterations so that Dρ/Dt = 0 and ρ = ρ0; the step is bound by the flow alone, lambda_c unused; c only scales the viscosity and friction); dfsph needs summation density and the constant or global scheme, and mirrors p_i at every boundary
+        wcsph (p from ρ by the Tait equation, c bounds the step: lambda_c) or dfsph (divergence-free SPH, Bender & Koschier 2017: p solved by relaxed Jacobi iterations so that Dρ/Dt = 0 and ρ = ρ0; the step is bound by the flow alone, lambda_c unused; c only scales the viscosity and friction); dfsph needs summation density and the constant or global scheme, and mirrors p_i at every boundary; setting it to dfsph sets density_model, density_diffusion, initial_pressure and wall_pressure to their defaults and lambda_v to 0.2
         """
     @pressure_solver.setter
     def pressure_solver(self, arg1: str) -> None:

@@ -50,10 +50,17 @@ def make_params(base: _core.SimParams | None = None, **settings) -> _core.SimPar
     if base is not None:
         for name in PARAMETERS:
             setattr(p, name, getattr(base, name))
-    # The density model, then the scheme, before the rest: they bring step-size defaults (the
-    # scheme's λ_v, λ_f, λ_c; λ_c under the density model), which an explicit λ then overrides,
-    # whatever order the settings come in.
+    # The pressure solver, then the density model, then the scheme, before the rest: they bring
+    # defaults (dfsph: the weakly compressible model's own settings reset, a scene's continuity
+    # set; the scheme's λ_v, λ_f, λ_c; λ_c under the density model), which explicit settings then
+    # override, whatever order the settings come in.
     settings = dict(settings)
+    solver = settings.pop("pressure_solver", None)
+    if solver is not None:
+        try:
+            p.apply_pressure_solver_defaults(solver)
+        except (TypeError, ValueError) as err:
+            raise ValueError(f"pressure_solver: {err} (got {solver!r})") from None
     model, scheme = settings.pop("density_model", None), settings.pop("scheme", None)
     if model is not None:
         _set(p, "density_model", model)
