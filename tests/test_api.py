@@ -30,6 +30,32 @@ def test_bad_parameter_names_field_and_value(field, value):
     assert got == value or (np.isnan(got) and np.isnan(value))
 
 
+@pytest.mark.parametrize("field,value", [("viscosity", "0.05"), ("viscosity", True), ("reorder_every", 2.0),
+                                         ("force_all_active", 2), ("force_all_active", None), ("gravity", "0,-9.81,0"),
+                                         ("density_model", 1), ("scheme", 3)])
+def test_a_setting_of_the_wrong_type_is_refused_by_name(field, value):
+    """Never converted (pybind11 reads 2 and None as booleans, True as 1.0) and never its
+    "incompatible function arguments": the setting named, with its rule."""
+    with pytest.raises(ValueError, match=rf"^{field}: must be") as err:
+        itsph.make_params(**{field: value})
+    assert "incompatible" not in str(err.value) and repr(value) in str(err.value)
+
+
+def test_scene_numbers_are_never_read_from_strings():
+    scene = itsph.Scene.box_tank((0, 0, 0), (1, 1, 1), particle_radius=0.05)
+    with pytest.raises(ValueError, match=r"^bodies\[0\].density = '600': must be a number"):
+        scene.add_body((0.1, 0.1, 0.1), "600", (0.5, 0.5, 0.5))
+    with pytest.raises(ValueError, match=r"^bodies\[0\].position must be 3 numbers"):
+        scene.add_body((0.1, 0.1, 0.1), 600, ("0.5", 0.5, 0.5))
+    with pytest.raises(ValueError, match=r"^bodies\[0\].scale = '2': must be a number"):
+        scene.add_mesh_body("cube.obj", scale="2", position=(0.5, 0.5, 0.5))
+    with pytest.raises(ValueError, match=r"^probes\[0\].offset = '0.01': must be a number"):
+        scene.add_probe("pressure", "P", position=(1, 0.2, 0.5), normal=(-1, 0, 0), offset="0.01")
+    assert scene.bodies == [] and scene.probes == []
+    scene.add_body(np.array([0.1, 0.1, 0.1]), np.float64(600), (0.5, 0.5, 0.5))  # NumPy numbers are numbers
+    assert scene.bodies[0].density == 600.0
+
+
 def test_bad_scheme_gravity_and_unknown_names():
     with pytest.raises(ValueError, match="scheme.*'fast'"):
         itsph.make_params(scheme="fast")

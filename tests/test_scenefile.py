@@ -163,6 +163,34 @@ BAD = [
     (("bodies",), [{"size": [0.05] * 3, "density": 500, "position": [0.2, 0.2, 0.1], "orientation": [2, 0, 0, 0]}],
      r"bodies\[0\].*orientation"),
     (("bodies",), [{"size": [0.05] * 3, "density": 500, "position": [0.2, 0.2, 0.1], "mass": 3}], r"bodies\[0\].mass"),
+    # a string is never a number, not even one that reads as one: the field is named, nothing is converted
+    (("bodies",), [{"size": [0.05] * 3, "density": "600", "position": [0.2, 0.2, 0.1]}],
+     r"^bodies\[0\].density = '600': must be a number"),
+    (("bodies",), [{"size": [0.05] * 3, "density": "heavy", "position": [0.2, 0.2, 0.1]}],
+     r"^bodies\[0\].density = 'heavy': must be a number"),
+    (("bodies",), [{"size": [0.05] * 3, "density": 500, "position": [0.2, 0.2, 0.1], "friction": "0.5"}],
+     r"^bodies\[0\].friction = '0.5': must be a number"),
+    (("bodies",), [{"size": [0.05] * 3, "density": 500, "position": [0.2, 0.2, 0.1], "restitution": True}],
+     r"^bodies\[0\].restitution = True: must be a number"),
+    (("bodies",), [{"size": [0.05] * 3, "density": 500, "position": [0.2, 0.2, 0.1], "velocity": [0, "1", 0]}],
+     r"^bodies\[0\].velocity must be 3 numbers"),
+    (("bodies",), [{"size": [0.05] * 3, "density": 500, "position": [0.2, 0.2, 0.1], "orientation": ["1", 0, 0, 0]}],
+     r"^bodies\[0\].orientation"),
+    (("bodies",), [{"mesh": "cube.obj", "scale": 0.05, "position": [0.2, 0.2, 0.1], "density": "600"}],
+     r"^bodies\[0\].density = '600': must be a number"),
+    (("bodies",), [{"mesh": "cube.obj", "scale": "0.05", "position": [0.2, 0.2, 0.1]}],
+     r"^bodies\[0\].scale = '0.05': must be a number"),
+    (("probes",), [{"kind": "pressure", "name": "P", "position": [0.4, 0.1, 0.1], "normal": [-1, 0, 0],
+                    "offset": "0.01"}], r"^probes\[0\].offset = '0.01': must be a number"),
+    (("probes",), [{"kind": "height", "name": "H", "position": [0.2, 0, 0.1], "y_range": [0, "0.3"]}],
+     r"^probes\[0\].y_range"),
+    (("params", "viscosity"), "0.05", r"^params.viscosity: must be a number"),
+    (("params", "reorder_every"), 2.5, r"^params.reorder_every: must be an integer"),
+    (("params", "force_all_active"), "yes", r"^params.force_all_active: must be true or false"),
+    (("params", "force_all_active"), 1, r"^params.force_all_active: must be true or false"),
+    (("params", "gravity"), ["0", -9.81, 0], r"^params.gravity: must be 3 numbers"),
+    (("params", "scheme"), 3, r"^params.scheme: must be 'constant'"),
+    (("params", "kernel"), 1, r"^params.kernel: must be 'cubic'"),
 ]
 
 
@@ -170,6 +198,31 @@ BAD = [
 def test_bad_scene_field_is_named(path, value, pattern):
     with pytest.raises(ValueError, match=pattern):
         scene_from_dict(with_change(path, value), memory_bytes=2**34)
+
+
+def test_a_string_setting_gets_our_message_not_pybind11s():
+    """[params] viscosity = "0.05" once leaked pybind11's "incompatible function arguments ...
+    typing.SupportsFloat"; every setting of every type is checked before the engine's setter."""
+    for row in itsph.scene.PARAMETER_TABLE:
+        if row["name"] == "particle_radius":
+            continue
+        bad = 1 if row["type"] in ("choice", "bool") else "0.05"
+        with pytest.raises(ValueError) as err:
+            scene_from_dict(with_change(("params", row["name"]), bad))
+        text = str(err.value)
+        assert text.startswith(f"params.{row['name']}: must be") and "incompatible" not in text, text
+
+
+def test_mesh_body_without_scale_takes_the_documented_default():
+    """A mesh body without `scale` is the file at its own size (the default 1 of add_mesh_body and
+    of the module docstring), not "bodies[0].scale = None: must be a number"."""
+    data = {"particle_radius": 0.05, "container": {"lo": [0, 0, 0], "hi": [3, 3, 3]},
+            "bodies": [{"mesh": "cube.obj", "position": [1.5, 1.5, 1.5], "density": 500}]}
+    scene, _ = scene_from_dict(data)
+    body, _ = scene.meshes[0]
+    assert body.scale == 1.0
+    assert scene.bodies[0].mass == pytest.approx(500.0, rel=1e-12)  # the unit cube at 500 kg/m^3
+    assert scene_to_dict(scene)["bodies"][0]["scale"] == 1.0
 
 
 def test_overlaps_are_rejected():

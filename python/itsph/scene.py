@@ -60,6 +60,7 @@ def make_params(base: _core.SimParams | None = None, **settings) -> _core.SimPar
         if scheme is None:
             p.apply_density_model_defaults()
     if scheme is not None:
+        check_setting_type("scheme", scheme)
         try:
             p.apply_scheme_defaults(scheme)
         except (TypeError, ValueError) as err:
@@ -70,22 +71,67 @@ def make_params(base: _core.SimParams | None = None, **settings) -> _core.SimPar
     return p
 
 
+def is_number(value) -> bool:
+    """A real number as a scene takes one: int or float (NumPy's too), never a bool or a string."""
+    return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, (bool, np.bool_))
+
+
+def _number(value, field_name: str, unit: str = "") -> float:
+    """`value` as a float when it is a number (:func:`is_number`), never converted from a string;
+    ValueError naming the field otherwise."""
+    if not is_number(value):
+        raise ValueError(f"{field_name} = {value!r}: must be a number" + (f" [{unit}]" if unit else ""))
+    return float(value)
+
+
+_ROWS = {row["name"]: row for row in PARAMETER_TABLE}
+
+
+def check_setting_type(name: str, value) -> None:
+    """ValueError naming the setting when `value` is not of the type the parameter table gives it
+    (a number for a float, an integer, true or false, 3 numbers, a name): a string is never
+    converted, and the engine's own setter (pybind11) never sees a value of the wrong type."""
+    row = _ROWS[name]
+    kind = row["type"]
+    if kind == "float":
+        ok = is_number(value)
+    elif kind == "int":
+        ok = isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_))
+    elif kind == "bool":
+        ok = isinstance(value, (bool, np.bool_))
+    elif kind == "vec3":
+        ok = isinstance(value, (list, tuple, np.ndarray)) and len(value) == 3 and all(is_number(v) for v in value)
+    elif kind == "choice":
+        ok = isinstance(value, str)
+    else:  # a type this check does not know: the engine's setter decides
+        return
+    if not ok:
+        unit = f" [{row['unit']}]" if row["unit"] not in ("", "-") else ""
+        rule = {"float": f"must be a number{unit}, {row['rule']}", "int": f"must be an integer{unit}, {row['rule']}",
+                "bool": "must be true or false", "vec3": f"must be 3 numbers{unit}",
+                "choice": f"must be {row['rule']}"}[kind]
+        raise ValueError(f"{name}: {rule} (got {value!r})")
+
+
 def _set(p: _core.SimParams, name: str, value) -> None:
     if name not in PARAMETERS:
         raise ValueError(f"unknown parameter {name!r}; known: {', '.join(PARAMETERS)}")
+    check_setting_type(name, value)
     try:
         setattr(p, name, value)
     except (TypeError, ValueError) as err:
         raise ValueError(f"{name}: {err} (got {value!r})") from None
 
 
-def _vec3(value, field_name: str) -> tuple[float, float, float]:
+def _vec3(value, field_name: str, unit: str = "m") -> tuple[float, float, float]:
     try:
+        if isinstance(value, str) or not all(is_number(x) for x in value):
+            raise TypeError
         v = tuple(float(x) for x in value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{field_name} must be 3 numbers [m], got {value!r}") from None
+    except TypeError:
+        raise ValueError(f"{field_name} must be 3 numbers [{unit}], got {value!r}") from None
     if len(v) != 3 or not all(math.isfinite(x) for x in v):
-        raise ValueError(f"{field_name} must be 3 finite numbers [m], got {value!r}")
+        raise ValueError(f"{field_name} must be 3 finite numbers [{unit}], got {value!r}")
     return v
 
 
@@ -99,11 +145,14 @@ def _box(lo, hi, field_name: str) -> _core.Box:
 
 def _pose_and_contact(k: int, orientation, friction, restitution) -> tuple:
     """The orientation of bodies[k] as a tuple, after checking it and the contact coefficients."""
+    if isinstance(orientation, str) or not all(is_number(x) for x in orientation):
+        raise ValueError(f"bodies[{k}].orientation must be a unit quaternion (w, x, y, z) of 4 numbers, "
+                         f"got {orientation!r}")
     q = tuple(float(x) for x in orientation)
     if len(q) != 4 or not all(math.isfinite(x) for x in q) or abs(math.sqrt(sum(x * x for x in q)) - 1) > 1e-6:
         raise ValueError(f"bodies[{k}].orientation must be a unit quaternion (w, x, y, z), got {orientation!r}")
     for name, value, rule in (("friction", friction, "finite and >= 0"), ("restitution", restitution, "in [0, 1]")):
-        value = float(value)
+        value = _number(value, f"bodies[{k}].{name}")
         if not math.isfinite(value) or value < 0 or (name == "restitution" and value > 1):
             raise ValueError(f"bodies[{k}].{name} must be {rule}, got {value!r}")
     return q
@@ -176,13 +225,13 @@ class Scene:
         size3 = _vec3(size, f"bodies[{k}].size")
         if not all(s > 0 for s in size3):
             raise ValueError(f"bodies[{k}].size must be > 0 on every axis [m], got {size3}")
-        density = float(density)
+        density = _number(density, f"bodies[{k}].density", "kg/m^3")
         if not (math.isfinite(density) and density > 0):
             raise ValueError(f"bodies[{k}].density must be finite and > 0 [kg/m^3], got {density!r}")
         q = _pose_and_contact(k, orientation, friction, restitution)
         b.size, b.density, b.position, b.orientation = size3, density, _vec3(position, f"bodies[{k}].position"), q
-        b.velocity = _vec3(velocity, f"bodies[{k}].velocity")
-        b.angular_velocity = _vec3(angular_velocity, f"bodies[{k}].angular_velocity")
+        b.velocity = _vec3(velocity, f"bodies[{k}].velocity", "m/s")
+        b.angular_velocity = _vec3(angular_velocity, f"bodies[{k}].angular_velocity", "rad/s")
         b.friction, b.restitution = float(friction), float(restitution)
         self.bodies.append(b)
         return self
@@ -207,18 +256,20 @@ class Scene:
         if not path.exists() and (DATA_DIR / path.name).is_file() and path.parent == Path("."):
             path = DATA_DIR / path.name
         if density is not None:
-            density = float(density)
+            density = _number(density, f"bodies[{k}].density", "kg/m^3 (or None: static)")
             if not (math.isfinite(density) and density > 0):
                 raise ValueError(f"bodies[{k}].density must be finite and > 0 [kg/m^3] (or None: static), got {density!r}")
         q = _pose_and_contact(k, orientation, friction, restitution)
+        scale = _number(scale, f"bodies[{k}].scale") if np.ndim(scale) == 0 else \
+            _vec3(scale, f"bodies[{k}].scale", "1, per axis")
         try:
-            body = MeshBody(path, scale=scale if np.ndim(scale) == 0 else tuple(scale),
+            body = MeshBody(path, scale=scale,
                             position=_vec3(position, f"bodies[{k}].position"), orientation=q, density=density,
                             decomposition=decomposition)
         except ValueError as err:
             raise ValueError(f"bodies[{k}]: {err}") from None
-        extra = dict(velocity=_vec3(velocity, f"bodies[{k}].velocity"),
-                     angular_velocity=_vec3(angular_velocity, f"bodies[{k}].angular_velocity"),
+        extra = dict(velocity=_vec3(velocity, f"bodies[{k}].velocity", "m/s"),
+                     angular_velocity=_vec3(angular_velocity, f"bodies[{k}].angular_velocity", "rad/s"),
                      friction=float(friction), restitution=float(restitution))
         self.meshes[k] = (body, extra)
         self.bodies.append(body.settings(self.params, **extra))
@@ -262,6 +313,8 @@ class Scene:
         if kind == "height":
             try:
                 y_lo, y_hi = (lo[1], hi[1]) if y_range is None else y_range
+                if not (is_number(y_lo) and is_number(y_hi)):
+                    raise TypeError
                 y_lo, y_hi = float(y_lo), float(y_hi)
             except (TypeError, ValueError):
                 raise ValueError(f"{field_name}.y_range = {y_range!r} must be 2 numbers (y_lo, y_hi) [m]") from None
@@ -276,7 +329,7 @@ class Scene:
                 raise ValueError(f"{field_name}.normal = {n} must be non-zero")
             p.normal = n
             if offset is not None:
-                offset = float(offset)
+                offset = _number(offset, f"{field_name}.offset", "m")
                 if not (math.isfinite(offset) and offset >= 0):
                     raise ValueError(f"{field_name}.offset = {offset!r} must be finite and >= 0 [m]")
                 p.offset = offset

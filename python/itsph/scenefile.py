@@ -58,7 +58,7 @@ import tomli_w
 
 from . import _core
 from .atomic import atomic_write
-from .scene import PARAMETERS, Scene, make_params
+from .scene import PARAMETERS, Scene, is_number, make_params
 
 #: Top-level keys of a scene file.
 KEYS = ("name", "particle_radius", "end_time", "fps", "container", "fluid_blocks", "obstacles", "bodies", "probes",
@@ -82,7 +82,7 @@ def _fail(field: str, value, rule: str):
 
 def _number(data: dict, key: str, field: str, *, positive: bool = True, default=None) -> float:
     value = data.get(key, default)
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
+    if not is_number(value):
         _fail(field, value, "must be a number")
     if not math.isfinite(value) or (positive and not value > 0):
         _fail(field, value, "must be finite and > 0" if positive else "must be finite")
@@ -93,7 +93,7 @@ def _vec3(value, field: str) -> tuple[float, float, float]:
     if not isinstance(value, (list, tuple)) or len(value) != 3:
         _fail(field, value, "must be a list of 3 numbers [m]")
     for v in value:
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+        if not is_number(v) or not math.isfinite(v):
             _fail(field, value, "must be 3 finite numbers [m]")
     return tuple(float(v) for v in value)
 
@@ -110,6 +110,12 @@ def _box(data, field: str, allowed=("lo", "hi")) -> tuple[tuple, tuple]:
     if not all(b > a for a, b in zip(lo, hi)):
         _fail(field, {"lo": list(lo), "hi": list(hi)}, "must have lo < hi on every axis (a positive size)")
     return lo, hi
+
+
+def _named(field: str, err: Exception) -> ValueError:
+    """A ValueError for `err` that names `field` once (the scene's checks already name it)."""
+    text = str(err)
+    return ValueError(text if text.startswith(field) else f"{field}: {text}")
 
 
 def _inside(inner, outer) -> bool:
@@ -164,11 +170,11 @@ def scene_from_dict(data: dict, *, memory_bytes: int | None = None,
                 _fail(f"{field}.mesh", item["mesh"], "must be a file name (OBJ, STL, PLY)")
             if not isinstance(item.get("decomposition", "auto"), str):
                 _fail(f"{field}.decomposition", item["decomposition"], "must be a string")
-            scale = item.get("scale", 1.0)
+            scale = item.get("scale", MESH_BODY_KEYS["scale"])  # documented default: the file's own size
             if isinstance(scale, list):
                 _vec3(scale, f"{field}.scale")
             else:
-                _number(item, "scale", f"{field}.scale")
+                _number(item, "scale", f"{field}.scale", default=MESH_BODY_KEYS["scale"])
             if "density" in item:
                 _number(item, "density", f"{field}.density")
             _vec3(item.get("position", [0, 0, 0]), f"{field}.position")
@@ -215,7 +221,7 @@ def scene_from_dict(data: dict, *, memory_bytes: int | None = None,
             scene.add_body(b["size"], b["density"], b["position"], orientation=b["orientation"], velocity=b["velocity"],
                            angular_velocity=b["angular_velocity"], friction=b["friction"], restitution=b["restitution"])
         except (TypeError, ValueError) as err:
-            raise ValueError(f"bodies[{k}]: {err}") from None
+            raise _named(f"bodies[{k}]", err) from None
     probes = data.get("probes", [])
     if not isinstance(probes, list):
         _fail("probes", probes, "must be a list of tables with kind and name")
@@ -231,7 +237,7 @@ def scene_from_dict(data: dict, *, memory_bytes: int | None = None,
         try:
             scene.add_probe(item["kind"], item["name"], **{key: item[key] for key in PROBE_KEYS[2:] if key in item})
         except TypeError as err:
-            raise ValueError(f"probes[{k}]: {err}") from None
+            raise _named(f"probes[{k}]", err) from None
     # Overlapping solids or fluid blocks, and solids through a wall: the engine's exact check
     # (bodies in their orientation), the one World's constructor runs (cpp/scenes/scene_setup.cpp).
     _core.check_scene(scene.setup())
