@@ -259,6 +259,35 @@ def test_body_time_series_has_one_row_per_body_per_step():
     assert np.allclose(free_fall[:, 11], -9.81 * free_fall[:, 1], rtol=1e-9)  # vy = -g t before it reaches the water
 
 
+def test_body_history_is_every_row_with_or_without_a_frame_writer(tmp_path):
+    """body_history() returns every body row since the start whether or not a FrameWriter
+    streams them to bodies.csv: it once returned (0, 22) with one attached and (40, 22)
+    without. Compared row for row with a twin run that keeps them in memory, at a frame and
+    between frames (rows not yet in the file)."""
+    from itsph.output import FrameWriter
+
+    def scene():
+        s = itsph.Scene.box_tank((0, 0, 0), (0.2, 0.3, 0.2), particle_radius=0.01)
+        s.add_fluid_block((0, 0, 0), (0.2, 0.08, 0.2))
+        return s.add_body(size=(0.06, 0.06, 0.06), density=500, position=(0.1, 0.2, 0.1))
+
+    kept, written = itsph.Simulation(scene()), itsph.Simulation(scene())
+    writer = FrameWriter(tmp_path / "run", written)
+    writer.write_frame()
+    for until in (0.01, 0.02):
+        kept.advance(until)
+        written.advance(until)
+        writer.write_frame()
+    assert len(kept.body_history()) == kept.world.step_count > 0
+    assert np.array_equal(written.body_history(), kept.body_history())
+    kept.advance(0.025)
+    written.advance(0.025)  # past the last frame: its rows are not in bodies.csv yet
+    assert np.array_equal(written.body_history(), kept.body_history())
+    assert np.array_equal(written.body_history(body=0), kept.body_history(body=0))
+    writer.write_frame()
+    assert np.array_equal(written.body_history(), kept.body_history())
+
+
 def test_run_files_have_the_usual_permissions(tmp_path):
     """Files written atomically get 0666 less the umask, as open() gives, so a run folder can
     be read by others (a Blender user, a cluster's other account). Catches the owner-only

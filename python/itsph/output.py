@@ -330,7 +330,8 @@ class FrameWriter:
         self.bodies = None
         if self.has_bodies:
             self.bodies = BodyLog(self.out_dir / "bodies.csv", None if resume_frames is None else sim.world.step_count)
-            sim.keep_body_history = False  # the rows go to bodies.csv instead of memory
+            sim.keep_body_history = False  # the rows go to bodies.csv instead of memory,
+            sim.body_log_path = self.bodies.path  # where body_history() reads them back
 
     def point_data(self) -> dict[str, np.ndarray]:
         """The arrays of one fluid frame (copies; see the class docstring), in the order the

@@ -22,7 +22,7 @@ import numpy as np
 
 from . import _core
 from .checkpoint import read_checkpoint, write_checkpoint
-from .output import ProbeLog
+from .output import ProbeLog, read_bodies
 from .scene import PARAMETERS, Scene, make_params
 from .scenefile import scene_from_dict, scene_to_dict
 
@@ -39,8 +39,10 @@ class Simulation:
         params = make_params(scene.params, **settings) if settings else scene.params
         self.world = _core.World(params, scene.setup(params))
         #: keep every body row in memory for body_history() (22 floats per body per step);
-        #: `itsph run` turns it off and streams the rows to bodies.csv instead
+        #: a FrameWriter turns it off and streams the rows to its bodies.csv instead
+        #: (`body_log_path`), which body_history() then reads
         self.keep_body_history = True
+        self.body_log_path: Path | None = None
         self._body_pending: list[np.ndarray] = []
         self._body_history: list[np.ndarray] = []
         self.probes = _core.ProbeSet(list(scene.probes), self.world)  # validated against the domain
@@ -102,9 +104,20 @@ class Simulation:
         return rows
 
     def body_history(self, body: int | None = None) -> np.ndarray:
-        """(rows, 22) every body row since the start (or since the restore), optionally of one body."""
+        """(rows, 22) every body row since the start (or since the restore), optionally of one body.
+
+        With a FrameWriter attached the rows are not kept in memory: they are read back from its
+        bodies.csv (written at full precision, so equal to the engine's rows), followed by the
+        rows of the steps since its last frame. After `itsph resume`, bodies.csv holds the rows
+        from the start of the run. With neither (keep_body_history turned off by hand), empty."""
         self._pull_body_log()
-        rows = np.concatenate(self._body_history) if self._body_history else np.zeros((0, 22))
+        if self.keep_body_history or self.body_log_path is None:
+            parts = list(self._body_history)
+        else:
+            table = read_bodies(self.body_log_path)
+            parts = [np.column_stack([table[c] for c in table]), *self._body_pending]
+        parts = [p for p in parts if len(p)]
+        rows = np.concatenate(parts) if parts else np.zeros((0, 22))
         return rows if body is None else rows[rows[:, 2] == body]
 
     def _advance_to(self, until: float) -> None:
