@@ -17,6 +17,8 @@
 #   then reads list[...]. Registering the probe bindings before the scene bindings in
 #   cpp/bindings/module.cpp removes the error; then drop this flag.
 # No numpy flag: pybind11 >= 3 writes numpy.typing.NDArray[...] annotations, valid as they are.
+# The stubs are the C++ module's: the reprs the package sets on its classes when imported
+# (python/itsph/reprs.py) are taken off before stubgen reads them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 dest="${1:-python/itsph/_core.pyi}"
@@ -26,7 +28,7 @@ if [ -z "$python" ]; then
 fi
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-"$python" -m pybind11_stubgen itsph._core --output-dir "$tmp" --exit-code \
-  --ignore-invalid-expressions 'itsph::ProbeSettings'
+"$python" -c 'import sys, itsph.reprs, pybind11_stubgen; itsph.reprs.uninstall(); pybind11_stubgen.main(sys.argv[1:])' \
+  itsph._core --output-dir "$tmp" --exit-code --ignore-invalid-expressions 'itsph::ProbeSettings'
 cp "$tmp/itsph/_core.pyi" "$dest"
 echo "stubs: wrote $dest" >&2

@@ -308,3 +308,31 @@ def test_a_scene_brings_its_own_settings_and_the_user_overrides_them():
     assert sim.params.boundary_friction_model == "eq11" and sim.params.outflow == "remove"
     out = subprocess.run([sys.executable, "-m", "itsph.cli", "scenes"], capture_output=True, text=True, check=True).stdout
     assert "its own settings: viscosity=0.02" in out and out.count("its own settings") == 1
+
+
+def test_settings_bodies_probes_and_simulations_print_readably():
+    """Not pybind11's ``<itsph._core.SimParams object at 0x...>``: every setting by name with its
+    value, a body's fields, a probe's fields of its kind, and what a Simulation runs."""
+    p = itsph.make_params(scheme="individual", viscosity=0.123, gravity=(0, -1.62, 0))
+    text = repr(p)
+    assert text.startswith("SimParams(") and "object at" not in text
+    assert "scheme='individual'" in text and "viscosity=0.123," in text and "gravity=(0.0, -1.62, 0.0)" in text
+    assert [part.split("=")[0] for part in text[len("SimParams("):-1].split(", ") if "=" in part] == \
+        list(itsph.PARAMETERS)  # every setting, in the table's order (vector components hold no "=")
+    scene = itsph.Scene.box_tank((0, 0, 0), (1, 1, 1), particle_radius=0.05)
+    scene.add_body((0.1, 0.2, 0.3), 640, (0.5, 0.5, 0.5), friction=0.25)
+    scene.add_probe("pressure", "P1", position=(1, 0.1, 0.5), normal=(-1, 0, 0))
+    scene.add_probe("front", "front", axis=0, direction=-1)
+    body = repr(scene.bodies[0])
+    assert body.startswith("RigidBodySettings(size=(0.1, 0.2, 0.3), density=640.0, position=(0.5, 0.5, 0.5)")
+    assert "friction=0.25" in body
+    assert repr(scene.probes[0]) == ("ProbeSettings(kind='pressure', name='P1', position=(1.0, 0.1, 0.5), "
+                                     "normal=(-1.0, 0.0, 0.0), offset=nan)")
+    assert repr(scene.probes[1]) == "ProbeSettings(kind='front', name='front', axis=0, direction=-1, min_neighbors=5)"
+    scene.add_fluid_block((0, 0, 0), (0.3, 0.3, 0.3))
+    sim = itsph.Simulation(scene)
+    sim.advance(0.01)
+    text = repr(sim)
+    assert text.startswith("Simulation(scene='custom', scheme='global', time=0.01 s, ")
+    assert f"steps={sim.world.step_count}, fluid_particles={sim.world.fluid_count}," in text
+    assert "bodies=1, probes=2" in text and "SimParams(" in repr(scene)  # the Scene dataclass shows them too

@@ -48,6 +48,12 @@ class Simulation:
         self.probes = _core.ProbeSet(list(scene.probes), self.world)  # validated against the domain
         self._probe_log: ProbeLog | None = None
 
+    def __repr__(self) -> str:
+        w = self.world
+        return (f"Simulation(scene={self.scene.name!r}, scheme={self.params.scheme!r}, time={self.time!r} s, "
+                f"steps={w.step_count}, fluid_particles={w.fluid_count}, boundary_particles={w.boundary_count}, "
+                f"bodies={len(self.scene.bodies)}, probes={len(self.probe_names)})")
+
     @classmethod
     def from_checkpoint(cls, path) -> "Simulation":
         """A new Simulation in the state saved by :meth:`save_checkpoint` (scene and settings
