@@ -336,3 +336,23 @@ def test_settings_bodies_probes_and_simulations_print_readably():
     assert text.startswith("Simulation(scene='custom', scheme='global', time=0.01 s, ")
     assert f"steps={sim.world.step_count}, fluid_particles={sim.world.fluid_count}," in text
     assert "bodies=1, probes=2" in text and "SimParams(" in repr(scene)  # the Scene dataclass shows them too
+
+
+def test_version_flag_and_python_m_itsph():
+    """`itsph --version` once failed with "the following arguments are required", and
+    `python -m itsph` did not run at all. Both print pyproject.toml's version."""
+    from pathlib import Path
+
+    try:
+        import tomllib
+    except ModuleNotFoundError:  # Python 3.10
+        import tomli as tomllib
+    version = tomllib.loads((Path(__file__).resolve().parents[1] / "pyproject.toml").read_text())["project"]["version"]
+    assert itsph.__version__ == version
+    script = Path(sys.executable).with_name("itsph")  # the console script of an installed itsph (.venv)
+    cmds = [[sys.executable, "-m", "itsph", "--version"]] + ([[str(script), "--version"]] if script.is_file() else [])
+    for cmd in cmds:
+        proc = subprocess.run(cmd, capture_output=True, text=True)
+        assert proc.returncode == 0 and proc.stdout == f"itsph {version}\n", (cmd, proc.stderr)
+    proc = subprocess.run([sys.executable, "-m", "itsph", "scenes"], capture_output=True, text=True)
+    assert proc.returncode == 0 and "dam-break" in proc.stdout

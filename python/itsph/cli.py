@@ -392,6 +392,7 @@ def main(argv=None) -> int:
         from . import sweep
         return sweep.main(argv[1:])
     parser = argparse.ArgumentParser(prog="itsph", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"itsph {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
     sub.add_parser("scenes", help="list the built-in scenes")
     sub.add_parser("params", help="list the settings: default, unit, valid range, meaning")
