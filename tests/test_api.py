@@ -1,6 +1,7 @@
 """The Python API, the command line and the bench executable."""
 import gc
 import json
+import os
 import re
 import shutil
 import subprocess
@@ -356,3 +357,64 @@ def test_version_flag_and_python_m_itsph():
         assert proc.returncode == 0 and proc.stdout == f"itsph {version}\n", (cmd, proc.stderr)
     proc = subprocess.run([sys.executable, "-m", "itsph", "scenes"], capture_output=True, text=True)
     assert proc.returncode == 0 and "dam-break" in proc.stdout
+
+
+def test_run_reports_its_work_and_the_guard_where_the_user_looks(tmp_path):
+    """The progress line shows each frame's mean step and active share (the report's own dt is
+    the step shortened to land on the frame); summary.json's "work" and `itsph info` give
+    evaluations, particle-steps, the active fraction, steps, the run's density error and the
+    boundary corrections, and the run says on screen that the guard corrected particles. A
+    dam break at 650 particles without viscosity under `individual` is corrected (measured:
+    185 corrections by 0.4 s); the same with the scene's viscosity is not."""
+    def run(out, *extra):
+        proc = subprocess.run([sys.executable, "-m", "itsph", "run", "dam-break", "--particles", "800", "--until",
+                               "0.4", "--fps", "10", "--scheme", "individual", "--out", str(out), *extra],
+                              capture_output=True, text=True, env=dict(os.environ, OMP_NUM_THREADS="1"))
+        assert proc.returncode == 0, proc.stderr
+        return proc.stderr, json.loads((out / "summary.json").read_text())
+
+    err, summary = run(tmp_path / "inviscid", "--set", "viscosity=0")
+    work, stats = summary["work"], summary["stats"]
+    assert work["boundary_corrections"] == stats["boundary_corrections"] > 0
+    assert re.search(rf"note: the non-penetration guard put {work['boundary_corrections']:,} fluid particles back", err)
+    assert work["particle_steps"] == work["steps"] * summary["fluid_particles"] and work["steps"] == summary["steps"]
+    assert 0 < work["evaluations"] < work["particle_steps"]  # individual stepping skipped updates
+    assert work["max_density_error"] == stats["max_density_error"] > 0
+    # the last progress line: 0.1 s of frame in its steps, active as evaluations over particle-steps
+    last = [line for line in err.splitlines() if line.startswith("100.0%")][-1]
+    m = re.search(r"step (\S+) s \((\d+) this frame\)  active (\d+)%", last)
+    assert m, last
+    assert float(m[1]) * int(m[2]) == pytest.approx(0.1, rel=1e-2) and 0 < int(m[3]) < 100
+    info = subprocess.run([sys.executable, "-m", "itsph", "info", str(tmp_path / "inviscid")], capture_output=True,
+                          text=True, check=True).stdout
+    assert f"{work['evaluations']:,} density/force evaluations in {work['steps']:,} steps" in info
+    assert f"{work['boundary_corrections']:,} boundary corrections" in info and "note: the non-penetration" in info
+    assert f"max density error {100 * work['max_density_error']:.2f}%" in info
+    err, summary = run(tmp_path / "viscous")
+    assert summary["work"]["boundary_corrections"] == 0 and "guard" not in err
+
+
+def test_the_engine_counts_evaluations_and_active_fractions_step_by_step():
+    """The totals summary.json's "work" reports against the per-step reports they sum."""
+    sim = itsph.Simulation(itsph.Scene.builtin("dam-break", particles=800, scheme="individual"))
+    active, fractions = 0, []
+    for _ in range(300):
+        rep = sim.step()
+        active += rep["active"]
+        fractions.append(rep["active_fraction"])
+    assert sim.stats["evaluations"] == active and sim.stats["steps"] == 300
+    assert sim.stats["avg_active_fraction"] == pytest.approx(np.mean(fractions), rel=1e-12)
+    assert np.mean(fractions) < 0.9  # the scheme did skip particles
+
+
+def test_scenes_lists_default_size_end_time_and_own_settings():
+    out = subprocess.run([sys.executable, "-m", "itsph", "scenes"], capture_output=True, text=True, check=True).stdout
+    lines = out.splitlines()  # three lines a scene: name and description, size and end time, settings
+    blocks = {lines[k].split()[0]: "\n".join(lines[k:k + 3]) for k in range(0, len(lines), 3)}
+    assert list(blocks) == itsph.builtin_scene_names()
+    for name in ("dam-break", "dam-break-obstacle"):
+        scene = itsph.Scene.builtin(name)
+        n = itsph.Simulation(scene).world.fluid_count
+        assert f"{n:,} fluid particles by default (--particles N), until {scene.end_time:g} s" in blocks[name]
+    assert "its own settings: viscosity=0.02" in blocks["dam-break-obstacle"]
+    assert "settings: the engine's defaults" in blocks["dam-break"]

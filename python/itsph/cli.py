@@ -29,22 +29,47 @@ from .version import __version__
 
 
 class Progress:
-    """A one-line progress bar on a terminal; periodic log lines otherwise."""
+    """A one-line progress bar on a terminal; periodic log lines otherwise.
 
-    def __init__(self, until: float, stream=sys.stderr, log_every: float = 10.0) -> None:
+    The step and the active fraction shown are those of the last frame: its mean step (the
+    frame's simulated time over its steps; the report's own dt is the last step, shortened to
+    land on the frame time) and the share of particle updates its steps made (evaluations over
+    steps x particles: 100% under constant and global; what individual stepping saves)."""
+
+    def __init__(self, until: float, stream=sys.stderr, log_every: float = 10.0, sim=None) -> None:
         self.until, self.stream, self.log_every = until, stream, log_every
         self.tty = stream.isatty()
         self.start = time.monotonic()
         self.last_log = -1e9
+        self.mark = self._mark(sim) if sim is not None else None
+
+    @staticmethod
+    def _mark(sim) -> tuple[float, int, int]:
+        st = sim.stats
+        return sim.time, st["steps"], st["evaluations"]
+
+    def frame_work(self, sim) -> tuple[float, float, int]:
+        """(mean step [s], active fraction [-], steps) since the last call (or the start)."""
+        now = self._mark(sim)
+        if self.mark is None:
+            self.mark = (0.0, 0, 0)
+        t0, steps0, ev0 = self.mark
+        self.mark = now
+        steps = now[1] - steps0
+        if steps <= 0:
+            return float("nan"), float("nan"), 0
+        n = max(1, sim.world.fluid_count)
+        return (now[0] - t0) / steps, (now[2] - ev0) / (steps * n), steps
 
     def update(self, sim) -> None:
         now = time.monotonic()
         wall = now - self.start
         frac = min(1.0, sim.time / self.until) if self.until > 0 else 1.0
         eta = wall / frac - wall if frac > 0 else float("nan")
-        rep = sim.report
+        dt, active, steps = self.frame_work(sim)
         text = (f"t = {sim.time:.4f}/{self.until:g} s  wall {wall:.0f} s  ETA {eta:.0f} s  "
-                f"dt = {rep['dt']:.2e} s  active {100 * rep['active_fraction']:.0f}%  v_max = {rep['v_max']:.2f} m/s")
+                f"step {dt:.2e} s ({steps} this frame)  active {100 * active:.0f}%  "
+                f"v_max = {sim.report['v_max']:.2f} m/s")
         if self.tty:
             width = 24
             bar = "#" * int(frac * width) + "-" * (width - int(frac * width))
@@ -168,6 +193,20 @@ def _print_params() -> int:
     return 0
 
 
+def _print_scenes() -> int:
+    """Each built-in scene: what it is, its fluid particles by default (built, so exact), its end
+    time, and the settings it brings over the engine's defaults."""
+    for name in builtin_scene_names():
+        scene = Scene.builtin(name)
+        n = Simulation(scene).world.fluid_count
+        print(f"{name:20s} {builtin_scene_description(name)}")
+        print(f"{'':20s}   {n:,} fluid particles by default (--particles N), until {scene.end_time:g} s")
+        own = builtin_scene_settings(name)
+        print(f"{'':20s}   " + ("its own settings: " + ", ".join(f"{k}={v}" for k, v in own.items()) if own else
+                                    "settings: the engine's defaults"))
+    return 0
+
+
 def _load_scene(args):
     settings = dict(_setting(text) for text in args.set or ())
     if args.scheme:
@@ -280,7 +319,7 @@ def _drive(sim, out: Path, run: dict, resume_frames: int | None) -> int:
         try:
             if resume_frames is None:
                 writer.write_frame()
-            progress = Progress(until)
+            progress = Progress(until, sim=sim)
             stop.check()
             try:
                 while base < until - 1e-12:
@@ -317,16 +356,44 @@ def _drive(sim, out: Path, run: dict, resume_frames: int | None) -> int:
             "fluid_particles": sim.world.fluid_count, "boundary_particles": sim.world.boundary_count,
             "bodies": len(sim.bodies),
             "params": {name: getattr(p, name) for name in PARAMETERS},
-            "stats": sim.stats, "frames": len(writer.frames), "checkpoint_every": ck_every,
+            "stats": sim.stats, "work": work_summary(sim.stats, sim.world.fluid_count, p.scheme),
+            "frames": len(writer.frames), "checkpoint_every": ck_every,
             "resumed_from_frame": None if resume_frames is None else resume_frames - 1,
             **({"surface": surfaces} if surfaces else {}),
             "machine": machine(), "version": __version__})
     if error:
         print(f"itsph: {error}", file=sys.stderr)
+    note = guard_note(sim.stats)
+    if note:
+        print(f"itsph: note: {note}", file=sys.stderr)
     where = f" by {stopped_at['signal']} after step {stopped_at['step']}" if stopped_at else ""
     print(f"itsph: {status}{where} at t = {sim.time:.4f} s; {len(writer.frames)} frames in {out.resolve()} "
           f"(open {out.resolve() / 'fluid.pvd'} in ParaView)")
     return 0 if status == "completed" else (stop.exit_code if status == "interrupted" else 3)
+
+
+def work_summary(stats: dict, fluid_particles: int, scheme: str) -> dict:
+    """summary.json's "work": what the run cost and what it kept, from the engine's totals (the
+    same numbers as its "stats"): steps, mean step avg_dt [s], density/force evaluations,
+    particle_steps (steps x fluid particles: what a scheme updating every particle every step
+    would evaluate in as many steps), avg_active_fraction (mean over steps of the share
+    evaluated), max_density_error (largest of any step, (rho_max / rho0) - 1 [-]),
+    boundary_corrections (particles the non-penetration guard put back on a wall) and wall_s."""
+    steps = int(stats.get("steps", 0))
+    return {"scheme": scheme, "steps": steps, "avg_dt": stats.get("avg_dt", 0.0),
+            "evaluations": int(stats.get("evaluations", 0)), "particle_steps": steps * int(fluid_particles),
+            "avg_active_fraction": stats.get("avg_active_fraction", 0.0),
+            "max_density_error": stats.get("max_density_error", 0.0),
+            "boundary_corrections": int(stats.get("boundary_corrections", 0)), "wall_s": stats.get("wall_s", 0.0)}
+
+
+def guard_note(stats: dict) -> str | None:
+    """The line a run (and itsph info) prints when the non-penetration guard corrected particles."""
+    n = int(stats.get("boundary_corrections", 0) or 0)
+    if not n:
+        return None
+    return (f"the non-penetration guard put {n:,} fluid particle{'s' if n != 1 else ''} back on a wall surface "
+            "(each crossed a wall the boundary pressure did not stop; the count is the run's boundary_corrections)")
 
 
 def _render(args) -> int:
@@ -381,6 +448,14 @@ def _info(run_dir: str) -> int:
           f"particles; scheme {s.get('params', {}).get('scheme')}; {st.get('steps')} steps, avg dt "
           f"{st.get('avg_dt', 0):.3g} s, avg active {100 * st.get('avg_active_fraction', 0):.0f}%, "
           f"wall {st.get('wall_s', 0):.1f} s" + (f", {st['escaped']} escaped (outflow = remove)" if st.get("escaped") else ""))
+    w = s.get("work") or work_summary(st, s.get("fluid_particles") or 0, s.get("params", {}).get("scheme"))
+    share = w["evaluations"] / w["particle_steps"] if w["particle_steps"] else 0.0
+    print(f"work: {w['evaluations']:,} density/force evaluations in {w['steps']:,} steps ({100 * share:.1f}% of "
+          f"{w['particle_steps']:,} particle-steps), max density error {100 * w['max_density_error']:.2f}%, "
+          f"{w['boundary_corrections']:,} boundary corrections")
+    note = guard_note(st)
+    if note:
+        print(f"note: {note}")
     if s.get("error"):
         print(f"error: {s['error']}")
     return 0
@@ -459,12 +534,7 @@ def main(argv=None) -> int:
         if args.command == "params":
             return _print_params()
         if args.command == "scenes":
-            for name in builtin_scene_names():
-                print(f"{name:20s} {builtin_scene_description(name)}")
-                own = builtin_scene_settings(name)
-                if own:
-                    print(f"{'':20s}   its own settings: " + ", ".join(f"{k}={v}" for k, v in own.items()))
-            return 0
+            return _print_scenes()
         return _run(args)
     except ValueError as err:
         print(f"itsph: error: {err}", file=sys.stderr)
