@@ -57,6 +57,7 @@ case "$job" in
     cpp_tests=$(ls -td build/*/CTestTestfile.cmake 2>/dev/null | head -n 1 || true)
     [ -n "$cpp_tests" ] || { say "no C++ tests were built: no build/*/CTestTestfile.cmake"; exit 1; }
     ctest --test-dir "$(dirname "$cpp_tests")" --output-on-failure
-    exec .venv/bin/python -m pytest -q tests ;;
+    # every tier (the contributor's loop is pytest -m "not slow"), with the slowest tests listed
+    exec .venv/bin/python -m pytest -q tests --durations=20 ;;
   none) say "installed; activate with: source .venv/bin/activate" ;;
 esac

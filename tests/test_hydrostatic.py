@@ -9,6 +9,7 @@ import itsph
 G = 9.81
 
 
+@pytest.mark.slow  # 13.9 s (global) and 33.6 s (individual) on one core of a 2-core AMD EPYC VM
 @pytest.mark.parametrize("scheme", ["global", "individual"])
 def test_tank_at_rest_has_hydrostatic_pressure(scheme):
     """Averaged over the last second of three: p = rho0 g d within 5% in three depth bins

@@ -142,6 +142,7 @@ def test_submerged_fraction_against_geometry():
         pytest.approx(draft / s, rel=1e-9)
 
 
+@pytest.mark.slow  # 8.1-12.2 s a case, 61 s in all, on one core of a 2-core AMD EPYC VM
 @pytest.mark.parametrize("scheme", ["global", "individual"])
 @pytest.mark.parametrize("density, tilt", [(300.0, 45.0), (500.0, 0.0), (900.0, 0.0)])
 def test_archimedes_draft(density, tilt, scheme):
