@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # itsph bootstrap: install what itsph needs on Debian 12 (or anything with apt),
 # build it into a virtual environment (.venv), then run one of:
-#   demo   the main job: a dam break written to runs/dam-break (default)
-#   test   the whole test suite (what CI runs): the C++ unit tests (ctest), then pytest
-#   none   install only
+#   demo   the main job (default): only the runtime, then an 8K-particle dam break to 1 s written
+#          to runs/dam-break (42 s with 2 threads on a 2-core AMD EPYC VM), and what to run next
+#   test   every extra, then what CI runs: the C++ unit tests (ctest), the docs site
+#          (mkdocs build --strict), every tier of pytest with the slowest tests listed
+#   none   every extra, install only
 # Re-running is cheap: present packages are not reinstalled.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -45,18 +47,34 @@ if [ ! -x .venv/bin/python ]; then
   "$python" -m venv .venv
 fi
 .venv/bin/python -m pip install -q --upgrade pip >/dev/null
-say "building and installing itsph into .venv (C++ build, a minute or two)"
-.venv/bin/python -m pip install -q ".[test]"
+# The demo needs the runtime alone; the other jobs install every extra but blender (pyproject.toml).
+extras="[test,docs]"
+if [ "$job" = demo ]; then extras=""; fi
+say "building and installing itsph$extras into .venv (C++ build, a few minutes)"
+.venv/bin/python -m pip install -q ".$extras"
 
 # --- the job ----------------------------------------------------------------
 case "$job" in
-  demo) exec .venv/bin/itsph run dam-break --until 1.0 --fps 30 --out runs/dam-break ;;
+  demo)
+    .venv/bin/itsph run dam-break --particles 8000 --until 1.0 --fps 30 --out runs/dam-break
+    .venv/bin/itsph info runs/dam-break
+    cat >&2 <<EOF
+bootstrap: the demo's frames are in $PWD/runs/dam-break. Next:
+  open runs/dam-break/fluid.pvd in ParaView (File > Open; Point Gaussian, colour by velocity)
+  source .venv/bin/activate; itsph scenes          # the other built-in scenes
+  pip install '.[render]'; itsph render runs/dam-break --frames last   # a PNG of the last frame
+  python examples/dam_break.py                      # the same from Python (examples/ has more)
+  bash scripts/bootstrap.sh test                    # every extra, the tests and the docs site
+EOF
+    ;;
   test)
     # The pip build above also built the C++ unit tests (tests/cpp, not installed), in
     # build/<wheel tag> (pyproject.toml build-dir): the newest such directory with tests.
     cpp_tests=$(ls -td build/*/CTestTestfile.cmake 2>/dev/null | head -n 1 || true)
     [ -n "$cpp_tests" ] || { say "no C++ tests were built: no build/*/CTestTestfile.cmake"; exit 1; }
     ctest --test-dir "$(dirname "$cpp_tests")" --output-on-failure
+    say "building the docs site strictly (mkdocs.yml) into build/site"
+    NO_MKDOCS_2_WARNING=1 .venv/bin/mkdocs build --strict --quiet --site-dir build/site
     # every tier (the contributor's loop is pytest -m "not slow"), with the slowest tests listed
     exec .venv/bin/python -m pytest -q tests --durations=20 ;;
   none) say "installed; activate with: source .venv/bin/activate" ;;

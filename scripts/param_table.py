@@ -1,13 +1,13 @@
-"""Write the README's settings table from the engine's parameter table.
+"""Write the docs' settings table (docs/settings.md) from the engine's parameter table.
 
 The table lives once, in C++ (cpp/core/params.cpp, parameter_table()); this script
-renders it as Markdown between the marker comments in README.md:
+renders it as Markdown between the marker comments in docs/settings.md:
 
-    python scripts/param_table.py           # rewrite the table in README.md
-    python scripts/param_table.py --check   # exit 1 if README.md is out of date
+    python scripts/param_table.py           # rewrite the table in docs/settings.md
+    python scripts/param_table.py --check   # exit 1 if docs/settings.md is out of date
 
 It needs the built package (itsph._core) on the path. tests/test_params.py runs the
-check, so a changed parameter fails the tests until the README is regenerated.
+check, so a changed parameter fails the tests until the page is regenerated.
 """
 from __future__ import annotations
 
@@ -17,7 +17,7 @@ from pathlib import Path
 
 BEGIN = "<!-- parameters:begin -->"
 END = "<!-- parameters:end -->"
-README = Path(__file__).resolve().parent.parent / "README.md"
+PAGE = Path(__file__).resolve().parent.parent / "docs" / "settings.md"
 
 
 def _number(v) -> str:
@@ -77,31 +77,31 @@ def render(core=None) -> str:
     return "\n".join(lines)
 
 
-def updated(readme: str, table: str) -> str:
-    """`readme` with the text between the markers replaced by `table`."""
-    if readme.count(BEGIN) != 1 or readme.count(END) != 1 or readme.index(BEGIN) > readme.index(END):
-        raise ValueError(f"README.md must hold {BEGIN} and then {END} exactly once each")
-    head, rest = readme.split(BEGIN, 1)
+def updated(page: str, table: str) -> str:
+    """`page` with the text between the markers replaced by `table`."""
+    if page.count(BEGIN) != 1 or page.count(END) != 1 or page.index(BEGIN) > page.index(END):
+        raise ValueError(f"the settings page must hold {BEGIN} and then {END} exactly once each")
+    head, rest = page.split(BEGIN, 1)
     _, tail = rest.split(END, 1)
     return head + table + tail
 
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--check", action="store_true", help="exit 1 if README.md differs from what would be written")
-    parser.add_argument("--readme", type=Path, default=README)
+    parser.add_argument("--check", action="store_true", help="exit 1 if the page differs from what would be written")
+    parser.add_argument("--file", type=Path, default=PAGE, help="the page holding the markers (default docs/settings.md)")
     args = parser.parse_args(argv)
-    text = args.readme.read_text(encoding="utf-8")
+    text = args.file.read_text(encoding="utf-8")
     new = updated(text, render())
     if args.check:
         if new != text:
-            print(f"{args.readme}: the settings table is out of date; run python scripts/param_table.py",
+            print(f"{args.file}: the settings table is out of date; run python scripts/param_table.py",
                   file=sys.stderr)
             return 1
         return 0
     if new != text:
-        args.readme.write_text(new, encoding="utf-8")
-        print(f"wrote the settings table into {args.readme}")
+        args.file.write_text(new, encoding="utf-8")
+        print(f"wrote the settings table into {args.file}")
     return 0
 
 

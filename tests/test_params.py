@@ -1,7 +1,7 @@
 """The parameter table (cpp/core/params.cpp, parameter_table()) against what it describes.
 
 The table is the one place that gives each setting its unit, rule and doc; the
-properties, validate(), itsph.PARAMETERS, the command line and the README's table are
+properties, validate(), itsph.PARAMETERS, the command line and the docs' settings table are
 derived from it. These tests catch a table that drifts from the struct, a derived copy
 that drifts from the table, and a rule that validate() does not enforce as written.
 """
@@ -41,30 +41,36 @@ def _other_value(row):
     return next(c for c in row["choices"] if c != d)
 
 
-def test_readme_table_is_what_the_script_writes():
+SETTINGS_PAGE = ROOT / "docs" / "settings.md"
+
+
+def test_docs_settings_table_is_what_the_script_writes():
     """Catches a setting's default, unit, rule or doc changed in C++ without rerunning
-    scripts/param_table.py (or a hand edit of README.md between the markers)."""
+    scripts/param_table.py (or a hand edit of docs/settings.md between the markers). The
+    table was the README's until the docs site took it (the README links there)."""
     script = _script()
-    readme = (ROOT / "README.md").read_text(encoding="utf-8")
-    assert script.updated(readme, script.render(_core)) == readme, "run: python scripts/param_table.py"
+    page = SETTINGS_PAGE.read_text(encoding="utf-8")
+    assert script.updated(page, script.render(_core)) == page, "run: python scripts/param_table.py"
     assert script.main(["--check"]) == 0
+    for row in TABLE:  # every setting has its row
+        assert f"| `{row['name']}` |" in page, row["name"]
 
 
 def test_the_script_sees_a_stale_table(tmp_path):
-    """Catches a --check that passes whatever the README holds."""
+    """Catches a --check that passes whatever the page holds."""
     script = _script()
-    readme = (ROOT / "README.md").read_text(encoding="utf-8")
-    stale = tmp_path / "README.md"
-    stale.write_text(readme.replace("| `viscosity` | 0.05 |", "| `viscosity` | 0.5 |"), encoding="utf-8")
-    assert stale.read_text(encoding="utf-8") != readme
-    assert script.main(["--check", "--readme", str(stale)]) == 1
-    assert script.main(["--readme", str(stale)]) == 0 and stale.read_text(encoding="utf-8") == readme
+    page = SETTINGS_PAGE.read_text(encoding="utf-8")
+    stale = tmp_path / "settings.md"
+    stale.write_text(page.replace("| `viscosity` | 0.05 |", "| `viscosity` | 0.5 |"), encoding="utf-8")
+    assert stale.read_text(encoding="utf-8") != page
+    assert script.main(["--check", "--file", str(stale)]) == 1
+    assert script.main(["--file", str(stale)]) == 0 and stale.read_text(encoding="utf-8") == page
 
 
 def test_the_table_lists_every_field_of_the_struct_in_order():
     """C++17 cannot list a struct's fields, so this reads them from params.hpp. Catches a
     field added to SimParams without a table row (unbound in Python, never validated,
-    missing from the README), a row for a field that is gone, and a reordering."""
+    missing from the settings page), a row for a field that is gone, and a reordering."""
     header = (ROOT / "cpp" / "core" / "params.hpp").read_text(encoding="utf-8")
     body = header.split("struct SimParams {", 1)[1].split("\n};", 1)[0]
     fields = re.findall(r"^\s+(?:bool|int|[A-Z]\w*)\s+(\w+)\s*=", body, flags=re.M)  # Real, Vec3 and the choices
