@@ -39,6 +39,9 @@ plugins:
             members_order: source
             docstring_style: sphinx
 validation:
+  nav:
+    omitted_files: warn
+    not_found: warn
   links:
     not_found: warn
     anchors: warn

@@ -2,7 +2,8 @@
 # itsph bootstrap: install what itsph needs on Debian 12 (or anything with apt),
 # build it into a virtual environment (.venv), then run one of:
 #   demo   the main job (default): only the runtime, then an 8K-particle dam break to 1 s written
-#          to runs/dam-break (42 s with 2 threads on a 2-core AMD EPYC VM), and what to run next
+#          to runs/dam-break, and what to run next (on a 2-core AMD EPYC VM from a fresh clone:
+#          102 s in all, the build included; the run 31 s on 2 threads)
 #   test   every extra, then what CI runs: the C++ unit tests (ctest), the docs site
 #          (mkdocs build --strict), every tier of pytest with the slowest tests listed
 #   none   every extra, install only

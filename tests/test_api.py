@@ -292,7 +292,7 @@ def test_raw_world_errors_name_the_particle_and_its_value():
 
 
 def test_a_scene_brings_its_own_settings_and_the_user_overrides_them():
-    """SPHERIC's scene carries the study's settings (README, "Built-in scenes and their settings"),
+    """SPHERIC's scene carries the study's settings (docs/settings.md, "Built-in scenes and their settings"),
     the other engine scenes the engine's defaults, `itsph scenes` lists them, and a setting given
     to Scene.builtin or Simulation wins over the scene's. Catches the scene's settings lost, leaking
     into other scenes, or overriding what the user asked for."""

@@ -61,3 +61,17 @@ def test_scene_file_example_runs_with_its_probe(tmp_path):
     summary = json.loads((tmp_path / "run" / "summary.json").read_text())
     assert summary["status"] == "completed" and summary["bodies"] == 1 and summary["params"]["scheme"] == "individual"
     assert (tmp_path / "run" / "probes.csv").read_text().splitlines()[0] == "time,level"
+
+
+def test_readme_fits_two_screens_and_its_python_example_runs():
+    """The README stays short (its measurements live in docs/ and bench/) and its ten-line
+    example runs, here with coarser particles for a shorter time."""
+    readme = (EXAMPLES.parent / "README.md").read_text()
+    assert len(readme.splitlines()) <= 200
+    block = readme.split("## From Python\n\n```python\n", 1)[1].split("```", 1)[0]
+    assert len(block.strip().splitlines()) <= 11
+    tiny = block.replace("particle_radius=0.0075", "particle_radius=0.02").replace("sim.advance(1.0)", "sim.advance(0.02)")
+    assert tiny != block
+    proc = subprocess.run([sys.executable, "-c", tiny], capture_output=True, text=True, env=ENV, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.startswith("Simulation(scene='custom', scheme='individual', time=0.02 s")

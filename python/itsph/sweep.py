@@ -6,7 +6,7 @@ acoustic cap (on/off) × Δt_max; every case records its wall time, steps, activ
 and the error metrics of :mod:`itsph.metrics` against the reference. The cases are
 independent runs, sent through any ``concurrent.futures.Executor``: a local process pool by
 default, or a Dask cluster (a ``LocalCluster``, a scheduler you started, or Slurm jobs
-through dask-jobqueue: see the README)::
+through dask-jobqueue: see docs/benchmarks.md, "Sweeps on a cluster")::
 
     from itsph.sweep import cases, reference_case, run_sweep
     todo = [reference_case("dam-break-obstacle", 8000, 1.0, 5e-5)] + cases("dam-break-obstacle", 8000, 1.0)
@@ -62,7 +62,7 @@ class Case:
     lambda_f_scale: float | None = None  # λ_f's own scale when it differs from λ_v's (None: lambda_scale)
     #: the settings under the step factors: "engine", the engine's defaults of those the scene
     #: brings (every case recorded before the scenes had settings of their own reads back so), or
-    #: "scene", the scene's own (README, "Built-in scenes and their settings")
+    #: "scene", the scene's own (docs/settings.md, "Built-in scenes and their settings")
     base: str = "engine"
 
     @property
