@@ -1,9 +1,8 @@
 #!/usr/bin/env bash
 # itsph bootstrap: install what itsph needs on Debian 12 (or anything with apt),
 # build it into a virtual environment (.venv), then run one of:
-#   demo   the main job (default): only the runtime, then an 8K-particle dam break to 1 s written
-#          to runs/dam-break, and what to run next (on a 2-core AMD EPYC VM from a fresh clone:
-#          102 s in all, the build included; the run 31 s on 2 threads)
+#   demo   the main job (default): the runtime and matplotlib, then an 8K-particle dam break to 1 s
+#          written to runs/dam-break, its movie (render/movie.gif), and what to run next
 #   test   every extra, then what CI runs: the C++ unit tests (ctest), the docs site
 #          (mkdocs build --strict), every tier of pytest with the slowest tests listed
 #   none   every extra, install only
@@ -48,9 +47,10 @@ if [ ! -x .venv/bin/python ]; then
   "$python" -m venv .venv
 fi
 .venv/bin/python -m pip install -q --upgrade pip >/dev/null
-# The demo needs the runtime alone; the other jobs install every extra but blender (pyproject.toml).
+# The demo needs the runtime and matplotlib for its movie; the other jobs install every extra but
+# blender (pyproject.toml).
 extras="[test,docs]"
-if [ "$job" = demo ]; then extras=""; fi
+if [ "$job" = demo ]; then extras="[render]"; fi
 say "building and installing itsph$extras into .venv (C++ build, a few minutes)"
 .venv/bin/python -m pip install -q ".$extras"
 
@@ -59,11 +59,13 @@ case "$job" in
   demo)
     .venv/bin/itsph run dam-break --particles 8000 --until 1.0 --fps 30 --out runs/dam-break
     .venv/bin/itsph info runs/dam-break
+    .venv/bin/itsph render runs/dam-break --movie >/dev/null
     cat >&2 <<EOF
-bootstrap: the demo's frames are in $PWD/runs/dam-break. Next:
+bootstrap: the demo's movie is $PWD/runs/dam-break/render/movie.gif (open it in a web browser),
+its frames are in $PWD/runs/dam-break. Next:
   open runs/dam-break/fluid.pvd in ParaView (File > Open; Point Gaussian, colour by velocity)
   source .venv/bin/activate; itsph scenes          # the other built-in scenes
-  pip install '.[render]'; itsph render runs/dam-break --frames last   # a PNG of the last frame
+  itsph run sixteen-cubes --particles 12000 --until 1 --out runs/cubes && itsph render runs/cubes --movie
   python examples/dam_break.py                      # the same from Python (examples/ has more)
   bash scripts/bootstrap.sh test                    # every extra, the tests and the docs site
 EOF

@@ -134,6 +134,70 @@ def test_render_draws_the_bodies(tmp_path):
     assert len(hull) == 4 and np.allclose(np.sort(np.abs(hull).max(axis=1)), np.sqrt(0.5))
 
 
+def test_render_movie_is_a_gif_of_every_frame_in_real_time(individual_run, tmp_path):
+    """`itsph render --movie`: one GIF frame per run frame, the run's own frames in order (the
+    fluid moves between them), each shown 1/50 s (the run's 50 frames per simulated second:
+    real time), looping; a path that is not .gif is refused."""
+    pytest.importorskip("matplotlib")
+    from PIL import Image, ImageSequence
+    proc = subprocess.run(CLI + ["render", str(individual_run), "--movie"], capture_output=True, text=True, env=ENV)
+    assert proc.returncode == 0, proc.stderr
+    movie = individual_run / "render" / "movie.gif"
+    assert proc.stdout.strip() == str(movie) and "movie" in proc.stderr
+    with Image.open(movie) as im:
+        assert im.format == "GIF" and im.n_frames == len(pvd_frames(individual_run)) == 4
+        assert im.size == (640, 400) and im.info["loop"] == 0
+        frames = [(f.info["duration"], np.asarray(f.convert("RGB"))) for f in ImageSequence.Iterator(im)]
+    assert [d for d, _ in frames] == [20] * 4
+    assert not np.array_equal(frames[0][1], frames[-1][1])
+    proc = subprocess.run(CLI + ["render", str(individual_run), "--movie", str(tmp_path / "m.mp4")],
+                          capture_output=True, text=True, env=ENV)
+    assert proc.returncode == 2 and "must end in .gif" in proc.stderr
+    proc = subprocess.run(CLI + ["render", str(individual_run), "--movie", str(tmp_path / "slow.gif"), "--movie-fps",
+                                 "5", "--frames", "0,3"], capture_output=True, text=True, env=ENV)
+    assert proc.returncode == 0, proc.stderr
+    with Image.open(tmp_path / "slow.gif") as im:
+        assert im.n_frames == 2 and im.info["duration"] == 200
+
+
+def test_pictures_draw_walls_and_obstacles_not_the_wall_facing_the_viewer():
+    """The back and front walls (lowest and highest z) covered the whole x-y picture with
+    grey dots and hid the obstacles: the walls kept for drawing leave the tank's inside clear
+    and keep an obstacle's silhouette."""
+    from itsph.render import visible_walls
+    scene = itsph.Scene.box_tank((0, 0, 0), (0.4, 0.3, 0.2), particle_radius=0.01)
+    scene.add_fluid_block((0, 0, 0), (0.1, 0.2, 0.2)).add_obstacle((0.25, 0, 0.05), (0.3, 0.05, 0.15))
+    sim = itsph.Simulation(scene)
+    b = np.asarray(sim.boundary_positions)[np.asarray(sim.world.boundary_body) < 0]
+    kept = visible_walls(b)
+    assert 0 < len(kept) < len(b) and kept[:, 2].min() > b[:, 2].min() and kept[:, 2].max() < b[:, 2].max()
+    x, y = kept[:, 0], kept[:, 1]
+    inside = (x > 0.02) & (x < 0.38) & (y > 0.02)  # the tank's inside, clear of its side walls and floor
+    in_obstacle = (x > 0.24) & (x < 0.31) & (y < 0.06)
+    assert inside.any() and not (inside & ~in_obstacle).any()  # nothing in the picture's inside but the obstacle
+    back = b[b[:, 2] == b[:, 2].min()]
+    assert ((back[:, 0] > 0.02) & (back[:, 0] < 0.38) & (back[:, 1] > 0.02)).any()  # what the old picture drew
+
+
+def test_picture_dots_are_as_wide_as_the_particles(individual_run):
+    """With the run's particle radius (summary.json) each fluid dot is 2r wide on the picture's
+    scale, measured on the drawn axes; without it the dots keep the count-based size."""
+    pytest.importorskip("matplotlib")
+    from itsph import render
+    r = json.loads((individual_run / "summary.json").read_text())["params"]["particle_radius"]
+    mesh = meshio.read(individual_run / pvd_frames(individual_run)[-1][1])
+    boundary = np.asarray(meshio.read(individual_run / "boundary.vtu").points)
+    fig, canvas = render._frame_figure(mesh, boundary, radius=r)
+    canvas.draw()
+    ax = fig.axes[0]
+    box = ax.get_window_extent()                                   # pixels, after layout
+    points_per_metre = box.width / (ax.get_xlim()[1] - ax.get_xlim()[0]) * 72.0 / fig.dpi
+    fluid = [c for c in ax.collections if len(c.get_offsets()) == len(mesh.points)]
+    assert len(fluid) == 1 and fluid[0].get_sizes()[0] == pytest.approx((2 * r * points_per_metre) ** 2, rel=1e-6)
+    fig, _ = render._frame_figure(mesh, boundary)
+    assert [c.get_sizes()[0] for c in fig.axes[0].collections if len(c.get_offsets()) == len(mesh.points)] == [8.0]
+
+
 @pytest.mark.parametrize("args, message", [(["--frames", "7"], "frame 7 does not exist"),
                                            (["--frames", "x"], "--frames must be")])
 def test_render_bad_frames_exit_2(individual_run, tmp_path, args, message):

@@ -6,6 +6,7 @@
     itsph run dam-break --set viscosity=0.02 --set gravity=0,-9.81,0
     itsph resume runs/dam-break --until 2
     itsph render runs/dam-break --frames last --color speed
+    itsph render runs/dam-break --movie
     itsph surface runs/dam-break --smoothing-length 2 --iso-level 0.6 --cube-size 1
     itsph blender runs/dam-break --frame last
     itsph sweep --scene dam-break --particles 2000 --until 0.5 --quick --dask-workers 2
@@ -398,7 +399,14 @@ def guard_note(stats: dict) -> str | None:
 
 def _render(args) -> int:
     try:
-        written = render.render_run(args.run_dir, frames=args.frames, color=args.color, out=args.out,
+        if args.movie is not None:
+            movie = render.render_movie(args.run_dir, out=args.movie or None, frames=args.frames or "all",
+                                        color=args.color, surface=args.surface, fps=args.movie_fps)
+            print(movie)
+            print(f"itsph: the movie of {args.run_dir} is {Path(movie).resolve()} (open it in a web browser)",
+                  file=sys.stderr)
+            return 0
+        written = render.render_run(args.run_dir, frames=args.frames or "last", color=args.color, out=args.out,
                                     surface=args.surface)
     except ImportError:
         print(f"itsph: {render.INSTALL_HINT}", file=sys.stderr)
@@ -493,9 +501,15 @@ def main(argv=None) -> int:
     res.add_argument("--until", type=float, help="new end time [s] (default: the run's)")
     info = sub.add_parser("info", help="what a run folder holds (its summary.json)")
     info.add_argument("run_dir")
-    ren = sub.add_parser("render", help="PNG previews of a run's frames and a time-step timeline (needs matplotlib)")
+    ren = sub.add_parser("render", help="PNG previews of a run's frames and a time-step timeline, or a movie "
+                         "(needs matplotlib)")
     ren.add_argument("run_dir")
-    ren.add_argument("--frames", default="last", help="all, last (default) or a comma list of frame numbers: 0,5,10")
+    ren.add_argument("--frames", help="all, last or a comma list of frame numbers: 0,5,10 "
+                     "(default: last for PNGs, all for --movie)")
+    ren.add_argument("--movie", nargs="?", const="", metavar="GIF",
+                     help="write an animated GIF of the frames instead of PNGs (default RUN_DIR/render/movie.gif)")
+    ren.add_argument("--movie-fps", type=float, metavar="FPS",
+                     help="frames per second of the movie (default: real time, at most 50)")
     ren.add_argument("--color", choices=["speed", "active"], default="speed",
                      help="colour particles by speed |v| (default) or by the active flag of the last step")
     ren.add_argument("--out", help="folder for the PNGs (default RUN_DIR/render)")

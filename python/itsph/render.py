@@ -1,14 +1,22 @@
-"""PNG previews of a run folder: particles (or surfaces) projected on the x–y plane, and a Δt/active timeline.
+"""Pictures of a run folder: particles (or surfaces) projected on the x–y plane as PNGs or
+an animated GIF, and a Δt/active timeline.
 
-Needs matplotlib (``pip install itsph[render]``); it is imported only when a
-picture is drawn, and always with the non-interactive Agg canvas, so this works
-on machines without a display.
+The walls and obstacles are drawn from the static boundary particles less the two walls
+that face the viewer (z lowest and highest), which would otherwise cover the whole
+picture: the floor and the side walls then show as the tank's outline, an obstacle as its
+silhouette. Particles nearer the viewer are drawn over those behind them.
 
-    from itsph.render import render_run
+Needs matplotlib (``pip install itsph[render]``; Pillow, which writes the GIF, comes with
+it); it is imported only when a picture is drawn, and always with the non-interactive Agg
+canvas, so this works on machines without a display.
+
+    from itsph.render import render_run, render_movie
     render_run("runs/dam-break", frames="last", color="speed")
+    render_movie("runs/dam-break")        # runs/dam-break/render/movie.gif
 """
 from __future__ import annotations
 
+import json
 import os
 from pathlib import Path
 
@@ -57,6 +65,16 @@ def select_frames(spec: str, count: int) -> list[int]:
 def _save(fig, canvas_cls, path: Path) -> None:
     canvas_cls(fig)
     atomic_write(path, lambda tmp: fig.savefig(tmp, format="png", dpi=100))
+
+
+def visible_walls(boundary: np.ndarray) -> np.ndarray:
+    """The static boundary particles worth drawing on the x–y plane: all but those on the
+    planes of the lowest and the highest z (the back and front walls, seen face on)."""
+    if not len(boundary):
+        return boundary
+    z = boundary[:, 2]
+    tol = 1e-9 * max(1.0, float(np.abs(boundary).max()))
+    return boundary[(z > z.min() + tol) & (z < z.max() - tol)]
 
 
 def _bounds(*point_sets: np.ndarray) -> tuple[tuple[float, float], tuple[float, float]]:
@@ -108,11 +126,33 @@ def _draw_surface(ax, surface: meshio.Mesh, vmax: float | None):
 
 def render_frame(path: Path, mesh: meshio.Mesh, boundary: np.ndarray, *, color: str = "speed",
                  time: float | None = None, vmax: float | None = None, title: str = "",
-                 bodies: meshio.Mesh | None = None, surface: meshio.Mesh | None = None) -> Path:
-    """One PNG: fluid particles of `mesh` on the x–y plane over grey boundary particles, with
-    the rigid bodies of `bodies` (hexahedra, as in bodies_NNNNN.vtu) drawn as outlines on top.
-    With `surface` (a triangle mesh, as in surface_NNNNN.vtu) the fluid is drawn as that
-    surface, coloured by speed, instead of its particles."""
+                 bodies: meshio.Mesh | None = None, surface: meshio.Mesh | None = None,
+                 radius: float | None = None) -> Path:
+    """One PNG: fluid particles of `mesh` on the x–y plane over the walls and obstacles
+    (:func:`visible_walls` of the static boundary particles), with the rigid bodies of `bodies`
+    (as in bodies_NNNNN.vtu) drawn as outlines on top. With `surface` (a triangle mesh, as in
+    surface_NNNNN.vtu) the fluid is drawn as that surface, coloured by speed, instead of its
+    particles."""
+    fig, canvas = _frame_figure(mesh, boundary, color=color, time=time, vmax=vmax, title=title, bodies=bodies,
+                                surface=surface, name=path.name, radius=radius)
+    atomic_write(path, lambda tmp: fig.savefig(tmp, format="png", dpi=100))
+    return path
+
+
+def _marker_size(fig, ax, x_range: float, radius: float) -> float:
+    """A scatter marker's area [pt^2] for a particle of `radius` [m] once the axes, `x_range` [m]
+    across, have their final box (equal aspect, colour bar placed)."""
+    ax.apply_aspect()
+    width_pt = ax.get_position().width * fig.get_figwidth() * 72.0
+    return float(max(0.5, (2.0 * radius * width_pt / max(x_range, 1e-12)) ** 2))
+
+
+def _frame_figure(mesh: meshio.Mesh, boundary: np.ndarray, *, color: str = "speed", time: float | None = None,
+                  vmax: float | None = None, title: str = "", bodies: meshio.Mesh | None = None,
+                  surface: meshio.Mesh | None = None, name: str = "", limits=None, radius: float | None = None):
+    """(Figure, its Agg canvas) of one frame (see render_frame); `limits` ((x0, x1), (y0, y1))
+    fixes the view (a movie's frames share one); `radius` [m], the particles' (summary.json's
+    particle_radius), sizes the dots as the particles are (without it, by their count)."""
     if color not in COLORS:
         raise ValueError(f"--color must be one of {', '.join(COLORS)}, got {color!r}")
     if surface is not None and color != "speed":
@@ -122,31 +162,35 @@ def render_frame(path: Path, mesh: meshio.Mesh, boundary: np.ndarray, *, color: 
     order = np.argsort(x[:, 2], kind="stable")  # viewed from +z: nearer particles drawn on top
     x = x[order]
     fig = Figure(figsize=(8, 5))
+    canvas = Canvas(fig)
     ax = fig.add_subplot()
-    (x0, x1), (y0, y1) = _bounds(x, boundary)
+    (x0, x1), (y0, y1) = limits if limits is not None else _bounds(x, boundary)
     size = float(np.clip(8000.0 / max(1, len(x)), 1.0, 12.0))
-    if len(boundary):
-        ax.scatter(boundary[:, 0], boundary[:, 1], s=float(np.clip(2000.0 / len(boundary), 0.3, 4.0)), c="0.7",
-                   linewidths=0, label="boundary")
+    walls = visible_walls(boundary)
+    wall_dots, fluid_dots = None, []
+    if len(walls):
+        wall_dots = ax.scatter(walls[:, 0], walls[:, 1], s=float(np.clip(size, 2.0, 6.0)), c="0.35", linewidths=0,
+                               label="walls and obstacles")
     if surface is not None:
         from matplotlib.cm import ScalarMappable
         norm = _draw_surface(ax, surface, vmax)
         fig.colorbar(ScalarMappable(norm, "viridis"), ax=ax, label="speed |v| [m/s]")
     elif color == "speed":
         if "velocity" not in mesh.point_data:
-            raise ValueError(f"{path.name}: the frame has no 'velocity' array")
+            raise ValueError(f"{name}: the frame has no 'velocity' array")
         speed = np.linalg.norm(np.asarray(mesh.point_data["velocity"]).reshape(len(x), -1)[order], axis=1)
         sc = ax.scatter(x[:, 0], x[:, 1], s=size, c=speed, cmap="viridis", vmin=0.0,
                         vmax=vmax if vmax else max(float(speed.max(initial=0.0)), 1e-9), linewidths=0)
+        fluid_dots.append(sc)
         fig.colorbar(sc, ax=ax, label="speed |v| [m/s]")
     else:
         if "active" not in mesh.point_data:
-            raise ValueError(f"{path.name}: the frame has no 'active' array (written by an older itsph?)")
+            raise ValueError(f"{name}: the frame has no 'active' array (written by an older itsph?)")
         active = np.asarray(mesh.point_data["active"]).reshape(-1)[order] != 0
-        ax.scatter(x[~active, 0], x[~active, 1], s=size, c="tab:blue", linewidths=0,
-                   label=f"waiting ({int((~active).sum())})")
-        ax.scatter(x[active, 0], x[active, 1], s=size, c="tab:orange", linewidths=0,
-                   label=f"active ({int(active.sum())})")
+        fluid_dots.append(ax.scatter(x[~active, 0], x[~active, 1], s=size, c="tab:blue", linewidths=0,
+                                     label=f"waiting ({int((~active).sum())})"))
+        fluid_dots.append(ax.scatter(x[active, 0], x[active, 1], s=size, c="tab:orange", linewidths=0,
+                                     label=f"active ({int(active.sum())})"))
         ax.legend(loc="upper right", markerscale=max(1.0, 6.0 / size), fontsize="small")
     if bodies is not None:
         from matplotlib.patches import Polygon
@@ -160,8 +204,13 @@ def render_frame(path: Path, mesh: meshio.Mesh, boundary: np.ndarray, *, color: 
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_title(title + (f"  t = {time:.4f} s" if time is not None else ""))
-    _save(fig, Canvas, path)
-    return path
+    if radius:  # each dot as wide as its particle on this picture's scale
+        fluid_size = _marker_size(fig, ax, x1 - x0, radius)
+        for dots in fluid_dots:
+            dots.set_sizes([fluid_size])
+        if wall_dots is not None:
+            wall_dots.set_sizes([float(np.clip(0.5 * fluid_size, 1.0, 6.0))])
+    return fig, canvas
 
 
 def render_timeline(path: Path, steps: dict[str, np.ndarray], title: str = "") -> Path:
@@ -186,16 +235,18 @@ def render_timeline(path: Path, steps: dict[str, np.ndarray], title: str = "") -
     return path
 
 
-def render_run(run_dir: str | os.PathLike, frames: str = "last", color: str = "speed",
-               out: str | os.PathLike | None = None, surface: bool = False) -> list[Path]:
-    """PNGs of the chosen frames of a run folder (frame_NNNNN.png) and timeline.png; returns their paths.
+def _particle_radius(run: Path) -> float | None:
+    """The run's particle radius [m] from its summary.json, None when it has none (yet)."""
+    try:
+        r = json.loads((run / "summary.json").read_text())["params"]["particle_radius"]
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+    return float(r) if isinstance(r, (int, float)) and r > 0 else None
 
-    Frames are those fluid.pvd lists (the complete ones). The speed colour scale is
-    shared by all rendered frames. timeline.png needs steps.csv (written by
-    `itsph run`); without it the timeline is skipped. With `surface`, the fluid is drawn
-    as the meshes surface.pvd lists (written by `itsph surface`).
-    """
-    run = Path(run_dir)
+
+def _run_inputs(run: Path, frames: str, color: str, surface: bool):
+    """What a picture of a run folder needs: the chosen (index, time, fluid mesh), the static
+    boundary, the surfaces' series, the bodies of frame i, the shared speed scale."""
     pvd = run / "fluid.pvd"
     if not pvd.is_file():
         raise ValueError(f"{run}: not a run folder (no fluid.pvd)")
@@ -213,8 +264,6 @@ def render_run(run_dir: str | os.PathLike, frames: str = "last", color: str = "s
         if len(surfaces) < len(series):
             raise ValueError(f"{spvd}: lists {len(surfaces)} surfaces for {len(series)} frames; "
                              f"run itsph surface {run} first")
-    out_dir = Path(out) if out is not None else run / "render"
-    out_dir.mkdir(parents=True, exist_ok=True)
     bpath = run / "boundary.vtu"
     boundary = np.asarray(meshio.read(bpath).points) if bpath.is_file() else np.zeros((0, 3))
     meshes = [(i, series[i][0], meshio.read(run / series[i][1])) for i in chosen]
@@ -226,9 +275,64 @@ def render_run(run_dir: str | os.PathLike, frames: str = "last", color: str = "s
     body_series = read_pvd(run / "bodies.pvd") if (run / "bodies.pvd").is_file() else []
     def bodies_of(i):
         return meshio.read(run / body_series[i][1]) if i < len(body_series) else None
+    def surface_of(i):
+        return meshio.read(run / surfaces[i][1]) if surface else None
+    return meshes, boundary, bodies_of, surface_of, vmax, _particle_radius(run)
+
+
+def render_movie(run_dir: str | os.PathLike, out: str | os.PathLike | None = None, frames: str = "all",
+                 color: str = "speed", surface: bool = False, fps: float | None = None) -> Path:
+    """An animated GIF of a run folder's frames (default: all; out default RUN_DIR/render/movie.gif),
+    drawn as :func:`render_frame` draws them with one view and one speed scale for all, played at
+    `fps` frames per second (default: real time, the frames' spacing in simulated time, at most
+    50 per second, the finest a GIF's delays resolve), looping."""
+    run = Path(run_dir)
+    out = Path(out) if out is not None else run / "render" / "movie.gif"
+    if out.suffix.lower() != ".gif":
+        raise ValueError(f"--movie {out}: must end in .gif (an animated GIF, written with Pillow)")
+    if fps is not None and not (isinstance(fps, (int, float)) and 0 < fps < float("inf")):
+        raise ValueError(f"--movie-fps must be a finite number > 0, got {fps!r}")
+    meshes, boundary, bodies_of, surface_of, vmax, radius = _run_inputs(run, frames, color, surface)
+    try:
+        from PIL import Image
+    except ImportError as err:
+        raise ImportError(f"{INSTALL_HINT} ({err})") from None
+    times = [t for _, t, _ in meshes]
+    if fps is None:
+        spacing = float(np.median(np.diff(times))) if len(times) > 1 else 0.1
+        fps = min(50.0, 1.0 / spacing) if spacing > 0 else 10.0
+    limits = _bounds(*[np.asarray(m.points) for _, _, m in meshes], boundary)
+    images = []
+    for i, t, m in meshes:
+        fig, canvas = _frame_figure(m, boundary, color=color, time=t, vmax=vmax, title=f"{run.name} frame {i}",
+                                    bodies=bodies_of(i), surface=surface_of(i), limits=limits, radius=radius)
+        fig.set_dpi(80)
+        canvas.draw()
+        images.append(Image.fromarray(np.asarray(canvas.buffer_rgba())[:, :, :3]))
+    out.parent.mkdir(parents=True, exist_ok=True)
+    delay = int(round(1000.0 / fps / 10.0)) * 10 or 10  # GIF delays are in hundredths of a second
+    atomic_write(out, lambda tmp: images[0].save(tmp, format="GIF", save_all=True, append_images=images[1:],
+                                                 duration=delay, loop=0, optimize=False))
+    return out
+
+
+def render_run(run_dir: str | os.PathLike, frames: str = "last", color: str = "speed",
+               out: str | os.PathLike | None = None, surface: bool = False) -> list[Path]:
+    """PNGs of the chosen frames of a run folder (frame_NNNNN.png) and timeline.png; returns their paths.
+
+    Frames are those fluid.pvd lists (the complete ones). The speed colour scale is
+    shared by all rendered frames. timeline.png needs steps.csv (written by
+    `itsph run`); without it the timeline is skipped. With `surface`, the fluid is drawn
+    as the meshes surface.pvd lists (written by `itsph surface`).
+    """
+    run = Path(run_dir)
+    meshes, boundary, bodies_of, surface_of, vmax, radius = _run_inputs(run, frames, color, surface)
+    out_dir = Path(out) if out is not None else run / "render"
+    out_dir.mkdir(parents=True, exist_ok=True)
     written = [render_frame(out_dir / f"frame_{i:05d}.png", m, boundary, color=color, time=t, vmax=vmax,
-                            title=f"{run.name} frame {i}", bodies=bodies_of(i),
-                            surface=meshio.read(run / surfaces[i][1]) if surface else None) for i, t, m in meshes]
+                            title=f"{run.name} frame {i}", bodies=bodies_of(i), surface=surface_of(i),
+                            radius=radius)
+               for i, t, m in meshes]
     steps = run / "steps.csv"
     if steps.is_file():
         written.append(render_timeline(out_dir / "timeline.png", read_steps(steps), title=f"{run.name}: time steps"))
