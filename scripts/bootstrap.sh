@@ -2,7 +2,8 @@
 # itsph bootstrap: install what itsph needs on Debian 12 (or anything with apt),
 # build it into a virtual environment (.venv), then run one of:
 #   demo   the main job (default): the runtime and matplotlib, then an 8K-particle dam break to 1 s
-#          written to runs/dam-break, its movie (render/movie.gif), and what to run next
+#          written to runs/dam-break, its movie (render/movie.gif), and what to run next (from a
+#          fresh clone on a 2-core AMD EPYC VM: 103 s in all; the run 28 s on 2 threads, the movie 3 s)
 #   test   every extra, then what CI runs: the C++ unit tests (ctest), the docs site
 #          (mkdocs build --strict), every tier of pytest with the slowest tests listed
 #   none   every extra, install only
