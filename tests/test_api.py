@@ -75,6 +75,10 @@ def test_bad_scheme_gravity_and_unknown_names():
         scene.add_obstacle((0, 0), (0.5, 0.1, 0.5))
     with pytest.raises(ValueError, match="until"):
         itsph.Simulation(itsph.Scene.builtin("dam-break", particles=500)).advance(float("nan"))
+    with pytest.raises(ValueError, match="until must be a finite time"):  # a string is not read as a time
+        itsph.Simulation(itsph.Scene.builtin("dam-break", particles=500)).advance("0.01")
+    with pytest.raises(ValueError, match="every must be a number"):
+        itsph.Simulation(itsph.Scene.builtin("dam-break", particles=500)).advance(0.01, print, every="0.005")
 
 
 def test_custom_scene_removes_fluid_inside_obstacles():

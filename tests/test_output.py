@@ -196,6 +196,10 @@ def test_picture_dots_are_as_wide_as_the_particles(individual_run):
     assert len(fluid) == 1 and fluid[0].get_sizes()[0] == pytest.approx((2 * r * points_per_metre) ** 2, rel=1e-6)
     fig, _ = render._frame_figure(mesh, boundary)
     assert [c.get_sizes()[0] for c in fig.axes[0].collections if len(c.get_offsets()) == len(mesh.points)] == [8.0]
+    fig, _ = render._frame_figure(mesh, boundary, color="depth", radius=r)  # shaded by z, drawn far to near
+    dots = [c for c in fig.axes[0].collections if len(c.get_offsets()) == len(mesh.points)][0]
+    z = np.asarray(mesh.points)[:, 2]
+    assert np.array_equal(np.asarray(dots.get_array()), np.sort(z, kind="stable")) and np.ptp(z) > 0
 
 
 @pytest.mark.parametrize("args, message", [(["--frames", "7"], "frame 7 does not exist"),

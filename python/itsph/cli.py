@@ -510,8 +510,9 @@ def main(argv=None) -> int:
                      help="write an animated GIF of the frames instead of PNGs (default RUN_DIR/render/movie.gif)")
     ren.add_argument("--movie-fps", type=float, metavar="FPS",
                      help="frames per second of the movie (default: real time, at most 50)")
-    ren.add_argument("--color", choices=["speed", "active"], default="speed",
-                     help="colour particles by speed |v| (default) or by the active flag of the last step")
+    ren.add_argument("--color", choices=list(render.COLORS), default="speed",
+                     help="colour particles by speed |v| (default), by the active flag of the last step, or by "
+                          "depth (z, towards the viewer)")
     ren.add_argument("--out", help="folder for the PNGs (default RUN_DIR/render)")
     ren.add_argument("--surface", action="store_true",
                      help="draw the fluid as its surface meshes (written by itsph surface) instead of particles")

@@ -27,7 +27,7 @@ from .atomic import atomic_write
 from .output import read_pvd, read_steps
 
 INSTALL_HINT = "rendering needs matplotlib: pip install itsph[render]"
-COLORS = ("speed", "active")
+COLORS = ("speed", "active", "depth")
 
 
 def _matplotlib():
@@ -183,6 +183,10 @@ def _frame_figure(mesh: meshio.Mesh, boundary: np.ndarray, *, color: str = "spee
                         vmax=vmax if vmax else max(float(speed.max(initial=0.0)), 1e-9), linewidths=0)
         fluid_dots.append(sc)
         fig.colorbar(sc, ax=ax, label="speed |v| [m/s]")
+    elif color == "depth":  # z towards the viewer: the nearer, the lighter
+        sc = ax.scatter(x[:, 0], x[:, 1], s=size, c=x[:, 2], cmap="cividis", linewidths=0)
+        fluid_dots.append(sc)
+        fig.colorbar(sc, ax=ax, label="depth: z [m] (towards the viewer)")
     else:
         if "active" not in mesh.point_data:
             raise ValueError(f"{name}: the frame has no 'active' array (written by an older itsph?)")

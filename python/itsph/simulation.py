@@ -23,7 +23,7 @@ import numpy as np
 from . import _core
 from .checkpoint import read_checkpoint, write_checkpoint
 from .output import ProbeLog, read_bodies
-from .scene import PARAMETERS, Scene, make_params
+from .scene import PARAMETERS, Scene, is_number, make_params
 from .scenefile import scene_from_dict, scene_to_dict
 
 
@@ -78,9 +78,11 @@ class Simulation:
         The run lands exactly on `until` (and on every callback time): the last step is
         shortened to end there. While probes are recorded (:meth:`record_probes`) it also
         lands on every sample time on the way, so the samples are at t0 + k / rate."""
-        until = float(until)
-        if not math.isfinite(until):
+        if not is_number(until) or not math.isfinite(until):
             raise ValueError(f"until must be a finite time [s], got {until!r}")
+        until = float(until)
+        if every is not None and not is_number(every):
+            raise ValueError(f"every must be a number > 0 [s], got {every!r}")
         if callback is None or every is None:
             self._advance_to(until)
             if callback is not None:
