@@ -184,6 +184,8 @@ BAD = [
                     "offset": "0.01"}], r"^probes\[0\].offset = '0.01': must be a number"),
     (("probes",), [{"kind": "height", "name": "H", "position": [0.2, 0, 0.1], "y_range": [0, "0.3"]}],
      r"^probes\[0\].y_range"),
+    (("probes",), [{"kind": "front", "name": "F", "axis": 1.0}], r"^probes\[0\].axis = 1.0 must be 0"),
+    (("probes",), [{"kind": "front", "name": "F", "direction": "1"}], r"^probes\[0\].direction = '1' must be 1"),
     (("params", "viscosity"), "0.05", r"^params.viscosity: must be a number"),
     (("params", "reorder_every"), 2.5, r"^params.reorder_every: must be an integer"),
     (("params", "force_all_active"), "yes", r"^params.force_all_active: must be true or false"),

@@ -334,9 +334,10 @@ class Scene:
                     raise ValueError(f"{field_name}.offset = {offset!r} must be finite and >= 0 [m]")
                 p.offset = offset
         if kind == "front":
-            if axis not in (0, 1, 2) or isinstance(axis, bool):
+            integer = (int, np.integer)
+            if not isinstance(axis, integer) or axis not in (0, 1, 2) or isinstance(axis, bool):
                 raise ValueError(f"{field_name}.axis = {axis!r} must be 0 (x), 1 (y) or 2 (z)")
-            if direction not in (1, -1) or isinstance(direction, bool):
+            if not isinstance(direction, integer) or direction not in (1, -1) or isinstance(direction, bool):
                 raise ValueError(f"{field_name}.direction = {direction!r} must be 1 (largest) or -1 (smallest)")
             if not isinstance(min_neighbors, (int, np.integer)) or min_neighbors < 1:
                 raise ValueError(f"{field_name}.min_neighbors = {min_neighbors!r} must be an integer >= 1")
