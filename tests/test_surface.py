@@ -189,6 +189,20 @@ def test_render_draws_the_surface(block_run, tmp_path):
         render.render_run(bare, surface=True)
 
 
+def test_movie_of_the_surfaces(block_run, tmp_path):
+    """`itsph render --movie --surface`: one GIF frame per surface, not the particles' movie."""
+    pytest.importorskip("matplotlib")
+    from PIL import Image, ImageSequence
+
+    from itsph import render
+    surfaces = render.render_movie(block_run, out=tmp_path / "s.gif", surface=True)
+    particles = render.render_movie(block_run, out=tmp_path / "p.gif")
+    with Image.open(surfaces) as a, Image.open(particles) as b:
+        assert a.n_frames == b.n_frames == len(render.read_pvd(block_run / "surface.pvd"))
+        last = [np.asarray(f.convert("RGB")) for f in ImageSequence.Iterator(a)][-1]
+        assert not np.array_equal(last, [np.asarray(f.convert("RGB")) for f in ImageSequence.Iterator(b)][-1])
+
+
 #: What blender-sequence-loader (0.4, bseq/importer.py) turns into Blender geometry: points
 #: from every cell block, edges from lines, faces from triangles and quads, the outer faces
 #: of tetrahedra and hexahedra; it copies point data of 1 to 3 components as attributes.
