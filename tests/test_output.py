@@ -202,6 +202,45 @@ def test_picture_dots_are_as_wide_as_the_particles(individual_run):
     assert np.array_equal(np.asarray(dots.get_array()), np.sort(z, kind="stable")) and np.ptp(z) > 0
 
 
+def test_perspective_view_projects_like_a_camera_in_front_of_the_tank():
+    """A pinhole camera raised in front of the box, looking at its centre, y up: the centre at
+    the picture's centre, up is up, the side nearer the viewer bigger on the picture."""
+    from itsph.render import PerspectiveView
+    view = PerspectiveView((0, 0, 0), (2, 1, 1), elevation=25, azimuth=-30, distance=2)
+    centre = np.array([[1.0, 0.5, 0.5]])
+    uv, depth = view.project(centre)
+    assert np.allclose(uv, 0, atol=1e-12) and depth[0] == pytest.approx(4.0)  # 2 box sizes of 2 m
+    above, _ = view.project(centre + [0, 0.1, 0])
+    assert above[0, 1] > 0 and abs(above[0, 0]) < 1e-12  # the camera's up is y's
+    near, far = view.project(np.array([[1, 0.5, 1.0], [1, 0.5, 0.0]]))[1]
+    assert near < far  # the front (z = 1) is nearer than the back (z = 0)
+    assert view.scale(np.array([near]))[0] > view.scale(np.array([far]))[0]
+    assert np.allclose(np.linalg.norm([view.right, view.up, view.forward], axis=1), 1)
+    assert abs(view.right @ view.forward) < 1e-12 and abs(view.up @ view.forward) < 1e-12
+
+
+def test_render_perspective_frames_and_movie(individual_run, tmp_path):
+    """--view perspective: the nearer particles drawn after and larger than the farther ones;
+    the movie too."""
+    pytest.importorskip("matplotlib")
+    from PIL import Image
+
+    from itsph import render
+    mesh = meshio.read(individual_run / pvd_frames(individual_run)[-1][1])
+    boundary = np.asarray(meshio.read(individual_run / "boundary.vtu").points)
+    fig, _ = render._frame_figure(mesh, boundary, radius=0.005, view="perspective")
+    dots = [c for c in fig.axes[0].collections if len(c.get_offsets()) == len(mesh.points)][0]
+    sizes = dots.get_sizes()
+    assert len(sizes) == len(mesh.points) and np.all(np.diff(sizes) >= 0) and sizes[-1] > sizes[0]
+    proc = subprocess.run(CLI + ["render", str(individual_run), "--view", "perspective", "--movie",
+                                 str(tmp_path / "p.gif")], capture_output=True, text=True, env=ENV)
+    assert proc.returncode == 0, proc.stderr
+    with Image.open(tmp_path / "p.gif") as im:
+        assert im.n_frames == 4
+    with pytest.raises(ValueError, match="--view must be one of"):
+        render.render_run(individual_run, view="top", out=tmp_path)
+
+
 @pytest.mark.parametrize("args, message", [(["--frames", "7"], "frame 7 does not exist"),
                                            (["--frames", "x"], "--frames must be")])
 def test_render_bad_frames_exit_2(individual_run, tmp_path, args, message):

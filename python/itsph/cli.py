@@ -401,13 +401,13 @@ def _render(args) -> int:
     try:
         if args.movie is not None:
             movie = render.render_movie(args.run_dir, out=args.movie or None, frames=args.frames or "all",
-                                        color=args.color, surface=args.surface, fps=args.movie_fps)
+                                        color=args.color, surface=args.surface, fps=args.movie_fps, view=args.view)
             print(movie)
             print(f"itsph: the movie of {args.run_dir} is {Path(movie).resolve()} (open it in a web browser)",
                   file=sys.stderr)
             return 0
         written = render.render_run(args.run_dir, frames=args.frames or "last", color=args.color, out=args.out,
-                                    surface=args.surface)
+                                    surface=args.surface, view=args.view)
     except ImportError:
         print(f"itsph: {render.INSTALL_HINT}", file=sys.stderr)
         return 2
@@ -508,6 +508,8 @@ def main(argv=None) -> int:
                      "(default: last for PNGs, all for --movie)")
     ren.add_argument("--movie", nargs="?", const="", metavar="GIF",
                      help="write an animated GIF of the frames instead of PNGs (default RUN_DIR/render/movie.gif)")
+    ren.add_argument("--view", choices=list(render.VIEWS), default="front",
+                     help="front: the x-y plane (default); perspective: a camera raised in front of the tank")
     ren.add_argument("--movie-fps", type=float, metavar="FPS",
                      help="frames per second of the movie (default: real time, at most 50)")
     ren.add_argument("--color", choices=list(render.COLORS), default="speed",

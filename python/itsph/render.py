@@ -102,39 +102,126 @@ def _outline(points: np.ndarray) -> np.ndarray:
     return np.array(lower[:-1] + upper[:-1])
 
 
-def _draw_surface(ax, surface: meshio.Mesh, vmax: float | None):
-    """The triangles of `surface` (surface_NNNNN.vtu) seen from +z: far ones first, each
-    coloured by the speed at its vertices and shaded by how much it faces the viewer."""
+class FrontView:
+    """The x–y plane seen from +z (orthographic): what itsph render drew first."""
+
+    name = "front"
+    forward = np.array([0.0, 0.0, -1.0])  # the direction the viewer looks in
+
+    def project(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(picture coordinates (N, 2) [m], distance from the viewer (N,), larger = farther)."""
+        points = np.asarray(points, dtype=float).reshape(-1, 3)
+        return points[:, :2], -points[:, 2]
+
+    def scale(self, depth: np.ndarray) -> np.ndarray:
+        """How large a metre at `depth` is on the picture, in picture coordinates (1 here)."""
+        return np.ones_like(depth)
+
+
+class PerspectiveView(FrontView):
+    """A pinhole camera in front of the box [lo, hi], raised by `elevation` and turned by
+    `azimuth` [degrees] about the vertical, `distance` box sizes from its centre, looking at
+    the centre; y stays up. Picture coordinates are the image plane at unit focal length."""
+
+    name = "perspective"
+
+    def __init__(self, lo, hi, elevation: float = 25.0, azimuth: float = -30.0, distance: float = 2.0):
+        lo, hi = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
+        centre, size = (lo + hi) / 2, float((hi - lo).max())
+        el, az = np.radians(elevation), np.radians(azimuth)
+        towards_eye = np.array([np.sin(az) * np.cos(el), np.sin(el), np.cos(az) * np.cos(el)])
+        self.eye = centre + distance * size * towards_eye
+        self.forward = -towards_eye
+        self.right = np.cross(self.forward, (0.0, 1.0, 0.0))
+        self.right /= np.linalg.norm(self.right)
+        self.up = np.cross(self.right, self.forward)
+
+    def project(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        rel = np.asarray(points, dtype=float).reshape(-1, 3) - self.eye
+        depth = rel @ self.forward
+        safe = np.maximum(depth, 1e-9)
+        return np.column_stack([rel @ self.right / safe, rel @ self.up / safe]), depth
+
+    def scale(self, depth: np.ndarray) -> np.ndarray:
+        return 1.0 / np.maximum(depth, 1e-9)
+
+
+VIEWS = ("front", "perspective")
+
+
+def _view(view, boundary: np.ndarray, fluid: np.ndarray) -> FrontView:
+    """The view object for "front", "perspective" (of the static boundary's box, or the fluid's
+    without one) or a view object itself."""
+    if isinstance(view, FrontView):
+        return view
+    if view == "front":
+        return FrontView()
+    if view == "perspective":
+        pts = boundary if len(boundary) else fluid
+        return PerspectiveView(pts.min(axis=0), pts.max(axis=0)) if len(pts) else PerspectiveView((0, 0, 0), (1, 1, 1))
+    raise ValueError(f"--view must be one of {', '.join(VIEWS)}, got {view!r}")
+
+
+def _picture_frame(view: FrontView, boundary: np.ndarray) -> np.ndarray:
+    """Points whose pictures bound the view: the boundary in front, its box's corners in perspective."""
+    if view.name == "front" or not len(boundary):
+        return boundary
+    lo, hi = boundary.min(axis=0), boundary.max(axis=0)
+    corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
+    return np.column_stack([view.project(corners)[0], np.zeros(8)])
+
+
+def _obstacles(boundary: np.ndarray) -> np.ndarray:
+    """The static boundary particles off the container's six wall planes: the obstacles."""
+    if not len(boundary):
+        return boundary
+    tol = 1e-9 * max(1.0, float(np.abs(boundary).max()))
+    lo, hi = boundary.min(axis=0), boundary.max(axis=0)
+    inside = np.all((boundary > lo + tol) & (boundary < hi - tol), axis=1)
+    return boundary[inside]
+
+
+def _box_edges(lo, hi) -> list[np.ndarray]:
+    """The 12 edges of the box [lo, hi], each (2, 3)."""
+    c = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
+    return [c[[i, j]] for i in range(8) for j in range(i + 1, 8) if bin(i ^ j).count("1") == 1]
+
+
+def _draw_surface(ax, surface: meshio.Mesh, vmax: float | None, view: FrontView | None = None):
+    """The triangles of `surface` (surface_NNNNN.vtu) as `view` sees them (default from +z): far
+    ones first, each coloured by the speed at its vertices and shaded by how much it faces the
+    viewer."""
     from matplotlib import colormaps
     from matplotlib.collections import PolyCollection
     from matplotlib.colors import Normalize
+    view = view or FrontView()
     x = np.asarray(surface.points)
     tri = surface.cells_dict.get("triangle", np.zeros((0, 3), dtype=np.int64))
-    corners = x[tri]                                      # (T, 3 corners, 3)
-    order = np.argsort(corners[:, :, 2].mean(axis=1), kind="stable")
-    corners = corners[order]
+    uv, depth = view.project(x)
+    order = np.argsort(-depth[tri].mean(axis=1), kind="stable") if len(tri) else np.zeros(0, dtype=np.int64)
+    corners = x[tri][order]                               # (T, 3 corners, 3)
     normal = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
-    facing = np.abs(normal[:, 2]) / np.maximum(np.linalg.norm(normal, axis=1), 1e-300)
+    facing = np.abs(normal @ view.forward) / np.maximum(np.linalg.norm(normal, axis=1), 1e-300)
     v = surface.point_data.get("velocity")
     speed = np.zeros(len(tri)) if v is None else np.linalg.norm(np.asarray(v)[tri[order]], axis=2).mean(axis=1)
     norm = Normalize(0.0, vmax if vmax else max(float(speed.max(initial=0.0)), 1e-9))
     rgba = colormaps["viridis"](norm(speed))
     rgba[:, :3] *= (0.45 + 0.55 * facing)[:, None]
-    ax.add_collection(PolyCollection(corners[:, :, :2], facecolors=rgba, edgecolors="none"))
+    ax.add_collection(PolyCollection(uv[tri[order]], facecolors=rgba, edgecolors="none"))
     return norm
 
 
 def render_frame(path: Path, mesh: meshio.Mesh, boundary: np.ndarray, *, color: str = "speed",
                  time: float | None = None, vmax: float | None = None, title: str = "",
                  bodies: meshio.Mesh | None = None, surface: meshio.Mesh | None = None,
-                 radius: float | None = None) -> Path:
+                 radius: float | None = None, view: str = "front") -> Path:
     """One PNG: fluid particles of `mesh` on the x–y plane over the walls and obstacles
     (:func:`visible_walls` of the static boundary particles), with the rigid bodies of `bodies`
     (as in bodies_NNNNN.vtu) drawn as outlines on top. With `surface` (a triangle mesh, as in
     surface_NNNNN.vtu) the fluid is drawn as that surface, coloured by speed, instead of its
-    particles."""
+    particles. `view`: "front" (the x–y plane) or "perspective" (see :class:`PerspectiveView`)."""
     fig, canvas = _frame_figure(mesh, boundary, color=color, time=time, vmax=vmax, title=title, bodies=bodies,
-                                surface=surface, name=path.name, radius=radius)
+                                surface=surface, name=path.name, radius=radius, view=view)
     atomic_write(path, lambda tmp: fig.savefig(tmp, format="png", dpi=100))
     return path
 
@@ -149,31 +236,42 @@ def _marker_size(fig, ax, x_range: float, radius: float) -> float:
 
 def _frame_figure(mesh: meshio.Mesh, boundary: np.ndarray, *, color: str = "speed", time: float | None = None,
                   vmax: float | None = None, title: str = "", bodies: meshio.Mesh | None = None,
-                  surface: meshio.Mesh | None = None, name: str = "", limits=None, radius: float | None = None):
+                  surface: meshio.Mesh | None = None, name: str = "", limits=None, radius: float | None = None,
+                  view: str | FrontView = "front"):
     """(Figure, its Agg canvas) of one frame (see render_frame); `limits` ((x0, x1), (y0, y1))
-    fixes the view (a movie's frames share one); `radius` [m], the particles' (summary.json's
-    particle_radius), sizes the dots as the particles are (without it, by their count)."""
+    fixes the picture's extent (a movie's frames share one); `radius` [m], the particles'
+    (summary.json's particle_radius), sizes the dots as the particles are (without it, by their
+    count); `view` "front" (the x–y plane) or "perspective" (:class:`PerspectiveView` of the
+    static boundary's box), or a view object."""
     if color not in COLORS:
         raise ValueError(f"--color must be one of {', '.join(COLORS)}, got {color!r}")
     if surface is not None and color != "speed":
         raise ValueError(f"--color {color} colours particles; a surface is coloured by speed")
     Figure, Canvas = _matplotlib()
-    x = np.asarray(mesh.points)
-    order = np.argsort(x[:, 2], kind="stable")  # viewed from +z: nearer particles drawn on top
-    x = x[order]
+    view = _view(view, boundary, np.asarray(mesh.points))
+    x3 = np.asarray(mesh.points)
+    uv, depth = view.project(x3)
+    order = np.argsort(-depth, kind="stable")  # far to near: nearer particles drawn on top
+    x, depth, x3 = uv[order], depth[order], x3[order]
     fig = Figure(figsize=(8, 5))
     canvas = Canvas(fig)
     ax = fig.add_subplot()
-    (x0, x1), (y0, y1) = limits if limits is not None else _bounds(x, boundary)
+    (x0, x1), (y0, y1) = limits if limits is not None else _bounds(x, _picture_frame(view, boundary))
     size = float(np.clip(8000.0 / max(1, len(x)), 1.0, 12.0))
-    walls = visible_walls(boundary)
+    walls = visible_walls(boundary) if view.name == "front" else _obstacles(boundary)
     wall_dots, fluid_dots = None, []
+    if view.name != "front" and len(boundary):  # the container as its edges
+        lo, hi = boundary.min(axis=0), boundary.max(axis=0)
+        for edge in _box_edges(lo, hi):
+            e, _ = view.project(edge)
+            ax.plot(e[:, 0], e[:, 1], color="0.35", linewidth=0.8)
     if len(walls):
-        wall_dots = ax.scatter(walls[:, 0], walls[:, 1], s=float(np.clip(size, 2.0, 6.0)), c="0.35", linewidths=0,
+        w, _ = view.project(walls)
+        wall_dots = ax.scatter(w[:, 0], w[:, 1], s=float(np.clip(size, 2.0, 6.0)), c="0.35", linewidths=0,
                                label="walls and obstacles")
     if surface is not None:
         from matplotlib.cm import ScalarMappable
-        norm = _draw_surface(ax, surface, vmax)
+        norm = _draw_surface(ax, surface, vmax, view)
         fig.colorbar(ScalarMappable(norm, "viridis"), ax=ax, label="speed |v| [m/s]")
     elif color == "speed":
         if "velocity" not in mesh.point_data:
@@ -181,37 +279,41 @@ def _frame_figure(mesh: meshio.Mesh, boundary: np.ndarray, *, color: str = "spee
         speed = np.linalg.norm(np.asarray(mesh.point_data["velocity"]).reshape(len(x), -1)[order], axis=1)
         sc = ax.scatter(x[:, 0], x[:, 1], s=size, c=speed, cmap="viridis", vmin=0.0,
                         vmax=vmax if vmax else max(float(speed.max(initial=0.0)), 1e-9), linewidths=0)
-        fluid_dots.append(sc)
+        fluid_dots.append((sc, depth))
         fig.colorbar(sc, ax=ax, label="speed |v| [m/s]")
-    elif color == "depth":  # z towards the viewer: the nearer, the lighter
-        sc = ax.scatter(x[:, 0], x[:, 1], s=size, c=x[:, 2], cmap="cividis", linewidths=0)
-        fluid_dots.append(sc)
-        fig.colorbar(sc, ax=ax, label="depth: z [m] (towards the viewer)")
+    elif color == "depth":  # the nearer, the lighter
+        sc = ax.scatter(x[:, 0], x[:, 1], s=size, c=-depth, cmap="cividis", linewidths=0)
+        fluid_dots.append((sc, depth))
+        fig.colorbar(sc, ax=ax, label="depth: z [m] (towards the viewer)" if view.name == "front" else
+                     "nearness: minus the distance from the camera [m]")
     else:
         if "active" not in mesh.point_data:
             raise ValueError(f"{name}: the frame has no 'active' array (written by an older itsph?)")
         active = np.asarray(mesh.point_data["active"]).reshape(-1)[order] != 0
-        fluid_dots.append(ax.scatter(x[~active, 0], x[~active, 1], s=size, c="tab:blue", linewidths=0,
-                                     label=f"waiting ({int((~active).sum())})"))
-        fluid_dots.append(ax.scatter(x[active, 0], x[active, 1], s=size, c="tab:orange", linewidths=0,
-                                     label=f"active ({int(active.sum())})"))
+        fluid_dots.append((ax.scatter(x[~active, 0], x[~active, 1], s=size, c="tab:blue", linewidths=0,
+                                      label=f"waiting ({int((~active).sum())})"), depth[~active]))
+        fluid_dots.append((ax.scatter(x[active, 0], x[active, 1], s=size, c="tab:orange", linewidths=0,
+                                      label=f"active ({int(active.sum())})"), depth[active]))
         ax.legend(loc="upper right", markerscale=max(1.0, 6.0 / size), fontsize="small")
     if bodies is not None:
         from matplotlib.patches import Polygon
         for block in bodies.cells:
             for cell in block.data:
-                ax.add_patch(Polygon(_outline(np.asarray(bodies.points)[cell][:, :2]), closed=True,
+                ax.add_patch(Polygon(_outline(view.project(np.asarray(bodies.points)[cell])[0]), closed=True,
                                      facecolor=(0.8, 0.5, 0.2, 0.35), edgecolor="saddlebrown", linewidth=1.0))
     ax.set_xlim(x0, x1)
     ax.set_ylim(y0, y1)
     ax.set_aspect("equal")
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
+    if view.name == "front":
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+    else:
+        ax.set_axis_off()
     ax.set_title(title + (f"  t = {time:.4f} s" if time is not None else ""))
     if radius:  # each dot as wide as its particle on this picture's scale
         fluid_size = _marker_size(fig, ax, x1 - x0, radius)
-        for dots in fluid_dots:
-            dots.set_sizes([fluid_size])
+        for dots, d in fluid_dots:  # nearer particles larger in perspective
+            dots.set_sizes(fluid_size * view.scale(d) ** 2)
         if wall_dots is not None:
             wall_dots.set_sizes([float(np.clip(0.5 * fluid_size, 1.0, 6.0))])
     return fig, canvas
@@ -285,7 +387,7 @@ def _run_inputs(run: Path, frames: str, color: str, surface: bool):
 
 
 def render_movie(run_dir: str | os.PathLike, out: str | os.PathLike | None = None, frames: str = "all",
-                 color: str = "speed", surface: bool = False, fps: float | None = None) -> Path:
+                 color: str = "speed", surface: bool = False, fps: float | None = None, view: str = "front") -> Path:
     """An animated GIF of a run folder's frames (default: all; out default RUN_DIR/render/movie.gif),
     drawn as :func:`render_frame` draws them with one view and one speed scale for all, played at
     `fps` frames per second (default: real time, the frames' spacing in simulated time, at most
@@ -305,11 +407,14 @@ def render_movie(run_dir: str | os.PathLike, out: str | os.PathLike | None = Non
     if fps is None:
         spacing = float(np.median(np.diff(times))) if len(times) > 1 else 0.1
         fps = min(50.0, 1.0 / spacing) if spacing > 0 else 10.0
-    limits = _bounds(*[np.asarray(m.points) for _, _, m in meshes], boundary)
+    camera = _view(view, boundary, np.asarray(meshes[0][2].points))
+    limits = _bounds(*[camera.project(m.points)[0] for _, _, m in meshes], _picture_frame(camera, boundary),
+                     camera.project(boundary)[0] if camera.name == "front" else np.zeros((0, 2)))
     images = []
     for i, t, m in meshes:
         fig, canvas = _frame_figure(m, boundary, color=color, time=t, vmax=vmax, title=f"{run.name} frame {i}",
-                                    bodies=bodies_of(i), surface=surface_of(i), limits=limits, radius=radius)
+                                    bodies=bodies_of(i), surface=surface_of(i), limits=limits, radius=radius,
+                                    view=camera)
         fig.set_dpi(80)
         canvas.draw()
         images.append(Image.fromarray(np.asarray(canvas.buffer_rgba())[:, :, :3]))
@@ -321,7 +426,7 @@ def render_movie(run_dir: str | os.PathLike, out: str | os.PathLike | None = Non
 
 
 def render_run(run_dir: str | os.PathLike, frames: str = "last", color: str = "speed",
-               out: str | os.PathLike | None = None, surface: bool = False) -> list[Path]:
+               out: str | os.PathLike | None = None, surface: bool = False, view: str = "front") -> list[Path]:
     """PNGs of the chosen frames of a run folder (frame_NNNNN.png) and timeline.png; returns their paths.
 
     Frames are those fluid.pvd lists (the complete ones). The speed colour scale is
@@ -335,7 +440,7 @@ def render_run(run_dir: str | os.PathLike, frames: str = "last", color: str = "s
     out_dir.mkdir(parents=True, exist_ok=True)
     written = [render_frame(out_dir / f"frame_{i:05d}.png", m, boundary, color=color, time=t, vmax=vmax,
                             title=f"{run.name} frame {i}", bodies=bodies_of(i), surface=surface_of(i),
-                            radius=radius)
+                            radius=radius, view=view)
                for i, t, m in meshes]
     steps = run / "steps.csv"
     if steps.is_file():
