@@ -110,6 +110,27 @@ def test_render_frames_and_timeline(individual_run, tmp_path):
     assert not [p for p in default.iterdir() if p.name.startswith(".")]
 
 
+def test_timeline_shows_steps_activity_speed_and_density_error(individual_run, tmp_path):
+    """The dam break's timeline was two flat lines under the capped global scheme; it plots
+    v_max and the density error of steps.csv beside Δt and the active share."""
+    pytest.importorskip("matplotlib")
+    from unittest import mock
+
+    from itsph import render
+    steps = read_steps(individual_run / "steps.csv")
+    drawn = {}
+    real = render._save
+    def keep(fig, canvas_cls, path):
+        drawn.update({ax.get_ylabel(): ax.lines[0].get_ydata() for ax in fig.axes})
+        real(fig, canvas_cls, path)
+    with mock.patch.object(render, "_save", keep):
+        render.render_timeline(tmp_path / "t.png", steps)
+    assert list(drawn) == ["Δt of last step [s]", "active [%]", "v_max [m/s]", "density error [%]"]
+    assert np.array_equal(drawn["v_max [m/s]"], steps["v_max"][1:])
+    assert np.allclose(drawn["density error [%]"], 100 * steps["max_density_error"][1:])
+    assert _is_png(tmp_path / "t.png")
+
+
 def test_render_all_frames_in_process(individual_run, tmp_path):
     pytest.importorskip("matplotlib")
     from itsph.render import render_run

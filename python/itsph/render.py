@@ -320,12 +320,15 @@ def _frame_figure(mesh: meshio.Mesh, boundary: np.ndarray, *, color: str = "spee
 
 
 def render_timeline(path: Path, steps: dict[str, np.ndarray], title: str = "") -> Path:
-    """timeline.png: the last step's Δt (log scale) and active fraction at each frame time."""
+    """timeline.png, at each frame time (steps.csv): the last step's Δt (log scale), the active
+    fraction, the fastest particle's speed and the density error. Under the global scheme with
+    the acoustic cap the first two are flat (every step the cap, every particle updated); the
+    flow shows in the other two."""
     Figure, Canvas = _matplotlib()
     t, dt, act = steps["time"], steps["dt"], steps["active_fraction"]
     keep = dt > 0  # the frame before the first step has no step
-    fig = Figure(figsize=(8, 5))
-    ax1, ax2 = fig.subplots(2, 1, sharex=True)
+    fig = Figure(figsize=(8, 8))
+    ax1, ax2, ax3, ax4 = fig.subplots(4, 1, sharex=True)
     ax1.plot(t[keep], dt[keep], ".-", color="tab:blue")
     if keep.any():
         ax1.set_yscale("log")
@@ -334,9 +337,16 @@ def render_timeline(path: Path, steps: dict[str, np.ndarray], title: str = "") -
     ax2.plot(t[keep], 100.0 * act[keep], ".-", color="tab:orange")
     ax2.set_ylim(0, 105)
     ax2.set_ylabel("active [%]")
-    ax2.set_xlabel("simulated time [s]")
     ax2.grid(True, alpha=0.3)
+    ax3.plot(t[keep], steps["v_max"][keep], ".-", color="tab:green")
+    ax3.set_ylabel("v_max [m/s]")
+    ax3.grid(True, alpha=0.3)
+    ax4.plot(t[keep], 100.0 * steps["max_density_error"][keep], ".-", color="tab:red")
+    ax4.set_ylabel("density error [%]")
+    ax4.set_xlabel("simulated time [s]")
+    ax4.grid(True, alpha=0.3)
     ax1.set_title(title or "time steps")
+    fig.tight_layout()
     _save(fig, Canvas, path)
     return path
 
