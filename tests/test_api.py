@@ -1,6 +1,7 @@
 """The Python API, the command line and the bench executable."""
 import gc
 import json
+import os
 import re
 import shutil
 import subprocess
@@ -30,6 +31,32 @@ def test_bad_parameter_names_field_and_value(field, value):
     assert got == value or (np.isnan(got) and np.isnan(value))
 
 
+@pytest.mark.parametrize("field,value", [("viscosity", "0.05"), ("viscosity", True), ("reorder_every", 2.0),
+                                         ("force_all_active", 2), ("force_all_active", None), ("gravity", "0,-9.81,0"),
+                                         ("density_model", 1), ("scheme", 3)])
+def test_a_setting_of_the_wrong_type_is_refused_by_name(field, value):
+    """Never converted (pybind11 reads 2 and None as booleans, True as 1.0) and never its
+    "incompatible function arguments": the setting named, with its rule."""
+    with pytest.raises(ValueError, match=rf"^{field}: must be") as err:
+        itsph.make_params(**{field: value})
+    assert "incompatible" not in str(err.value) and repr(value) in str(err.value)
+
+
+def test_scene_numbers_are_never_read_from_strings():
+    scene = itsph.Scene.box_tank((0, 0, 0), (1, 1, 1), particle_radius=0.05)
+    with pytest.raises(ValueError, match=r"^bodies\[0\].density = '600': must be a number"):
+        scene.add_body((0.1, 0.1, 0.1), "600", (0.5, 0.5, 0.5))
+    with pytest.raises(ValueError, match=r"^bodies\[0\].position must be 3 numbers"):
+        scene.add_body((0.1, 0.1, 0.1), 600, ("0.5", 0.5, 0.5))
+    with pytest.raises(ValueError, match=r"^bodies\[0\].scale = '2': must be a number"):
+        scene.add_mesh_body("cube.obj", scale="2", position=(0.5, 0.5, 0.5))
+    with pytest.raises(ValueError, match=r"^probes\[0\].offset = '0.01': must be a number"):
+        scene.add_probe("pressure", "P", position=(1, 0.2, 0.5), normal=(-1, 0, 0), offset="0.01")
+    assert scene.bodies == [] and scene.probes == []
+    scene.add_body(np.array([0.1, 0.1, 0.1]), np.float64(600), (0.5, 0.5, 0.5))  # NumPy numbers are numbers
+    assert scene.bodies[0].density == 600.0
+
+
 def test_bad_scheme_gravity_and_unknown_names():
     with pytest.raises(ValueError, match="scheme.*'fast'"):
         itsph.make_params(scheme="fast")
@@ -48,6 +75,10 @@ def test_bad_scheme_gravity_and_unknown_names():
         scene.add_obstacle((0, 0), (0.5, 0.1, 0.5))
     with pytest.raises(ValueError, match="until"):
         itsph.Simulation(itsph.Scene.builtin("dam-break", particles=500)).advance(float("nan"))
+    with pytest.raises(ValueError, match="until must be a finite time"):  # a string is not read as a time
+        itsph.Simulation(itsph.Scene.builtin("dam-break", particles=500)).advance("0.01")
+    with pytest.raises(ValueError, match="every must be a number"):
+        itsph.Simulation(itsph.Scene.builtin("dam-break", particles=500)).advance(0.01, print, every="0.005")
 
 
 def test_custom_scene_removes_fluid_inside_obstacles():
@@ -265,7 +296,7 @@ def test_raw_world_errors_name_the_particle_and_its_value():
 
 
 def test_a_scene_brings_its_own_settings_and_the_user_overrides_them():
-    """SPHERIC's scene carries the study's settings (README, "Built-in scenes and their settings"),
+    """SPHERIC's scene carries the study's settings (docs/settings.md, "Built-in scenes and their settings"),
     the other engine scenes the engine's defaults, `itsph scenes` lists them, and a setting given
     to Scene.builtin or Simulation wins over the scene's. Catches the scene's settings lost, leaking
     into other scenes, or overriding what the user asked for."""
@@ -282,3 +313,112 @@ def test_a_scene_brings_its_own_settings_and_the_user_overrides_them():
     assert sim.params.boundary_friction_model == "eq11" and sim.params.outflow == "remove"
     out = subprocess.run([sys.executable, "-m", "itsph.cli", "scenes"], capture_output=True, text=True, check=True).stdout
     assert "its own settings: viscosity=0.02" in out and out.count("its own settings") == 1
+
+
+def test_settings_bodies_probes_and_simulations_print_readably():
+    """Not pybind11's ``<itsph._core.SimParams object at 0x...>``: every setting by name with its
+    value, a body's fields, a probe's fields of its kind, and what a Simulation runs."""
+    p = itsph.make_params(scheme="individual", viscosity=0.123, gravity=(0, -1.62, 0))
+    text = repr(p)
+    assert text.startswith("SimParams(") and "object at" not in text
+    assert "scheme='individual'" in text and "viscosity=0.123," in text and "gravity=(0.0, -1.62, 0.0)" in text
+    assert [part.split("=")[0] for part in text[len("SimParams("):-1].split(", ") if "=" in part] == \
+        list(itsph.PARAMETERS)  # every setting, in the table's order (vector components hold no "=")
+    scene = itsph.Scene.box_tank((0, 0, 0), (1, 1, 1), particle_radius=0.05)
+    scene.add_body((0.1, 0.2, 0.3), 640, (0.5, 0.5, 0.5), friction=0.25)
+    scene.add_probe("pressure", "P1", position=(1, 0.1, 0.5), normal=(-1, 0, 0))
+    scene.add_probe("front", "front", axis=0, direction=-1)
+    body = repr(scene.bodies[0])
+    assert body.startswith("RigidBodySettings(size=(0.1, 0.2, 0.3), density=640.0, position=(0.5, 0.5, 0.5)")
+    assert "friction=0.25" in body
+    assert repr(scene.probes[0]) == ("ProbeSettings(kind='pressure', name='P1', position=(1.0, 0.1, 0.5), "
+                                     "normal=(-1.0, 0.0, 0.0), offset=nan)")
+    assert repr(scene.probes[1]) == "ProbeSettings(kind='front', name='front', axis=0, direction=-1, min_neighbors=5)"
+    scene.add_fluid_block((0, 0, 0), (0.3, 0.3, 0.3))
+    sim = itsph.Simulation(scene)
+    sim.advance(0.01)
+    text = repr(sim)
+    assert text.startswith("Simulation(scene='custom', scheme='global', time=0.01 s, ")
+    assert f"steps={sim.world.step_count}, fluid_particles={sim.world.fluid_count}," in text
+    assert "bodies=1, probes=2" in text and "SimParams(" in repr(scene)  # the Scene dataclass shows them too
+
+
+def test_version_flag_and_python_m_itsph():
+    """`itsph --version` once failed with "the following arguments are required", and
+    `python -m itsph` did not run at all. Both print pyproject.toml's version."""
+    from pathlib import Path
+
+    try:
+        import tomllib
+    except ModuleNotFoundError:  # Python 3.10
+        import tomli as tomllib
+    version = tomllib.loads((Path(__file__).resolve().parents[1] / "pyproject.toml").read_text())["project"]["version"]
+    assert itsph.__version__ == version
+    script = Path(sys.executable).with_name("itsph")  # the console script of an installed itsph (.venv)
+    cmds = [[sys.executable, "-m", "itsph", "--version"]] + ([[str(script), "--version"]] if script.is_file() else [])
+    for cmd in cmds:
+        proc = subprocess.run(cmd, capture_output=True, text=True)
+        assert proc.returncode == 0 and proc.stdout == f"itsph {version}\n", (cmd, proc.stderr)
+    proc = subprocess.run([sys.executable, "-m", "itsph", "scenes"], capture_output=True, text=True)
+    assert proc.returncode == 0 and "dam-break" in proc.stdout
+
+
+def test_run_reports_its_work_and_the_guard_where_the_user_looks(tmp_path):
+    """The progress line shows each frame's mean step and active share (the report's own dt is
+    the step shortened to land on the frame); summary.json's "work" and `itsph info` give
+    evaluations, particle-steps, the active fraction, steps, the run's density error and the
+    boundary corrections, and the run says on screen that the guard corrected particles. A
+    dam break at 650 particles without viscosity under `individual` is corrected (measured:
+    185 corrections by 0.4 s); the same with the scene's viscosity is not."""
+    def run(out, *extra):
+        proc = subprocess.run([sys.executable, "-m", "itsph", "run", "dam-break", "--particles", "800", "--until",
+                               "0.4", "--fps", "10", "--scheme", "individual", "--out", str(out), *extra],
+                              capture_output=True, text=True, env=dict(os.environ, OMP_NUM_THREADS="1"))
+        assert proc.returncode == 0, proc.stderr
+        return proc.stderr, json.loads((out / "summary.json").read_text())
+
+    err, summary = run(tmp_path / "inviscid", "--set", "viscosity=0")
+    work, stats = summary["work"], summary["stats"]
+    assert work["boundary_corrections"] == stats["boundary_corrections"] > 0
+    assert re.search(rf"note: the non-penetration guard put {work['boundary_corrections']:,} fluid particles back", err)
+    assert work["particle_steps"] == work["steps"] * summary["fluid_particles"] and work["steps"] == summary["steps"]
+    assert 0 < work["evaluations"] < work["particle_steps"]  # individual stepping skipped updates
+    assert work["max_density_error"] == stats["max_density_error"] > 0
+    # the last progress line: 0.1 s of frame in its steps, active as evaluations over particle-steps
+    last = [line for line in err.splitlines() if line.startswith("100.0%")][-1]
+    m = re.search(r"step (\S+) s \((\d+) this frame\)  active (\d+)%", last)
+    assert m, last
+    assert float(m[1]) * int(m[2]) == pytest.approx(0.1, rel=1e-2) and 0 < int(m[3]) < 100
+    info = subprocess.run([sys.executable, "-m", "itsph", "info", str(tmp_path / "inviscid")], capture_output=True,
+                          text=True, check=True).stdout
+    assert f"{work['evaluations']:,} density/force evaluations in {work['steps']:,} steps" in info
+    assert f"{work['boundary_corrections']:,} boundary corrections" in info and "note: the non-penetration" in info
+    assert f"max density error {100 * work['max_density_error']:.2f}%" in info
+    err, summary = run(tmp_path / "viscous")
+    assert summary["work"]["boundary_corrections"] == 0 and "guard" not in err
+
+
+def test_the_engine_counts_evaluations_and_active_fractions_step_by_step():
+    """The totals summary.json's "work" reports against the per-step reports they sum."""
+    sim = itsph.Simulation(itsph.Scene.builtin("dam-break", particles=800, scheme="individual"))
+    active, fractions = 0, []
+    for _ in range(300):
+        rep = sim.step()
+        active += rep["active"]
+        fractions.append(rep["active_fraction"])
+    assert sim.stats["evaluations"] == active and sim.stats["steps"] == 300
+    assert sim.stats["avg_active_fraction"] == pytest.approx(np.mean(fractions), rel=1e-12)
+    assert np.mean(fractions) < 0.9  # the scheme did skip particles
+
+
+def test_scenes_lists_default_size_end_time_and_own_settings():
+    out = subprocess.run([sys.executable, "-m", "itsph", "scenes"], capture_output=True, text=True, check=True).stdout
+    lines = out.splitlines()  # three lines a scene: name and description, size and end time, settings
+    blocks = {lines[k].split()[0]: "\n".join(lines[k:k + 3]) for k in range(0, len(lines), 3)}
+    assert list(blocks) == itsph.builtin_scene_names()
+    for name in ("dam-break", "dam-break-obstacle"):
+        scene = itsph.Scene.builtin(name)
+        n = itsph.Simulation(scene).world.fluid_count
+        assert f"{n:,} fluid particles by default (--particles N), until {scene.end_time:g} s" in blocks[name]
+    assert "its own settings: viscosity=0.02" in blocks["dam-break-obstacle"]
+    assert "settings: the engine's defaults" in blocks["dam-break"]

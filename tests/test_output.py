@@ -110,6 +110,27 @@ def test_render_frames_and_timeline(individual_run, tmp_path):
     assert not [p for p in default.iterdir() if p.name.startswith(".")]
 
 
+def test_timeline_shows_steps_activity_speed_and_density_error(individual_run, tmp_path):
+    """The dam break's timeline was two flat lines under the capped global scheme; it plots
+    v_max and the density error of steps.csv beside Δt and the active share."""
+    pytest.importorskip("matplotlib")
+    from unittest import mock
+
+    from itsph import render
+    steps = read_steps(individual_run / "steps.csv")
+    drawn = {}
+    real = render._save
+    def keep(fig, canvas_cls, path):
+        drawn.update({ax.get_ylabel(): ax.lines[0].get_ydata() for ax in fig.axes})
+        real(fig, canvas_cls, path)
+    with mock.patch.object(render, "_save", keep):
+        render.render_timeline(tmp_path / "t.png", steps)
+    assert list(drawn) == ["Δt of last step [s]", "active [%]", "v_max [m/s]", "density error [%]"]
+    assert np.array_equal(drawn["v_max [m/s]"], steps["v_max"][1:])
+    assert np.allclose(drawn["density error [%]"], 100 * steps["max_density_error"][1:])
+    assert _is_png(tmp_path / "t.png")
+
+
 def test_render_all_frames_in_process(individual_run, tmp_path):
     pytest.importorskip("matplotlib")
     from itsph.render import render_run
@@ -132,6 +153,113 @@ def test_render_draws_the_bodies(tmp_path):
     r = np.array([[np.cos(np.pi / 4), -np.sin(np.pi / 4)], [np.sin(np.pi / 4), np.cos(np.pi / 4)]])
     hull = _outline(c[:, :2] @ r.T)
     assert len(hull) == 4 and np.allclose(np.sort(np.abs(hull).max(axis=1)), np.sqrt(0.5))
+
+
+def test_render_movie_is_a_gif_of_every_frame_in_real_time(individual_run, tmp_path):
+    """`itsph render --movie`: one GIF frame per run frame, the run's own frames in order (the
+    fluid moves between them), each shown 1/50 s (the run's 50 frames per simulated second:
+    real time), looping; a path that is not .gif is refused."""
+    pytest.importorskip("matplotlib")
+    from PIL import Image, ImageSequence
+    proc = subprocess.run(CLI + ["render", str(individual_run), "--movie"], capture_output=True, text=True, env=ENV)
+    assert proc.returncode == 0, proc.stderr
+    movie = individual_run / "render" / "movie.gif"
+    assert proc.stdout.strip() == str(movie) and "movie" in proc.stderr
+    with Image.open(movie) as im:
+        assert im.format == "GIF" and im.n_frames == len(pvd_frames(individual_run)) == 4
+        assert im.size == (640, 400) and im.info["loop"] == 0
+        frames = [(f.info["duration"], np.asarray(f.convert("RGB"))) for f in ImageSequence.Iterator(im)]
+    assert [d for d, _ in frames] == [20] * 4
+    assert not np.array_equal(frames[0][1], frames[-1][1])
+    proc = subprocess.run(CLI + ["render", str(individual_run), "--movie", str(tmp_path / "m.mp4")],
+                          capture_output=True, text=True, env=ENV)
+    assert proc.returncode == 2 and "must end in .gif" in proc.stderr
+    proc = subprocess.run(CLI + ["render", str(individual_run), "--movie", str(tmp_path / "slow.gif"), "--movie-fps",
+                                 "5", "--frames", "0,3"], capture_output=True, text=True, env=ENV)
+    assert proc.returncode == 0, proc.stderr
+    with Image.open(tmp_path / "slow.gif") as im:
+        assert im.n_frames == 2 and im.info["duration"] == 200
+
+
+def test_pictures_draw_walls_and_obstacles_not_the_wall_facing_the_viewer():
+    """The back and front walls (lowest and highest z) covered the whole x-y picture with
+    grey dots and hid the obstacles: the walls kept for drawing leave the tank's inside clear
+    and keep an obstacle's silhouette."""
+    from itsph.render import visible_walls
+    scene = itsph.Scene.box_tank((0, 0, 0), (0.4, 0.3, 0.2), particle_radius=0.01)
+    scene.add_fluid_block((0, 0, 0), (0.1, 0.2, 0.2)).add_obstacle((0.25, 0, 0.05), (0.3, 0.05, 0.15))
+    sim = itsph.Simulation(scene)
+    b = np.asarray(sim.boundary_positions)[np.asarray(sim.world.boundary_body) < 0]
+    kept = visible_walls(b)
+    assert 0 < len(kept) < len(b) and kept[:, 2].min() > b[:, 2].min() and kept[:, 2].max() < b[:, 2].max()
+    x, y = kept[:, 0], kept[:, 1]
+    inside = (x > 0.02) & (x < 0.38) & (y > 0.02)  # the tank's inside, clear of its side walls and floor
+    in_obstacle = (x > 0.24) & (x < 0.31) & (y < 0.06)
+    assert inside.any() and not (inside & ~in_obstacle).any()  # nothing in the picture's inside but the obstacle
+    back = b[b[:, 2] == b[:, 2].min()]
+    assert ((back[:, 0] > 0.02) & (back[:, 0] < 0.38) & (back[:, 1] > 0.02)).any()  # what the old picture drew
+
+
+def test_picture_dots_are_as_wide_as_the_particles(individual_run):
+    """With the run's particle radius (summary.json) each fluid dot is 2r wide on the picture's
+    scale, measured on the drawn axes; without it the dots keep the count-based size."""
+    pytest.importorskip("matplotlib")
+    from itsph import render
+    r = json.loads((individual_run / "summary.json").read_text())["params"]["particle_radius"]
+    mesh = meshio.read(individual_run / pvd_frames(individual_run)[-1][1])
+    boundary = np.asarray(meshio.read(individual_run / "boundary.vtu").points)
+    fig, canvas = render._frame_figure(mesh, boundary, radius=r)
+    canvas.draw()
+    ax = fig.axes[0]
+    box = ax.get_window_extent()                                   # pixels, after layout
+    points_per_metre = box.width / (ax.get_xlim()[1] - ax.get_xlim()[0]) * 72.0 / fig.dpi
+    fluid = [c for c in ax.collections if len(c.get_offsets()) == len(mesh.points)]
+    assert len(fluid) == 1 and fluid[0].get_sizes()[0] == pytest.approx((2 * r * points_per_metre) ** 2, rel=1e-6)
+    fig, _ = render._frame_figure(mesh, boundary)
+    assert [c.get_sizes()[0] for c in fig.axes[0].collections if len(c.get_offsets()) == len(mesh.points)] == [8.0]
+    fig, _ = render._frame_figure(mesh, boundary, color="depth", radius=r)  # shaded by z, drawn far to near
+    dots = [c for c in fig.axes[0].collections if len(c.get_offsets()) == len(mesh.points)][0]
+    z = np.asarray(mesh.points)[:, 2]
+    assert np.array_equal(np.asarray(dots.get_array()), np.sort(z, kind="stable")) and np.ptp(z) > 0
+
+
+def test_perspective_view_projects_like_a_camera_in_front_of_the_tank():
+    """A pinhole camera raised in front of the box, looking at its centre, y up: the centre at
+    the picture's centre, up is up, the side nearer the viewer bigger on the picture."""
+    from itsph.render import PerspectiveView
+    view = PerspectiveView((0, 0, 0), (2, 1, 1), elevation=25, azimuth=-30, distance=2)
+    centre = np.array([[1.0, 0.5, 0.5]])
+    uv, depth = view.project(centre)
+    assert np.allclose(uv, 0, atol=1e-12) and depth[0] == pytest.approx(4.0)  # 2 box sizes of 2 m
+    above, _ = view.project(centre + [0, 0.1, 0])
+    assert above[0, 1] > 0 and abs(above[0, 0]) < 1e-12  # the camera's up is y's
+    near, far = view.project(np.array([[1, 0.5, 1.0], [1, 0.5, 0.0]]))[1]
+    assert near < far  # the front (z = 1) is nearer than the back (z = 0)
+    assert view.scale(np.array([near]))[0] > view.scale(np.array([far]))[0]
+    assert np.allclose(np.linalg.norm([view.right, view.up, view.forward], axis=1), 1)
+    assert abs(view.right @ view.forward) < 1e-12 and abs(view.up @ view.forward) < 1e-12
+
+
+def test_render_perspective_frames_and_movie(individual_run, tmp_path):
+    """--view perspective: the nearer particles drawn after and larger than the farther ones;
+    the movie too."""
+    pytest.importorskip("matplotlib")
+    from PIL import Image
+
+    from itsph import render
+    mesh = meshio.read(individual_run / pvd_frames(individual_run)[-1][1])
+    boundary = np.asarray(meshio.read(individual_run / "boundary.vtu").points)
+    fig, _ = render._frame_figure(mesh, boundary, radius=0.005, view="perspective")
+    dots = [c for c in fig.axes[0].collections if len(c.get_offsets()) == len(mesh.points)][0]
+    sizes = dots.get_sizes()
+    assert len(sizes) == len(mesh.points) and np.all(np.diff(sizes) >= 0) and sizes[-1] > sizes[0]
+    proc = subprocess.run(CLI + ["render", str(individual_run), "--view", "perspective", "--movie",
+                                 str(tmp_path / "p.gif")], capture_output=True, text=True, env=ENV)
+    assert proc.returncode == 0, proc.stderr
+    with Image.open(tmp_path / "p.gif") as im:
+        assert im.n_frames == 4
+    with pytest.raises(ValueError, match="--view must be one of"):
+        render.render_run(individual_run, view="top", out=tmp_path)
 
 
 @pytest.mark.parametrize("args, message", [(["--frames", "7"], "frame 7 does not exist"),
@@ -257,6 +385,35 @@ def test_body_time_series_has_one_row_per_body_per_step():
         assert tuple(row[16:19]) == state["fluid_force"] and tuple(row[19:22]) == state["fluid_torque"]
     free_fall = sim.body_history(body=0)
     assert np.allclose(free_fall[:, 11], -9.81 * free_fall[:, 1], rtol=1e-9)  # vy = -g t before it reaches the water
+
+
+def test_body_history_is_every_row_with_or_without_a_frame_writer(tmp_path):
+    """body_history() returns every body row since the start whether or not a FrameWriter
+    streams them to bodies.csv: it once returned (0, 22) with one attached and (40, 22)
+    without. Compared row for row with a twin run that keeps them in memory, at a frame and
+    between frames (rows not yet in the file)."""
+    from itsph.output import FrameWriter
+
+    def scene():
+        s = itsph.Scene.box_tank((0, 0, 0), (0.2, 0.3, 0.2), particle_radius=0.01)
+        s.add_fluid_block((0, 0, 0), (0.2, 0.08, 0.2))
+        return s.add_body(size=(0.06, 0.06, 0.06), density=500, position=(0.1, 0.2, 0.1))
+
+    kept, written = itsph.Simulation(scene()), itsph.Simulation(scene())
+    writer = FrameWriter(tmp_path / "run", written)
+    writer.write_frame()
+    for until in (0.01, 0.02):
+        kept.advance(until)
+        written.advance(until)
+        writer.write_frame()
+    assert len(kept.body_history()) == kept.world.step_count > 0
+    assert np.array_equal(written.body_history(), kept.body_history())
+    kept.advance(0.025)
+    written.advance(0.025)  # past the last frame: its rows are not in bodies.csv yet
+    assert np.array_equal(written.body_history(), kept.body_history())
+    assert np.array_equal(written.body_history(body=0), kept.body_history(body=0))
+    writer.write_frame()
+    assert np.array_equal(written.body_history(), kept.body_history())
 
 
 def test_run_files_have_the_usual_permissions(tmp_path):

@@ -6,6 +6,7 @@
     itsph run dam-break --set viscosity=0.02 --set gravity=0,-9.81,0
     itsph resume runs/dam-break --until 2
     itsph render runs/dam-break --frames last --color speed
+    itsph render runs/dam-break --movie
     itsph surface runs/dam-break --smoothing-length 2 --iso-level 0.6 --cube-size 1
     itsph blender runs/dam-break --frame last
     itsph sweep --scene dam-break --particles 2000 --until 0.5 --quick --dask-workers 2
@@ -29,22 +30,47 @@ from .version import __version__
 
 
 class Progress:
-    """A one-line progress bar on a terminal; periodic log lines otherwise."""
+    """A one-line progress bar on a terminal; periodic log lines otherwise.
 
-    def __init__(self, until: float, stream=sys.stderr, log_every: float = 10.0) -> None:
+    The step and the active fraction shown are those of the last frame: its mean step (the
+    frame's simulated time over its steps; the report's own dt is the last step, shortened to
+    land on the frame time) and the share of particle updates its steps made (evaluations over
+    steps x particles: 100% under constant and global; what individual stepping saves)."""
+
+    def __init__(self, until: float, stream=sys.stderr, log_every: float = 10.0, sim=None) -> None:
         self.until, self.stream, self.log_every = until, stream, log_every
         self.tty = stream.isatty()
         self.start = time.monotonic()
         self.last_log = -1e9
+        self.mark = self._mark(sim) if sim is not None else None
+
+    @staticmethod
+    def _mark(sim) -> tuple[float, int, int]:
+        st = sim.stats
+        return sim.time, st["steps"], st["evaluations"]
+
+    def frame_work(self, sim) -> tuple[float, float, int]:
+        """(mean step [s], active fraction [-], steps) since the last call (or the start)."""
+        now = self._mark(sim)
+        if self.mark is None:
+            self.mark = (0.0, 0, 0)
+        t0, steps0, ev0 = self.mark
+        self.mark = now
+        steps = now[1] - steps0
+        if steps <= 0:
+            return float("nan"), float("nan"), 0
+        n = max(1, sim.world.fluid_count)
+        return (now[0] - t0) / steps, (now[2] - ev0) / (steps * n), steps
 
     def update(self, sim) -> None:
         now = time.monotonic()
         wall = now - self.start
         frac = min(1.0, sim.time / self.until) if self.until > 0 else 1.0
         eta = wall / frac - wall if frac > 0 else float("nan")
-        rep = sim.report
+        dt, active, steps = self.frame_work(sim)
         text = (f"t = {sim.time:.4f}/{self.until:g} s  wall {wall:.0f} s  ETA {eta:.0f} s  "
-                f"dt = {rep['dt']:.2e} s  active {100 * rep['active_fraction']:.0f}%  v_max = {rep['v_max']:.2f} m/s")
+                f"step {dt:.2e} s ({steps} this frame)  active {100 * active:.0f}%  "
+                f"v_max = {sim.report['v_max']:.2f} m/s")
         if self.tty:
             width = 24
             bar = "#" * int(frac * width) + "-" * (width - int(frac * width))
@@ -168,6 +194,20 @@ def _print_params() -> int:
     return 0
 
 
+def _print_scenes() -> int:
+    """Each built-in scene: what it is, its fluid particles by default (built, so exact), its end
+    time, and the settings it brings over the engine's defaults."""
+    for name in builtin_scene_names():
+        scene = Scene.builtin(name)
+        n = Simulation(scene).world.fluid_count
+        print(f"{name:20s} {builtin_scene_description(name)}")
+        print(f"{'':20s}   {n:,} fluid particles by default (--particles N), until {scene.end_time:g} s")
+        own = builtin_scene_settings(name)
+        print(f"{'':20s}   " + ("its own settings: " + ", ".join(f"{k}={v}" for k, v in own.items()) if own else
+                                    "settings: the engine's defaults"))
+    return 0
+
+
 def _load_scene(args):
     settings = dict(_setting(text) for text in args.set or ())
     if args.scheme:
@@ -280,7 +320,7 @@ def _drive(sim, out: Path, run: dict, resume_frames: int | None) -> int:
         try:
             if resume_frames is None:
                 writer.write_frame()
-            progress = Progress(until)
+            progress = Progress(until, sim=sim)
             stop.check()
             try:
                 while base < until - 1e-12:
@@ -317,22 +357,57 @@ def _drive(sim, out: Path, run: dict, resume_frames: int | None) -> int:
             "fluid_particles": sim.world.fluid_count, "boundary_particles": sim.world.boundary_count,
             "bodies": len(sim.bodies),
             "params": {name: getattr(p, name) for name in PARAMETERS},
-            "stats": sim.stats, "frames": len(writer.frames), "checkpoint_every": ck_every,
+            "stats": sim.stats, "work": work_summary(sim.stats, sim.world.fluid_count, p.scheme),
+            "frames": len(writer.frames), "checkpoint_every": ck_every,
             "resumed_from_frame": None if resume_frames is None else resume_frames - 1,
             **({"surface": surfaces} if surfaces else {}),
             "machine": machine(), "version": __version__})
     if error:
         print(f"itsph: {error}", file=sys.stderr)
+    note = guard_note(sim.stats)
+    if note:
+        print(f"itsph: note: {note}", file=sys.stderr)
     where = f" by {stopped_at['signal']} after step {stopped_at['step']}" if stopped_at else ""
     print(f"itsph: {status}{where} at t = {sim.time:.4f} s; {len(writer.frames)} frames in {out.resolve()} "
           f"(open {out.resolve() / 'fluid.pvd'} in ParaView)")
     return 0 if status == "completed" else (stop.exit_code if status == "interrupted" else 3)
 
 
+def work_summary(stats: dict, fluid_particles: int, scheme: str) -> dict:
+    """summary.json's "work": what the run cost and what it kept, from the engine's totals (the
+    same numbers as its "stats"): steps, mean step avg_dt [s], density/force evaluations,
+    particle_steps (steps x fluid particles: what a scheme updating every particle every step
+    would evaluate in as many steps), avg_active_fraction (mean over steps of the share
+    evaluated), max_density_error (largest of any step, (rho_max / rho0) - 1 [-]),
+    boundary_corrections (particles the non-penetration guard put back on a wall) and wall_s."""
+    steps = int(stats.get("steps", 0))
+    return {"scheme": scheme, "steps": steps, "avg_dt": stats.get("avg_dt", 0.0),
+            "evaluations": int(stats.get("evaluations", 0)), "particle_steps": steps * int(fluid_particles),
+            "avg_active_fraction": stats.get("avg_active_fraction", 0.0),
+            "max_density_error": stats.get("max_density_error", 0.0),
+            "boundary_corrections": int(stats.get("boundary_corrections", 0)), "wall_s": stats.get("wall_s", 0.0)}
+
+
+def guard_note(stats: dict) -> str | None:
+    """The line a run (and itsph info) prints when the non-penetration guard corrected particles."""
+    n = int(stats.get("boundary_corrections", 0) or 0)
+    if not n:
+        return None
+    return (f"the non-penetration guard put {n:,} fluid particle{'s' if n != 1 else ''} back on a wall surface "
+            "(each crossed a wall the boundary pressure did not stop; the count is the run's boundary_corrections)")
+
+
 def _render(args) -> int:
     try:
-        written = render.render_run(args.run_dir, frames=args.frames, color=args.color, out=args.out,
-                                    surface=args.surface)
+        if args.movie is not None:
+            movie = render.render_movie(args.run_dir, out=args.movie or None, frames=args.frames or "all",
+                                        color=args.color, surface=args.surface, fps=args.movie_fps, view=args.view)
+            print(movie)
+            print(f"itsph: the movie of {args.run_dir} is {Path(movie).resolve()} (open it in a web browser)",
+                  file=sys.stderr)
+            return 0
+        written = render.render_run(args.run_dir, frames=args.frames or "last", color=args.color, out=args.out,
+                                    surface=args.surface, view=args.view)
     except ImportError:
         print(f"itsph: {render.INSTALL_HINT}", file=sys.stderr)
         return 2
@@ -381,6 +456,14 @@ def _info(run_dir: str) -> int:
           f"particles; scheme {s.get('params', {}).get('scheme')}; {st.get('steps')} steps, avg dt "
           f"{st.get('avg_dt', 0):.3g} s, avg active {100 * st.get('avg_active_fraction', 0):.0f}%, "
           f"wall {st.get('wall_s', 0):.1f} s" + (f", {st['escaped']} escaped (outflow = remove)" if st.get("escaped") else ""))
+    w = s.get("work") or work_summary(st, s.get("fluid_particles") or 0, s.get("params", {}).get("scheme"))
+    share = w["evaluations"] / w["particle_steps"] if w["particle_steps"] else 0.0
+    print(f"work: {w['evaluations']:,} density/force evaluations in {w['steps']:,} steps ({100 * share:.1f}% of "
+          f"{w['particle_steps']:,} particle-steps), max density error {100 * w['max_density_error']:.2f}%, "
+          f"{w['boundary_corrections']:,} boundary corrections")
+    note = guard_note(st)
+    if note:
+        print(f"note: {note}")
     if s.get("error"):
         print(f"error: {s['error']}")
     return 0
@@ -392,6 +475,7 @@ def main(argv=None) -> int:
         from . import sweep
         return sweep.main(argv[1:])
     parser = argparse.ArgumentParser(prog="itsph", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"itsph {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
     sub.add_parser("scenes", help="list the built-in scenes")
     sub.add_parser("params", help="list the settings: default, unit, valid range, meaning")
@@ -417,11 +501,20 @@ def main(argv=None) -> int:
     res.add_argument("--until", type=float, help="new end time [s] (default: the run's)")
     info = sub.add_parser("info", help="what a run folder holds (its summary.json)")
     info.add_argument("run_dir")
-    ren = sub.add_parser("render", help="PNG previews of a run's frames and a time-step timeline (needs matplotlib)")
+    ren = sub.add_parser("render", help="PNG previews of a run's frames and a time-step timeline, or a movie "
+                         "(needs matplotlib)")
     ren.add_argument("run_dir")
-    ren.add_argument("--frames", default="last", help="all, last (default) or a comma list of frame numbers: 0,5,10")
-    ren.add_argument("--color", choices=["speed", "active"], default="speed",
-                     help="colour particles by speed |v| (default) or by the active flag of the last step")
+    ren.add_argument("--frames", help="all, last or a comma list of frame numbers: 0,5,10 "
+                     "(default: last for PNGs, all for --movie)")
+    ren.add_argument("--movie", nargs="?", const="", metavar="GIF",
+                     help="write an animated GIF of the frames instead of PNGs (default RUN_DIR/render/movie.gif)")
+    ren.add_argument("--view", choices=list(render.VIEWS), default="front",
+                     help="front: the x-y plane (default); perspective: a camera raised in front of the tank")
+    ren.add_argument("--movie-fps", type=float, metavar="FPS",
+                     help="frames per second of the movie (default: real time, at most 50)")
+    ren.add_argument("--color", choices=list(render.COLORS), default="speed",
+                     help="colour particles by speed |v| (default), by the active flag of the last step, or by "
+                          "depth (z, towards the viewer)")
     ren.add_argument("--out", help="folder for the PNGs (default RUN_DIR/render)")
     ren.add_argument("--surface", action="store_true",
                      help="draw the fluid as its surface meshes (written by itsph surface) instead of particles")
@@ -458,12 +551,7 @@ def main(argv=None) -> int:
         if args.command == "params":
             return _print_params()
         if args.command == "scenes":
-            for name in builtin_scene_names():
-                print(f"{name:20s} {builtin_scene_description(name)}")
-                own = builtin_scene_settings(name)
-                if own:
-                    print(f"{'':20s}   its own settings: " + ", ".join(f"{k}={v}" for k, v in own.items()))
-            return 0
+            return _print_scenes()
         return _run(args)
     except ValueError as err:
         print(f"itsph: error: {err}", file=sys.stderr)
