@@ -441,17 +441,19 @@ def dfsph_operator(x, xb, psi, mass, h):
     return M.reshape(3 * n, n), K.reshape(n, 3 * n)
 
 
-def dfsph_jacobi(A, source, pi, tolerance, min_iterations, max_iterations, omega=0.5):
+def dfsph_jacobi(A, source, pi, tolerance, min_iterations, max_iterations, omega=0.5, fixed=None):
     """Projected, relaxed Jacobi on A pi = source with pi >= 0: pi_i <- max(pi_i + omega r_i / A_ii, 0),
     r = source - A pi. The error of an iteration is the average over the particles of |r_i| where
     pi_i > 0 and max(-r_i, 0) where pi_i = 0 (before its update); it stops when that is at most
-    `tolerance` after at least min_iterations, or after max_iterations. Returns (pi, iterations, error)."""
-    pi = np.array(pi, float)
-    diag = np.diag(A)
+    `tolerance` after at least min_iterations, or after max_iterations. Rows in `fixed` (bool) stay
+    at pi = 0 with no error. Returns (pi, iterations, error)."""
+    fixed = np.zeros(len(source), bool) if fixed is None else np.asarray(fixed, bool)
+    pi = np.where(fixed, 0.0, np.array(pi, float))
+    diag = np.where(fixed, 0.0, np.diag(A))
     it, err = 0, 0.0
     while it < max_iterations:
         r = source - A @ pi
-        err = np.mean(np.where(pi > 0, np.abs(r), np.maximum(-r, 0.0)))
+        err = np.mean(np.where(fixed, 0.0, np.where(pi > 0, np.abs(r), np.maximum(-r, 0.0))))
         pi = np.where(diag < 0, np.maximum(pi + omega * r / np.where(diag < 0, diag, 1.0), 0.0), 0.0)
         it += 1
         if it >= min_iterations and err <= tolerance:
@@ -462,8 +464,8 @@ def dfsph_jacobi(A, source, pi, tolerance, min_iterations, max_iterations, omega
 def dfsph_step(x, v, xb, psi, mass, h, dt, a_np, p_warm, pv_warm, rho0=1000.0, max_error=0.05, max_error_v=0.1,
                iterations=(2, 100), iterations_v=(1, 100), dt_tolerance=None):
     """One DFSPH step (Bender & Koschier 2017) with static boundaries, for fluid at x, v:
-    the divergence solve on v (P = p dt, tau = 1, source -Drho/Dt, 0 for particles with fewer
-    than 20 fluid neighbours besides themselves), v* = v + dt a_np, the density solve (tau = dt^2,
+    the divergence solve on v (P = p dt, tau = 1, source -Drho/Dt; particles with fewer than 20
+    fluid neighbours besides themselves held at P = 0), v* = v + dt a_np, the density solve (tau = dt^2,
     source rho0 - rho*, rho* = rho + dt Drho/Dt(v*)), v' = v* + dt a^p, x' = x + dt v'.
     pi = p / rho^2 throughout; a_np may be a function of the velocities after the divergence
     solve (the viscosity's). The divergence tolerance is max_error_v % of rho0 per dt_tolerance.
@@ -479,7 +481,8 @@ def dfsph_step(x, v, xb, psi, mass, h, dt, a_np, p_warm, pv_warm, rho0=1000.0, m
     source = np.where(count < 20, 0.0, -rate)
     tol_v = max_error_v / 100 * rho0 / (dt_tolerance or dt)
     if iterations_v[1] > 0:
-        pi_v, out["iterations_v"], _ = dfsph_jacobi(-(K @ M), source, pv_warm / rho2, tol_v, *iterations_v)
+        pi_v, out["iterations_v"], _ = dfsph_jacobi(-(K @ M), source, pv_warm / rho2, tol_v, *iterations_v,
+                                                    fixed=count < 20)
         v = v - (M @ pi_v).reshape(-1, 3)
         out["pv"] = pi_v * rho2
     else:

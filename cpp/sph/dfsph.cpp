@@ -103,7 +103,7 @@ void DfsphSolver::pressure_accelerations(const NeighborList& fluid_nbrs) {
 }
 
 SolveReport DfsphSolver::iterate(const NeighborList& fluid_nbrs, Real tau, Real tolerance, int min_iterations,
-                                 int max_iterations) {
+                                 int max_iterations, const std::vector<std::uint8_t>* fixed) {
     const std::size_t n = m_pi.size();
     m_error.resize(n);
     SolveReport report;
@@ -120,6 +120,10 @@ SolveReport DfsphSolver::iterate(const NeighborList& fluid_nbrs, Real tau, Real 
             // must end at its target (|residual|), one without may end expanded (compression only).
             // A warm start that pushes too hard shows as expansion under pressure: counting
             // compression alone, as SPlisHSPlasH does, would stop on it and inject energy.
+            if (fixed && (*fixed)[i]) {  // held at π = 0
+                m_error[i] = 0;
+                return;
+            }
             m_error[i] = m_pi[i] > 0 ? std::abs(residual) : std::max(-residual, Real(0));
             const Real diag = tau * m_diag[i];
             m_pi[i] = diag > 0 ? std::max(m_pi[i] - kOmega * residual / diag, Real(0)) : Real(0);  // A_ii = −diag
@@ -138,14 +142,18 @@ SolveReport DfsphSolver::solve_divergence(FluidState& fluid, const BoundarySet& 
     const std::size_t n = fluid.size();
     if (m_params.dfsph_max_iterations_v == 0) return {};
     density_rates(fluid.v, boundary, fluid_nbrs, boundary_nbrs, m_rate);
-    m_source.resize(n), m_pi.resize(n);
+    m_source.resize(n), m_pi.resize(n), m_sparse.resize(n);
     parallel_for(n, [&](std::size_t i) {
-        const bool sparse = fluid_nbrs.end(i) - fluid_nbrs.begin(i) - 1 < kMinNeighbors;  // itself excluded
-        m_source[i] = sparse ? Real(0) : -m_rate[i];
-        m_pi[i] = m_pv[i] / m_rho2[i];  // warm start
+        // A particle with few neighbours (spray, a drop meeting the surface) takes no part: its
+        // row is weakly coupled, and a drop falling onto the surface at 3.9 m/s got P/Δt = 8 MPa
+        // from one iteration and left at 38 m/s (SPHERIC 15K, 1.296 s) when it did.
+        m_sparse[i] = fluid_nbrs.end(i) - fluid_nbrs.begin(i) - 1 < kMinNeighbors;  // itself excluded
+        m_source[i] = m_sparse[i] ? Real(0) : -m_rate[i];
+        m_pi[i] = m_sparse[i] ? Real(0) : m_pv[i] / m_rho2[i];  // warm start
     });
     const Real tolerance = m_params.dfsph_max_error_v / 100 * m_rest_density / dt;
-    SolveReport r = iterate(fluid_nbrs, 1, tolerance, m_params.dfsph_min_iterations_v, m_params.dfsph_max_iterations_v);
+    SolveReport r = iterate(fluid_nbrs, 1, tolerance, m_params.dfsph_min_iterations_v, m_params.dfsph_max_iterations_v,
+                            &m_sparse);
     r.error *= dt;  // per Δt
     parallel_for(n, [&](std::size_t i) {
         fluid.v[i] += m_ap[i];  // Δt a^p with P = p Δt

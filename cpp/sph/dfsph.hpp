@@ -9,7 +9,8 @@
 // Both solves ask that a^p applied over the step cancel a source s_i:
 //   (A π)_i = τ [ a^p_i·D_i − Σ_j m a^p_j·∇W_ij ],   D_i = Σ_j m ∇W_ij + Σ_k Ψ_k ∇W_ik,
 //   density solve:    τ = Δt²,  s_i = ρ0 − ρ*_i,  ρ*_i = ρ_i + Δt Dρ_i/Dt(v*)
-//   divergence solve: τ = 1 on P = p Δt [Pa s], s_i = −Dρ_i/Dt(v) (0 below 20 neighbours)
+//   divergence solve: τ = 1 on P = p Δt [Pa s], s_i = −Dρ_i/Dt(v); a particle with fewer
+//                     than 20 fluid neighbours is held at P = 0 (SPlisHSPlasH zeroes its source)
 // with π ≥ 0 (no tension): a complementarity problem — a particle under pressure ends at its
 // target, one without may end below it (expanded) — solved by projected, relaxed Jacobi
 // iterations, ω = 0.5, π_i ← max(π_i − ω (s_i − (A π)_i) / (−A_ii), 0), on the diagonal of A,
@@ -80,8 +81,9 @@ class DfsphSolver {
 
    private:
     /// Relaxed Jacobi on (A π) = s with factor τ; returns the report; π in m_pi, a^p in m_ap.
+    /// Rows flagged in `fixed` stay at π = 0 (they feel their neighbours' pressure, have none).
     SolveReport iterate(const NeighborList& fluid_nbrs, Real tau, Real tolerance, int min_iterations,
-                        int max_iterations);
+                        int max_iterations, const std::vector<std::uint8_t>* fixed = nullptr);
     /// a^p of every particle from m_pi.
     void pressure_accelerations(const NeighborList& fluid_nbrs);
     /// Dρ_i/Dt of every particle from the velocities `v` (fluid) and the boundary's.
@@ -100,6 +102,7 @@ class DfsphSolver {
     std::vector<Real> m_diag;     ///< −A_ii / τ [kg^2/m^8], (N,)
     std::vector<Real> m_rho2;     ///< ρ_i² [kg^2/m^6], (N,)
     std::vector<Real> m_source;   ///< s_i [kg/m^3 or kg/m^3/s], (N,)
+    std::vector<std::uint8_t> m_sparse;  ///< fewer than 20 fluid neighbours: out of the divergence solve, (N,)
     std::vector<Real> m_pi;       ///< π_i of the iteration, (N,)
     std::vector<Vec3> m_ap;       ///< a^p_i of the iteration, (N,)
     std::vector<Real> m_error;    ///< the error of each particle in the last iteration, (N,)
