@@ -84,7 +84,8 @@ def test_two_steps_match_the_dense_reference(seed, stopping):
 
 def test_operator_diagonal_is_the_dfsph_factor():
     """The dense operator's diagonal equals the closed form the engine iterates with:
-    -A_ii / tau = (D_i + B_i).D_i + sum_j m^2 |grad W_ij|^2 (the DFSPH factor with Akinci walls)."""
+    -A_ii / tau = D_i.D_i + sum_j m^2 |grad W_ij|^2 (the DFSPH factor with Akinci walls, k_b = 1),
+    and with k_b = 1 the operator is symmetric: K = M^T (the property that keeps Jacobi stable)."""
     x, _, xb = cloud(3)
     vol = ref.akinci_volumes(xb, H)
     psi = ref.boundary_psi(vol, 1000.0)
@@ -94,8 +95,11 @@ def test_operator_diagonal_is_the_dfsph_factor():
     g = ref._grads(ref.pair_offsets(x, x), H)
     b = np.einsum("j,ijk->ik", psi, ref._grads(ref.pair_offsets(x, xb), H))
     d = m * g.sum(axis=1) + b
-    closed = np.einsum("ik,ik->i", d + b, d) + m * m * np.einsum("ijk,ijk->i", g, g)
+    closed = np.einsum("ik,ik->i", d, d) + m * m * np.einsum("ijk,ijk->i", g, g)
     assert np.allclose(-np.diag(A), closed, rtol=1e-12)
+    assert np.allclose(K, M.T, rtol=0, atol=1e-12 * np.abs(M).max())
+    M2, K2 = ref.dfsph_operator(x, xb, psi, m, H, kb=2.0)
+    assert not np.allclose(K2, M2.T, rtol=0, atol=1e-6 * np.abs(M2).max())  # the paper's k_b = 2 is not
 
 
 def test_viscosity_and_friction_are_taken_after_the_divergence_solve():

@@ -206,6 +206,9 @@ const std::vector<ParamInfo>& parameter_table() {
         {"lambda_c", &P::lambda_c, "-", at_least(0, "0: off"),
          "acoustic factor λ_c: Δt ≤ λ_c h/c; its default depends on the scheme, and under the individual "
          "schemes on the density model (continuity: 0.2); setting density_model sets it to that default"},
+        {"lambda_nu", &P::lambda_nu, "-", at_least(0, "0: off"),
+         "dfsph: viscous factor λ_ν, Δt ≤ λ_ν h/(c max(viscosity, boundary_friction)): the explicit viscosity "
+         "and wall friction scale with c, which no longer bounds the step"},
         {"reorder_every", &P::reorder_every, "steps", count_from(0, "0: never"),
          "steps between Z-order reorderings of the particle arrays, for locality (with neighbor_skin > 0: at the "
          "first rebuild of the lists after that many steps)"},

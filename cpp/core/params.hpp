@@ -177,6 +177,8 @@ struct SimParams {
     Real lambda_v = 0.4;
     Real lambda_f = 0.25;
     Real lambda_c = 0.2;
+    /// λ_ν: DFSPH's bound for its explicit viscosity and friction (time_stepping.hpp, viscous_dt).
+    Real lambda_nu = 0.25;
     int reorder_every = 32;
     /// Verlet skin [r]: candidates within h + skin·r reused until a particle moved half of it (0: off).
     Real neighbor_skin = 0;

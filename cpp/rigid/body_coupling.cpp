@@ -111,9 +111,9 @@ void BodyCoupling::compute_forces(const FluidState& fluid, BoundarySet& bs, bool
     });
 }
 
-void BodyCoupling::add_pressure_forces(const FluidState& fluid, BoundarySet& bs, const std::vector<Real>& p) const {
+void BodyCoupling::add_pressure_forces(const FluidState& fluid, BoundarySet& bs, const std::vector<Real>& p,
+                                       Real factor) const {
     const SmoothingKernel& W = m_constants.kernel;
-    const AkinciTerms akinci = m_constants.akinci_terms();
     const Real m = m_constants.mass;
     parallel_for(m_rows.size(), [&](std::size_t r) {
         const Index k = m_rows[r];
@@ -122,9 +122,7 @@ void BodyCoupling::add_pressure_forces(const FluidState& fluid, BoundarySet& bs,
             const Index i = m_fluid_nbrs.indices[n];
             const Vec3 xik = fluid.x[i] - bs.x[k];
             const Real rhoi = fluid.rho[i];
-            // The pair term with no approach (v·x = 0): its pressure part k_b p_i/ρ_i² alone.
-            const Real coeff = akinci_pair_coefficient(p[i] / (rhoi * rhoi), rhoi, 0, xik.squaredNorm(), akinci);
-            f += (m * coeff) * W.grad_w(xik);
+            f += (m * factor * p[i] / (rhoi * rhoi)) * W.grad_w(xik);  // the pressure part of the pair term
         }
         bs.force[r] += bs.psi[k] * f;
     });

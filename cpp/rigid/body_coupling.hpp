@@ -44,8 +44,10 @@ class BodyCoupling {
     /// Eq. 12 on every body particle: F_k = m Ψ_k Σ_i c_ik ∇W_ik; without `with_pressure` the
     /// friction of Eq. 11 alone (DFSPH adds the pressure part after its solves).
     void compute_forces(const FluidState& fluid, BoundarySet& boundary, bool with_pressure = true) const;
-    /// Eq. 12's pressure part with the mirrored pressure `pressure` (N,): F_k += m Ψ_k Σ_i 2 p_i/ρ_i² ∇W_ik.
-    void add_pressure_forces(const FluidState& fluid, BoundarySet& boundary, const std::vector<Real>& pressure) const;
+    /// Eq. 12's pressure part with the mirrored pressure `pressure` (N,) and the boundary factor
+    /// k_b (`factor`): F_k += m Ψ_k Σ_i k_b p_i/ρ_i² ∇W_ik, the counterpart of the fluid's term.
+    void add_pressure_forces(const FluidState& fluid, BoundarySet& boundary, const std::vector<Real>& pressure,
+                             Real factor) const;
     /// Eq. 15 for the bodies' particles: Δt ≤ λ_v h / max_k |v_k| (infinite when all rest).
     Real cfl_dt(const BoundarySet& boundary) const;
     /// Line 17 with moving boundary neighbours: Δt_i ≤ λ_v h / |v_i − v_k|.

@@ -72,7 +72,7 @@ void DfsphSolver::compute_factors(const FluidState& fluid, const BoundarySet& bo
         const Vec3 d = m * sum_grad + b;
         m_d[i] = d;
         m_b[i] = b;
-        m_diag[i] = (d + b).dot(d) + m * m * sum_sq;  // −A_ii / τ
+        m_diag[i] = (d + (kDfsphBoundaryFactor - 1) * b).dot(d) + m * m * sum_sq;  // −A_ii / τ
         m_rho2[i] = fluid.rho[i] * fluid.rho[i];
     });
 }
@@ -98,7 +98,7 @@ void DfsphSolver::pressure_accelerations(const NeighborList& fluid_nbrs) {
         Vec3 sum = Vec3::Zero();
         for (Index e = fluid_nbrs.begin(i); e < fluid_nbrs.end(i); ++e)
             sum += (pi + m_pi[fluid_nbrs.indices[e]]) * m_grad[e];
-        m_ap[i] = -m_mass * sum - (2 * pi) * m_b[i];  // Eqs. 5 and 10, k_b = 2
+        m_ap[i] = -m_mass * sum - (kDfsphBoundaryFactor * pi) * m_b[i];  // Eqs. 5 and 10
     });
 }
 

@@ -2,8 +2,14 @@
 // stated. Used with SimParams::pressure_solver = dfsph.
 //
 // With π_i = p_i/ρ_i², the pressure acceleration is the symmetric form of Eq. 5 with the
-// Akinci boundary term of Eq. 10 (k_b = 2, p_i mirrored onto every boundary particle):
-//   a^p_i = − Σ_j m (π_i + π_j) ∇W_ij − 2 π_i Σ_k Ψ_k ∇W_ik
+// Akinci boundary term of Eq. 10, p_i mirrored onto every boundary particle, with k_b = 1
+// (Akinci et al. 2012's own factor, and SPlisHSPlasH's under DFSPH; kDfsphBoundaryFactor):
+//   a^p_i = − Σ_j m (π_i + π_j) ∇W_ij − k_b π_i Σ_k Ψ_k ∇W_ik
+// With k_b = 1 the pressure acceleration is minus the transpose of Eq. 1's divergence
+// (a^p = −M π, Dρ/Dt = Mᵀ v), so the solves' matrix A = −τ MᵀM is symmetric and negative
+// semidefinite and Jacobi behaves; the paper's k_b = 2 (WCSPH's) breaks that symmetry at the
+// walls, and SPHERIC at 110K blew up at 0.27 s at a floor corner under it (a particle at
+// 41 m/s), as it did not with k_b = 1.
 // and the rate of density change of Eq. 1 is
 //   Dρ_i/Dt = Σ_j m (v_i − v_j)·∇W_ij + Σ_k Ψ_k (v_i − v_k)·∇W_ik.
 // Both solves ask that a^p applied over the step cancel a source s_i:
@@ -15,7 +21,7 @@
 // target, one without may end below it (expanded) — solved by projected, relaxed Jacobi
 // iterations, ω = 0.5, π_i ← max(π_i − ω (s_i − (A π)_i) / (−A_ii), 0), on the diagonal of A,
 // the DFSPH factor:
-//   −A_ii / τ = (D_i + Σ_k Ψ_k ∇W_ik)·D_i + Σ_j m² |∇W_ij|²
+//   −A_ii / τ = (D_i + (k_b − 1) Σ_k Ψ_k ∇W_ik)·D_i + Σ_j m² |∇W_ij|²
 // (0 for a particle without neighbours: it is skipped). SPlisHSPlasH instead clamps the source,
 // s_i = ρ0 − max(ρ*_i, ρ0): an expanded particle then resists any compression from where it
 // is, so a fluid that overshoots once never settles back (a tank at rest measured rising 7 cm
@@ -42,6 +48,9 @@
 
 namespace itsph {
 
+/// k_b of DFSPH's boundary pressure term (see above).
+constexpr Real kDfsphBoundaryFactor = 1;
+
 /// What one solve did.
 struct SolveReport {
     std::uint32_t iterations = 0;  ///< Jacobi iterations
@@ -64,8 +73,8 @@ class DfsphSolver {
     /// stops early — the tank at 3K measured 0.51 g from p alone), what probes and frames show.
     SolveReport solve_density(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
                               const NeighborList& boundary_nbrs, Real dt);
-    /// The pressure whose mirrored Eq. 12 pushes the bodies as the two solves pushed the fluid
-    /// over the step dt: p_i + P_i / dt [Pa], (N,).
+    /// The pressure whose mirrored Eq. 12 (with kDfsphBoundaryFactor) pushes the bodies as the
+    /// two solves pushed the fluid over the step dt: p_i + P_i / dt [Pa], (N,).
     const std::vector<Real>& body_pressure(Real dt);
 
     /// The warm starts: last density-solve pressure p [Pa] and divergence-solve P [Pa s], (N,).

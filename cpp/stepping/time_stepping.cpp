@@ -17,11 +17,21 @@ Real condition_dt(const SimParams& p, Real v, Real a) {
     return dt;
 }
 
+Real viscous_dt(const SimParams& p) {
+    const Real coefficient = std::max(p.viscosity, p.boundary_friction);
+    if (!(p.lambda_nu > 0) || !(coefficient > 0)) return std::numeric_limits<Real>::infinity();
+    return p.lambda_nu * p.support() / (coefficient * p.speed_of_sound);
+}
+
 Real capped_condition_dt(const SimParams& p, Real v, Real a) {
     Real dt = std::min(condition_dt(p, v, a), p.dt_max);
-    // The acoustic bound is the weakly compressible solver's: DFSPH's step is bound by the flow alone.
-    if (p.lambda_c > 0 && p.pressure_solver == PressureSolver::Wcsph)
-        dt = std::min(dt, p.lambda_c * p.support() / p.speed_of_sound);
+    // The acoustic bound is the weakly compressible solver's: DFSPH's step is bound by the flow,
+    // and by its explicit viscosity and wall friction, whose coefficients scale with c.
+    if (p.pressure_solver == PressureSolver::Wcsph) {
+        if (p.lambda_c > 0) dt = std::min(dt, p.lambda_c * p.support() / p.speed_of_sound);
+    } else {
+        dt = std::min(dt, viscous_dt(p));
+    }
     return dt;
 }
 

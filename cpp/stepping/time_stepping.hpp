@@ -30,7 +30,13 @@ Real condition_dt(const SimParams& p, Real v, Real a);
 /// Δt of the scheme for the given extrema, capped by dt_max (and by the acoustic term).
 Real system_dt(const SimParams& p, const StateExtrema& e);
 
-/// The capped condition step of one particle: min(condition_dt, dt_max, λ_c h/c).
+/// The explicit viscosity's and wall friction's step under DFSPH: λ_ν h / (c max(α, σ)) (their
+/// damping rates grow as c max(α, σ) / h: SPHERIC at 110K, σ 0.1, blew up in its first steps at
+/// dt_max without it); infinite with λ_ν = 0 or no viscosity and friction.
+Real viscous_dt(const SimParams& p);
+
+/// The capped condition step of one particle: min(condition_dt, dt_max, λ_c h/c) (WCSPH),
+/// min(condition_dt, dt_max, viscous_dt) (DFSPH).
 /// With all particles, min_i of it equals system_dt of the global scheme bit for bit.
 Real capped_condition_dt(const SimParams& p, Real v, Real a);
 

@@ -238,6 +238,14 @@ class SimParams:
     def lambda_f(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def lambda_nu(self) -> float:
+        """
+        dfsph: viscous factor λ_ν, Δt ≤ λ_ν h/(c max(viscosity, boundary_friction)): the explicit viscosity and wall friction scale with c, which no longer bounds the step [-]
+        """
+    @lambda_nu.setter
+    def lambda_nu(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def lambda_v(self) -> float:
         """
         CFL factor λ_v: Δt ≤ λ_v h/v_max (Eq. 15); its default depends on the scheme (and under dfsph: 0.2) [-]

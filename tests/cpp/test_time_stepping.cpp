@@ -102,6 +102,24 @@ void bin_ticks_powers_of_two() {
     for (int b = 0; b < kTickBits; ++b) CHECK_EQ(bin_ticks(b), 2 * bin_ticks(b + 1));
 }
 
+/// Under DFSPH the acoustic cap is off and the viscous bound λ_ν h/(c max(α, σ)) takes its
+/// place: with h = 0.04, c = 20, α = 0.05, σ = 0.3 and λ_ν = 0.25 it is 0.25·0.04/(0.3·20) =
+/// 1/600 s. Catches the acoustic cap left on under DFSPH (0.4 ms), the viscous bound applied
+/// to WCSPH (a change of every WCSPH run), min(α, σ) for max, and λ_ν = 0 not meaning off.
+void dfsph_viscous_bound_replaces_the_acoustic_cap() {
+    SimParams p = params();
+    p.viscosity = 0.05;
+    p.boundary_friction = 0.3;
+    p.lambda_nu = 0.25;
+    CHECK_REL(viscous_dt(p), 1.0 / 600, 1e-14);
+    CHECK_REL(capped_condition_dt(p, 0.0, 0.0), 0.2 * 0.04 / 20, 1e-15);  // wcsph: λ_c h/c
+    p.pressure_solver = PressureSolver::Dfsph;
+    CHECK_REL(capped_condition_dt(p, 0.0, 0.0), 1.0 / 600, 1e-14);        // dfsph: the viscous bound
+    CHECK_REL(capped_condition_dt(p, 16.0, 0.0), 0.4 * 0.04 / 16, 1e-15); // the flow's, when smaller
+    p.lambda_nu = 0;
+    CHECK_REL(capped_condition_dt(p, 0.0, 0.0), 5e-3, 1e-15);             // off: dt_max
+}
+
 }  // namespace
 
 int main() {
@@ -111,5 +129,6 @@ int main() {
         {"capped_condition_dt_caps", capped_condition_dt_caps},
         {"system_dt_schemes", system_dt_schemes},
         {"bin_ticks_powers_of_two", bin_ticks_powers_of_two},
+        {"dfsph_viscous_bound_replaces_the_acoustic_cap", dfsph_viscous_bound_replaces_the_acoustic_cap},
     });
 }
