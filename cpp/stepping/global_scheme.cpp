@@ -1,5 +1,8 @@
 #include "stepping/global_scheme.hpp"
 
+#include <cmath>
+#include <limits>
+
 #include "core/parallel.hpp"
 #include "world/world.hpp"
 
@@ -20,7 +23,8 @@ Real GlobalScheme::step(World& w, Real max_dt) {
     });
     w.timed(Stage::TimeStep, [&] {                                     // 5. Δt (constant or Eq. 19)
         w.update_extrema();
-        dt = choose_dt(w, max_dt);
+        const bool fit = w.dfsph() && w.params().scheme == Scheme::Global;  // DFSPH's adaptive step
+        dt = fit ? landing_dt(choose_dt(w, std::numeric_limits<Real>::infinity()), max_dt) : choose_dt(w, max_dt);
     });
     w.timed(Stage::PressureSolve, [&] { w.solve_pressure(dt); });      // 6. DFSPH: the density solve
     w.timed(Stage::RigidBodies, [&] { w.advance_bodies(dt); });         // 7. Eqs. 13–14, Bullet by Δt
@@ -36,6 +40,13 @@ Real GlobalScheme::step(World& w, Real max_dt) {
     });
     w.set_active_count(w.fluid().size());
     return dt;
+}
+
+Real landing_dt(Real dt, Real max_dt) {
+    if (max_dt <= dt) return max_dt;
+    if (!std::isfinite(max_dt)) return dt;
+    const Real steps = std::ceil(max_dt / dt - Real(0.25));  // n equal steps to the landing, each ≤ 1.25 dt
+    return steps <= 1 ? max_dt : dt < max_dt / steps ? dt : max_dt / steps;
 }
 
 Real GlobalScheme::choose_dt(World& w, Real max_dt) const {

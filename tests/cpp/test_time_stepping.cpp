@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "check.hpp"
+#include "stepping/global_scheme.hpp"
 #include "stepping/time_stepping.hpp"
 
 using namespace itsph;
@@ -120,6 +121,21 @@ void dfsph_viscous_bound_replaces_the_acoustic_cap() {
     CHECK_REL(capped_condition_dt(p, 0.0, 0.0), 5e-3, 1e-15);             // off: dt_max
 }
 
+/// DFSPH's landing on an output time max_dt ahead: one step up to 1.25 dt, two equal ones up
+/// to 2.25 dt, dt beyond, and max_dt when nearer than dt. Catches the sliver (dt, then
+/// max_dt − dt), a stretch beyond 25%, and a landing that halves every step. (A scheme test: the
+/// function lives with the global scheme; the other rules here are time_stepping.hpp's.)
+void landing_without_a_sliver() {
+    CHECK_REL(landing_dt(2.0, 1.5), 1.5, 1e-15);     // nearer than dt: land
+    CHECK_REL(landing_dt(2.0, 2.05), 2.05, 1e-15);   // a 2.5% stretch, not 2 + 0.05
+    CHECK_REL(landing_dt(2.0, 2.5), 2.5, 1e-15);     // 25%: still one step
+    CHECK_REL(landing_dt(2.0, 2.6), 1.3, 1e-15);     // two equal steps
+    CHECK_REL(landing_dt(2.0, 4.4), 2.0, 1e-15);     // 2.2 dt: dt now, then 1.2 dt in one step
+    CHECK_REL(landing_dt(2.0, 4.6), 4.6 / 3, 1e-15); // 2.3 dt: three equal steps of 0.77 dt
+    CHECK_REL(landing_dt(2.0, 10.0), 2.0, 1e-15);    // far: dt
+    CHECK_REL(landing_dt(2.0, kInf), 2.0, 1e-15);    // no landing
+}
+
 }  // namespace
 
 int main() {
@@ -130,5 +146,6 @@ int main() {
         {"system_dt_schemes", system_dt_schemes},
         {"bin_ticks_powers_of_two", bin_ticks_powers_of_two},
         {"dfsph_viscous_bound_replaces_the_acoustic_cap", dfsph_viscous_bound_replaces_the_acoustic_cap},
+        {"landing_without_a_sliver", landing_without_a_sliver},
     });
 }
