@@ -67,6 +67,7 @@ def test_two_steps_match_the_dense_reference(seed, stopping):
     for step in range(2):
         out = ref.dfsph_step(X, V, xb_engine, psi, mass, H, dt, G, p, pv, dt_tolerance=dt, **kw)
         w.step()
+        assert np.abs(in_start_order(w, w.densities) - out["rho"]).max() < 1e-12 * 1000  # Eq. 9, in the factors' pass
         assert w.last_report["density_iterations"] == out["iterations"]
         assert w.last_report["divergence_iterations"] == out["iterations_v"]
         scale_v = np.abs(out["v"]).max()

@@ -143,7 +143,7 @@ def test_submerged_fraction_against_geometry():
 
 
 @pytest.mark.slow  # 8.1-12.2 s a case, 61 s in all, on one core of a 2-core AMD EPYC VM
-@pytest.mark.parametrize("scheme", ["global", "individual"])
+@pytest.mark.parametrize("scheme", ["global", "individual", "dfsph"])
 @pytest.mark.parametrize("density, tilt", [(300.0, 45.0), (500.0, 0.0), (900.0, 0.0)])
 def test_archimedes_draft(density, tilt, scheme):
     """Submerged fraction (of the box's volume, below the water level) against rho_b / rho0, averaged
@@ -161,7 +161,10 @@ def test_archimedes_draft(density, tilt, scheme):
     from (or let too close to) the walls' or the box's layer, or compressed on the whole."""
     # the box spans 8 spacings (d = 0.01 m) in a 0.2 m wide tank of water 0.1 m deep (bench/rigid/archimedes.py's)
     # 300 is released edge down (stable there); face down it tips over within the run (bench/rigid/REPORT.md)
-    scene, width, _ = validation.floating_box(8, density, scheme, 2.5, 1.25, top=0.4, tilt=tilt)
+    # "dfsph": the global scheme under pressure_solver = dfsph (both solves push the box, Eq. 12)
+    settings = {"pressure_solver": "dfsph"} if scheme == "dfsph" else None
+    scene, width, _ = validation.floating_box(8, density, "global" if scheme == "dfsph" else scheme, 2.5, 1.25,
+                                              settings=settings, top=0.4, tilt=tilt)
     r, side = scene.params.particle_radius, validation.FLOATING_BOX_SIDE
     sim = itsph.Simulation(scene)
     fluid_volume = sim.world.fluid_count * (2 * r) ** 3

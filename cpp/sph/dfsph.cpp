@@ -41,7 +41,7 @@ void DfsphSolver::restore(const FieldSet& in) {
     m_pv = field_of<Real>(in, "dfsph_pv");
 }
 
-void DfsphSolver::compute_factors(const FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
+void DfsphSolver::compute_factors(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
                                   const NeighborList& boundary_nbrs) {
     const std::size_t n = fluid.size();
     if (fluid_nbrs.rows() != n || boundary_nbrs.rows() != n)
@@ -55,9 +55,12 @@ void DfsphSolver::compute_factors(const FluidState& fluid, const BoundarySet& bo
     parallel_for_dynamic(n, 512, [&](std::size_t i) {
         const Vec3 xi = fluid.x[i];
         Vec3 sum_grad = Vec3::Zero();
-        Real sum_sq = 0;
+        Real sum_sq = 0, sum_w = 0, boundary_w = 0;
         for (Index e = fluid_nbrs.begin(i); e < fluid_nbrs.end(i); ++e) {
-            const Vec3 g = W.grad_w(xi - fluid.x[fluid_nbrs.indices[e]]);
+            const Vec3 xij = xi - fluid.x[fluid_nbrs.indices[e]];
+            const Real r2 = xij.squaredNorm();
+            sum_w += W.w(std::sqrt(r2));
+            const Vec3 g = xij * W.grad_factor(r2);
             m_grad[e] = g;
             sum_grad += g;
             sum_sq += g.squaredNorm();
@@ -65,10 +68,15 @@ void DfsphSolver::compute_factors(const FluidState& fluid, const BoundarySet& bo
         Vec3 b = Vec3::Zero();
         for (Index e = boundary_nbrs.begin(i); e < boundary_nbrs.end(i); ++e) {
             const Index k = boundary_nbrs.indices[e];
-            const Vec3 g = boundary.psi[k] * W.grad_w(xi - boundary.x[k]);
+            const Vec3 xik = xi - boundary.x[k];
+            const Real r2 = xik.squaredNorm();
+            boundary_w += boundary.psi[k] * W.w(std::sqrt(r2));
+            const Vec3 g = boundary.psi[k] * (xik * W.grad_factor(r2));
             m_bgrad[e] = g;
             b += g;
         }
+        // Eq. 9 in the same pass, with the sums in the order of compute_density_pressure (the same bits)
+        fluid.rho[i] = m * sum_w + boundary_w;
         const Vec3 d = m * sum_grad + b;
         m_d[i] = d;
         m_b[i] = b;

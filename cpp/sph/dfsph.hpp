@@ -61,8 +61,9 @@ class DfsphSolver {
    public:
     DfsphSolver(const SimParams& params, const WcsphConstants& constants);
 
-    /// ∇W_ij and Ψ_k ∇W_ik of the lists, D_i, B_i and the diagonal of A, at the current x.
-    void compute_factors(const FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
+    /// ρ (Eq. 9, into fluid.rho), ∇W_ij and Ψ_k ∇W_ik of the lists, D_i, B_i and the diagonal
+    /// of A, at the current x, in one pass over the pairs.
+    void compute_factors(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
                          const NeighborList& boundary_nbrs);
     /// The divergence solve on v: v += a^p(P). `dt` is the tolerance's Δt (the last step's).
     SolveReport solve_divergence(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,

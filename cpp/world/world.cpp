@@ -286,6 +286,7 @@ std::size_t World::neighbor_bytes() const {
 }
 
 void World::compute_density_pressure(const std::vector<Index>* rows) {
+    if (m_dfsph) return;  // DFSPH: ρ comes with its factors (solve_divergence), p from its solves
     if (m_constants.density_is_state()) update_pressures(m_fluid, m_constants);  // ρ(t) of every particle is current
     else itsph::compute_density_pressure(m_fluid, m_boundary, m_fluid_nbrs, m_boundary_nbrs, rows, m_constants);
 }

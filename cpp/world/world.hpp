@@ -106,7 +106,7 @@ class World {
     /// Fluid–fluid lists of `rows` (all when null) into `out`, as find_neighbors makes them.
     void find_fluid_neighbors(const std::vector<Index>* rows, NeighborList& out) const;
     /// 3. Eq. 9 and Tait for `rows` (all when null); under the continuity model, where ρ is
-    ///    state, only Tait, for every particle
+    ///    state, only Tait, for every particle; under dfsph nothing (solve_divergence sums Eq. 9)
     void compute_density_pressure(const std::vector<Index>* rows = nullptr);
     /// True under the continuity model: ρ is state, and the schemes' Euler step advances it
     /// with dρ/dt from the step's new velocities.
@@ -114,7 +114,7 @@ class World {
     /// 3. p_k of the body particles (with extrapolate_body_pressure; no-op without bodies) and
     ///    of the static walls' (with wall_pressure = extrapolated), Adami et al. 2012
     void compute_body_pressures();
-    /// 3. pressure_solver = dfsph: the DFSPH factors and the divergence solve on v (no-op under wcsph)
+    /// 3. pressure_solver = dfsph: ρ with the DFSPH factors, and the divergence solve on v (no-op under wcsph)
     void solve_divergence();
     /// 4. Eqs. 5, 10, 11, viscosity, gravity for `rows`; under dfsph without the pressure terms
     void compute_accelerations(const std::vector<Index>* rows = nullptr, std::vector<Real>* rate = nullptr);
