@@ -2,14 +2,14 @@
 // stated. Used with SimParams::pressure_solver = dfsph.
 //
 // With π_i = p_i/ρ_i², the pressure acceleration is the symmetric form of Eq. 5 with the
-// Akinci boundary term of Eq. 10, p_i mirrored onto every boundary particle, with k_b = 1
-// (Akinci et al. 2012's own factor, and SPlisHSPlasH's under DFSPH; kDfsphBoundaryFactor):
-//   a^p_i = − Σ_j m (π_i + π_j) ∇W_ij − k_b π_i Σ_k Ψ_k ∇W_ik
+// Akinci boundary term of Eq. 10, p_i mirrored onto every boundary particle, with k_b = 1 at
+// the static walls (Akinci et al. 2012's own factor, and SPlisHSPlasH's under DFSPH;
+// kDfsphBoundaryFactor) and 2 at the bodies (kDfsphBodyFactor, below):
+//   a^p_i = − Σ_j m (π_i + π_j) ∇W_ij − π_i Σ_k k_b Ψ_k ∇W_ik
 // With k_b = 1 the pressure acceleration is minus the transpose of Eq. 1's divergence
 // (a^p = −M π, Dρ/Dt = Mᵀ v), so the solves' matrix A = −τ MᵀM is symmetric and negative
-// semidefinite and Jacobi behaves; the paper's k_b = 2 (WCSPH's) breaks that symmetry at the
-// walls, and SPHERIC at 110K blew up at 0.27 s at a floor corner under it (a particle at
-// 41 m/s), as it did not with k_b = 1.
+// semidefinite, the condition under which relaxed Jacobi is known to converge; the paper's
+// k_b = 2 (WCSPH's) breaks that symmetry wherever it is used.
 // and the rate of density change of Eq. 1 is
 //   Dρ_i/Dt = Σ_j m (v_i − v_j)·∇W_ij + Σ_k Ψ_k (v_i − v_k)·∇W_ik.
 // Both solves ask that a^p applied over the step cancel a source s_i:
@@ -21,7 +21,7 @@
 // target, one without may end below it (expanded) — solved by projected, relaxed Jacobi
 // iterations, ω = 0.5, π_i ← max(π_i − ω (s_i − (A π)_i) / (−A_ii), 0), on the diagonal of A,
 // the DFSPH factor:
-//   −A_ii / τ = (D_i + (k_b − 1) Σ_k Ψ_k ∇W_ik)·D_i + Σ_j m² |∇W_ij|²
+//   −A_ii / τ = (Σ_j m ∇W_ij + Σ_k k_b Ψ_k ∇W_ik)·D_i + Σ_j m² |∇W_ij|²
 // (0 for a particle without neighbours: it is skipped). SPlisHSPlasH instead clamps the source,
 // s_i = ρ0 − max(ρ*_i, ρ0): an expanded particle then resists any compression from where it
 // is, so a fluid that overshoots once never settles back (a tank at rest measured rising 7 cm
@@ -34,7 +34,7 @@
 //
 // The gradients ∇W_ij of the step's lists are computed once per step (compute_factors) and
 // reused by every iteration: an iteration is two passes over the fluid pairs and none over
-// the boundary pairs, whose sums are per particle (B_i = Σ_k Ψ_k ∇W_ik).
+// the boundary pairs, whose sums are per particle (B_i = Σ_k k_b Ψ_k ∇W_ik).
 #pragma once
 
 #include <cstdint>
@@ -50,6 +50,11 @@ namespace itsph {
 
 /// k_b of DFSPH's boundary pressure term (see above).
 constexpr Real kDfsphBoundaryFactor = 1;
+/// k_b at the particles of rigid bodies: the paper's 2. With 1 a floating cube sat too deep
+/// and a 900 kg/m^3 one sank (bench/rigid/archimedes.py, 8 spacings: the draft against the
+/// mass-conservation level +10…+14% for 300–700); with 2 it is −0.5…−3.8% for 300–900. The
+/// walls keep 1: the matrix loses its symmetry only at the bodies' particles.
+constexpr Real kDfsphBodyFactor = 2;
 
 /// What one solve did.
 struct SolveReport {
@@ -108,7 +113,7 @@ class DfsphSolver {
     std::vector<Vec3> m_grad;     ///< ∇W_ij per fluid pair of the lists [1/m^4]
     std::vector<Vec3> m_bgrad;    ///< Ψ_k ∇W_ik per boundary pair [kg/m^4]
     std::vector<Vec3> m_d;        ///< D_i [kg/m^4], (N,)
-    std::vector<Vec3> m_b;        ///< B_i = Σ_k Ψ_k ∇W_ik [kg/m^4], (N,)
+    std::vector<Vec3> m_b;        ///< B_i = Σ_k k_b Ψ_k ∇W_ik [kg/m^4], (N,)
     std::vector<Real> m_diag;     ///< −A_ii / τ [kg^2/m^8], (N,)
     std::vector<Real> m_rho2;     ///< ρ_i² [kg^2/m^6], (N,)
     std::vector<Real> m_source;   ///< s_i [kg/m^3 or kg/m^3/s], (N,)

@@ -318,7 +318,7 @@ void World::compute_accelerations(const std::vector<Index>* rows, std::vector<Re
 void World::solve_pressure(Real dt) {
     if (!m_dfsph) return;
     m_report.density_solve = m_dfsph->solve_density(m_fluid, m_boundary, m_fluid_nbrs, m_boundary_nbrs, dt);
-    if (m_bodies) m_bodies->add_pressure_forces(m_fluid, m_boundary, m_dfsph->body_pressure(dt), kDfsphBoundaryFactor);
+    if (m_bodies) m_bodies->add_pressure_forces(m_fluid, m_boundary, m_dfsph->body_pressure(dt), kDfsphBodyFactor);
 }
 
 void World::compute_density_rates(const std::vector<Index>* rows, std::vector<Real>& drho) const {
