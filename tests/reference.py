@@ -420,13 +420,13 @@ def compressible_column(mass_per_area, rest_density, speed_of_sound, gamma, g, s
     return rest[0], np.array(depths), np.array(pressures)
 
 
-def dfsph_operator(x, xb, psi, mass, h, kb=1.0):
+def dfsph_operator(x, xb, psi, mass, h, kb=2.0):
     """DFSPH's linear operator as dense matrices, from the pressure acceleration and Eq. 1:
     a^p = -M pi (3N x N) with a^p_i = -sum_j m (pi_i + pi_j) grad W_ij - kb pi_i sum_k Psi_k grad W_ik,
     and the density change the accelerations cause, K a (N x 3N), with
     (K a)_i = a_i . D_i - sum_j m a_j . grad W_ij, D_i = sum_j m grad W_ij + sum_k Psi_k grad W_ik.
     A = -tau K M is the matrix both solves invert (tau = dt^2, or 1 for the divergence solve); with
-    kb = 1, K = M^T."""
+    kb = 1, K = M^T (the engine takes kb = 2, the paper's)."""
     n = len(x)
     g = _grads(pair_offsets(x, x), h)  # (N, N, 3), g[i, j] = grad_i W_ij
     b = np.einsum("j,ijk->ik", psi, _grads(pair_offsets(x, xb), h)) if len(xb) else np.zeros((n, 3))

@@ -85,22 +85,22 @@ def test_two_steps_match_the_dense_reference(seed, stopping):
 
 def test_operator_diagonal_is_the_dfsph_factor():
     """The dense operator's diagonal equals the closed form the engine iterates with:
-    -A_ii / tau = D_i.D_i + sum_j m^2 |grad W_ij|^2 (the DFSPH factor with Akinci walls, k_b = 1),
-    and with k_b = 1 the operator is symmetric: K = M^T (the property that keeps Jacobi stable)."""
+    -A_ii / tau = (D_i + (k_b - 1) B_i).D_i + sum_j m^2 |grad W_ij|^2, B_i = sum_k Psi_k grad W_ik
+    (the DFSPH factor with Akinci walls, k_b = 2). And the trade sph/dfsph.hpp describes: with
+    k_b = 1 the operator would be symmetric (K = M^T), with the paper's k_b = 2 it is not."""
     x, _, xb = cloud(3)
     vol = ref.akinci_volumes(xb, H)
     psi = ref.boundary_psi(vol, 1000.0)
     m = ref.lattice_mass(1000.0, H, 2 * R)
-    M, K = ref.dfsph_operator(x, xb, psi, m, H)
-    A = -(K @ M)
     g = ref._grads(ref.pair_offsets(x, x), H)
     b = np.einsum("j,ijk->ik", psi, ref._grads(ref.pair_offsets(x, xb), H))
     d = m * g.sum(axis=1) + b
-    closed = np.einsum("ik,ik->i", d, d) + m * m * np.einsum("ijk,ijk->i", g, g)
-    assert np.allclose(-np.diag(A), closed, rtol=1e-12)
-    assert np.allclose(K, M.T, rtol=0, atol=1e-12 * np.abs(M).max())
-    M2, K2 = ref.dfsph_operator(x, xb, psi, m, H, kb=2.0)
-    assert not np.allclose(K2, M2.T, rtol=0, atol=1e-6 * np.abs(M2).max())  # the paper's k_b = 2 is not
+    for kb in (2.0, 1.0):
+        M, K = ref.dfsph_operator(x, xb, psi, m, H, kb=kb)
+        closed = np.einsum("ik,ik->i", d + (kb - 1) * b, d) + m * m * np.einsum("ijk,ijk->i", g, g)
+        assert np.allclose(np.diag(K @ M), closed, rtol=1e-12)  # A = -tau K M, tau = 1 here
+        symmetric = np.allclose(K, M.T, rtol=0, atol=1e-9 * np.abs(M).max())
+        assert symmetric == (kb == 1.0)
 
 
 def test_viscosity_and_friction_are_taken_after_the_divergence_solve():

@@ -9,12 +9,10 @@ import reference as ref
 
 G = 9.81
 #: test_archimedes_draft's bounds against the mass-conservation level, per scheme (measured: its docstring)
-CONSERVED_BOUND = {"global": 0.02, "individual": 0.035, "dfsph": 0.045}
-# The probe level's bound. None under DFSPH: its gauges read the surface 1 mm or so above the
-# level the mass fills (measured at 8 spacings, bench/rigid/archimedes.py: the draft against the
-# probes -7...-12% for 300-900, against the mass level -0.5...-3.8%), so only the mass level, the
-# issue's oracle, is asserted; with k_b = 1 at the body the 900 kg/m^3 cube sank (+11%, fully under).
-PROBE_BOUND = {"global": 0.05, "individual": 0.05, "dfsph": None}
+# DFSPH's bounds are WCSPH global's (measured: 500 -2.3% / -0.8% at the probes, 900 +1.4% / +1.4%;
+# the tilted 300 is a strict xfail, below).
+CONSERVED_BOUND = {"global": 0.02, "individual": 0.035, "dfsph": 0.02}
+PROBE_BOUND = {"global": 0.05, "individual": 0.05, "dfsph": 0.05}
 
 
 def test_no_bullet_world_without_bodies():
@@ -148,11 +146,9 @@ def test_submerged_fraction_against_geometry():
 
 
 @pytest.mark.slow  # 8.1-12.2 s a case, 61 s in all, on one core of a 2-core AMD EPYC VM
-@pytest.mark.parametrize("scheme", ["global", "individual", pytest.param("dfsph", marks=pytest.mark.xfail(
-    strict=True, reason="DFSPH: the draft against the mass level is within 4.5% (-1.6...-3.8%), but the guard "
-    "puts back 84-432 fluid particles over the 2 s: fluid below rho0 carries no pressure and crosses the layers"))])
+@pytest.mark.parametrize("scheme", ["global", "individual", "dfsph"])
 @pytest.mark.parametrize("density, tilt", [(300.0, 45.0), (500.0, 0.0), (900.0, 0.0)])
-def test_archimedes_draft(density, tilt, scheme):
+def test_archimedes_draft(density, tilt, scheme, request):
     """Submerged fraction (of the box's volume, below the water level) against rho_b / rho0, averaged
     over 1.5-2 s, against two levels: (a) within 5%, that of 8 height probes (Shepard sum >= 1/2,
     the SPHERIC gauges' rule) half way between the box and the walls; (b) within CONSERVED_BOUND,
@@ -169,6 +165,9 @@ def test_archimedes_draft(density, tilt, scheme):
     # the box spans 8 spacings (d = 0.01 m) in a 0.2 m wide tank of water 0.1 m deep (bench/rigid/archimedes.py's)
     # 300 is released edge down (stable there); face down it tips over within the run (bench/rigid/REPORT.md)
     # "dfsph": the global scheme under pressure_solver = dfsph (both solves push the box, Eq. 12)
+    if scheme == "dfsph" and density == 300.0:
+        request.applymarker(pytest.mark.xfail(strict=True, reason=(
+            "DFSPH: the cube released edge down sits 5.7% high against the mass level (probes: -2.6%)")))
     settings = {"pressure_solver": "dfsph"} if scheme == "dfsph" else None
     scene, width, _ = validation.floating_box(8, density, "global" if scheme == "dfsph" else scheme, 2.5, 1.25,
                                               settings=settings, top=0.4, tilt=tilt)
@@ -194,8 +193,7 @@ def test_archimedes_draft(density, tilt, scheme):
           f"{frac:.4f} ({100 * (frac / expected - 1):+.1f}%), tilt up to {max(tilts):.1f} deg, "
           f"{sim.world.fluid_count} fluid particles, active {sim.stats['avg_active_fraction']:.2f}, "
           f"corrections {sim.stats['boundary_corrections']}")
-    if PROBE_BOUND[scheme] is not None:
-        assert abs(frac_probe / expected - 1) < PROBE_BOUND[scheme]
+    assert abs(frac_probe / expected - 1) < PROBE_BOUND[scheme]
     assert abs(frac_conserved / expected - 1) < CONSERVED_BOUND[scheme]
     assert sim.stats["boundary_corrections"] == 0  # the wall and body layers alone held the fluid
 

@@ -249,6 +249,30 @@ def test_blender_renders_the_surface(block_run, tmp_path):
     assert rgb.shape[:2] == (100, 160) and 0.01 < blue < 0.6
 
 
+def test_blender_sequence_renders_each_chosen_frame_once(block_run, capsys):
+    """`itsph blender --frames`: one render_frame call per chosen frame, in order, each with its
+    own frame number (so each writes its own render/blender_NNNNN.png), without bpy: the renderer
+    is replaced by a recorder. Catches a loop that renders the last frame N times, skips the first,
+    or reorders; and --out beside --frames (one path for many pictures) is refused by name."""
+    from itsph import blender, cli
+    calls = []
+
+    def record(run, frame, resolution, samples):
+        calls.append((frame, resolution, samples))
+        return run / "render" / f"blender_{int(frame):05d}.png"
+
+    count = len(read_pvd(block_run / "fluid.pvd"))
+    paths = blender.render_sequence(block_run, "all", samples=3, resolution=(32, 24), render=record)
+    assert [c[0] for c in calls] == [str(k) for k in range(count)] and count >= 3
+    assert all(c[1:] == ((32, 24), 3) for c in calls)
+    assert [p.name for p in paths] == [f"blender_{k:05d}.png" for k in range(count)]
+    calls.clear()
+    blender.render_sequence(block_run, "2,0,-1", render=record)
+    assert [c[0] for c in calls] == ["2", "0", str(count - 1)]
+    assert cli.main(["blender", str(block_run), "--frames", "all", "--out", "x.png"]) == 2
+    assert "--out names one picture" in capsys.readouterr().err
+
+
 def test_resumed_run_keeps_earlier_surfaces(tmp_path):
     """`itsph resume` from a checkpoint at frame 2 of 0-3 drops the surfaces after it and keeps
     the rest with their parameters; `itsph surface` then reconstructs the new frames only,

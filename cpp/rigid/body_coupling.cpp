@@ -87,45 +87,50 @@ void BodyCoupling::extrapolate_pressures(const FluidState& fluid, BoundarySet& b
     });
 }
 
+namespace {
+
+/// F_k = Ψ_k Σ_i m c_ik ∇W_ik over the fluid neighbours i of every body particle k (row r of
+/// `nbrs` is boundary particle rows[r]), c_ik = coefficient(i, k, x_ik); set, or added to the force.
+template <class Coefficient>
+void gather_body_forces(const FluidState& fluid, BoundarySet& bs, const std::vector<Index>& rows,
+                        const NeighborList& nbrs, Real m, const SmoothingKernel& W, bool add, Coefficient&& coefficient) {
+    parallel_for(rows.size(), [&](std::size_t r) {
+        const Index k = rows[r];
+        Vec3 f = Vec3::Zero();
+        for (Index n = nbrs.begin(r); n < nbrs.end(r); ++n) {
+            const Index i = nbrs.indices[n];
+            const Vec3 xik = fluid.x[i] - bs.x[k];
+            f += (m * coefficient(i, k, xik)) * W.grad_w(xik);
+        }
+        if (add) bs.force[r] += bs.psi[k] * f;
+        else bs.force[r] = bs.psi[k] * f;
+    });
+}
+
+}  // namespace
+
 void BodyCoupling::compute_forces(const FluidState& fluid, BoundarySet& bs, bool with_pressure) const {
-    const SmoothingKernel& W = m_constants.kernel;
     const AkinciTerms akinci = m_constants.akinci_terms();
     // Without the pressure every pair carries p̃ = 0: the mirror of p_i = 0.
     const BoundaryPressure pressure =
         with_pressure ? m_constants.boundary_pressure(bs) : BoundaryPressure(nullptr, nullptr, bs.static_count);
-    const Real m = m_constants.mass;
-    parallel_for(m_rows.size(), [&](std::size_t r) {
-        const Index k = m_rows[r];
-        Vec3 f = Vec3::Zero();
-        for (Index n = m_fluid_nbrs.begin(r); n < m_fluid_nbrs.end(r); ++n) {
-            const Index i = m_fluid_nbrs.indices[n];
-            const Vec3 xik = fluid.x[i] - bs.x[k];
-            const Real rhoi = fluid.rho[i];
-            const Real vx = (fluid.v[i] - bs.v[k]).dot(xik);
-            const Real pi_rho2 = with_pressure ? fluid.p[i] / (rhoi * rhoi) : Real(0);
-            const Real coeff =
-                akinci_pair_coefficient(pressure.pr2(k, pi_rho2, rhoi), rhoi, vx, xik.squaredNorm(), akinci);
-            f += (m * coeff) * W.grad_w(xik);
-        }
-        bs.force[r] = bs.psi[k] * f;
-    });
+    gather_body_forces(fluid, bs, m_rows, m_fluid_nbrs, m_constants.mass, m_constants.kernel, false,
+                       [&](Index i, Index k, const Vec3& xik) {
+                           const Real rhoi = fluid.rho[i];
+                           const Real vx = (fluid.v[i] - bs.v[k]).dot(xik);
+                           const Real pi_rho2 = with_pressure ? fluid.p[i] / (rhoi * rhoi) : Real(0);
+                           return akinci_pair_coefficient(pressure.pr2(k, pi_rho2, rhoi), rhoi, vx, xik.squaredNorm(),
+                                                          akinci);
+                       });
 }
 
 void BodyCoupling::add_pressure_forces(const FluidState& fluid, BoundarySet& bs, const std::vector<Real>& p,
                                        Real factor) const {
-    const SmoothingKernel& W = m_constants.kernel;
-    const Real m = m_constants.mass;
-    parallel_for(m_rows.size(), [&](std::size_t r) {
-        const Index k = m_rows[r];
-        Vec3 f = Vec3::Zero();
-        for (Index n = m_fluid_nbrs.begin(r); n < m_fluid_nbrs.end(r); ++n) {
-            const Index i = m_fluid_nbrs.indices[n];
-            const Vec3 xik = fluid.x[i] - bs.x[k];
-            const Real rhoi = fluid.rho[i];
-            f += (m * factor * p[i] / (rhoi * rhoi)) * W.grad_w(xik);  // the pressure part of the pair term
-        }
-        bs.force[r] += bs.psi[k] * f;
-    });
+    gather_body_forces(fluid, bs, m_rows, m_fluid_nbrs, m_constants.mass, m_constants.kernel, true,
+                       [&](Index i, Index, const Vec3&) {  // the pressure part of the pair term
+                           const Real rhoi = fluid.rho[i];
+                           return factor * p[i] / (rhoi * rhoi);
+                       });
 }
 
 Real BodyCoupling::cfl_dt(const BoundarySet& b) const {

@@ -65,7 +65,7 @@ void DfsphSolver::compute_factors(FluidState& fluid, const BoundarySet& boundary
             sum_grad += g;
             sum_sq += g.squaredNorm();
         }
-        Vec3 b = Vec3::Zero(), bp = Vec3::Zero();  // Σ_k Ψ_k ∇W_ik, and weighted by each k's k_b
+        Vec3 b = Vec3::Zero(), bk = Vec3::Zero();  // Σ_k Ψ_k ∇W_ik, and each term times its k_b
         for (Index e = boundary_nbrs.begin(i); e < boundary_nbrs.end(i); ++e) {
             const Index k = boundary_nbrs.indices[e];
             const Vec3 xik = xi - boundary.x[k];
@@ -74,14 +74,14 @@ void DfsphSolver::compute_factors(FluidState& fluid, const BoundarySet& boundary
             const Vec3 g = boundary.psi[k] * (xik * W.grad_factor(r2));
             m_bgrad[e] = g;
             b += g;
-            bp += (k < boundary.static_count ? kDfsphBoundaryFactor : kDfsphBodyFactor) * g;
+            bk += (k < boundary.static_count ? kDfsphBoundaryFactor : kDfsphBodyFactor) * g;
         }
         // Eq. 9 in the same pass, with the sums in the order of compute_density_pressure (the same bits)
         fluid.rho[i] = m * sum_w + boundary_w;
         const Vec3 d = m * sum_grad + b;
         m_d[i] = d;
-        m_b[i] = bp;
-        m_diag[i] = (m * sum_grad + bp).dot(d) + m * m * sum_sq;  // −A_ii / τ
+        m_b[i] = bk;
+        m_diag[i] = (m * sum_grad + bk).dot(d) + m * m * sum_sq;  // −A_ii / τ
         m_rho2[i] = fluid.rho[i] * fluid.rho[i];
     });
 }
@@ -107,7 +107,7 @@ void DfsphSolver::pressure_accelerations(const NeighborList& fluid_nbrs) {
         Vec3 sum = Vec3::Zero();
         for (Index e = fluid_nbrs.begin(i); e < fluid_nbrs.end(i); ++e)
             sum += (pi + m_pi[fluid_nbrs.indices[e]]) * m_grad[e];
-        m_ap[i] = -m_mass * sum - pi * m_b[i];  // Eqs. 5 and 10, each boundary particle with its k_b
+        m_ap[i] = -m_mass * sum - pi * m_b[i];  // Eqs. 5 and 10, each boundary term with its k_b
     });
 }
 

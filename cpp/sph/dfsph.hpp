@@ -2,14 +2,16 @@
 // stated. Used with SimParams::pressure_solver = dfsph.
 //
 // With π_i = p_i/ρ_i², the pressure acceleration is the symmetric form of Eq. 5 with the
-// Akinci boundary term of Eq. 10, p_i mirrored onto every boundary particle, with k_b = 1 at
-// the static walls (Akinci et al. 2012's own factor, and SPlisHSPlasH's under DFSPH;
-// kDfsphBoundaryFactor) and 2 at the bodies (kDfsphBodyFactor, below):
+// Akinci boundary term of Eq. 10, p_i mirrored onto every boundary particle k:
 //   a^p_i = − Σ_j m (π_i + π_j) ∇W_ij − π_i Σ_k k_b Ψ_k ∇W_ik
-// With k_b = 1 the pressure acceleration is minus the transpose of Eq. 1's divergence
-// (a^p = −M π, Dρ/Dt = Mᵀ v), so the solves' matrix A = −τ MᵀM is symmetric and negative
-// semidefinite, the condition under which relaxed Jacobi is known to converge; the paper's
-// k_b = 2 (WCSPH's) breaks that symmetry wherever it is used.
+// k_b = 2 at the static walls (the paper's, as WCSPH's; kDfsphBoundaryFactor), 1 at the bodies'
+// particles (Akinci et al. 2012's own factor; kDfsphBodyFactor). Measured (tank_study.py,
+// archimedes.py): with 1 at the walls too — SPlisHSPlasH's choice, under which the solves'
+// matrix is symmetric, A = −τ MᵀM — the tank at rest (3.2K) read −7…−15% of ρ0 g d and fluid
+// crossed the wall layer (the guard put back 1675 particles in 3 s at 12K); with 2 it reads
+// +3.4…+4.0% with no correction. With 2 at the bodies too a floating cube floated 10–17% high
+// (8 spacings; the mirror at its vertical faces lifts, as under WCSPH); with 1 its draft is
+// within −4.8…+1.4% of the mass-conservation level at 8 spacings, −3.0…+7.5% at 12.
 // and the rate of density change of Eq. 1 is
 //   Dρ_i/Dt = Σ_j m (v_i − v_j)·∇W_ij + Σ_k Ψ_k (v_i − v_k)·∇W_ik.
 // Both solves ask that a^p applied over the step cancel a source s_i:
@@ -48,13 +50,9 @@
 
 namespace itsph {
 
-/// k_b of DFSPH's boundary pressure term (see above).
-constexpr Real kDfsphBoundaryFactor = 1;
-/// k_b at the particles of rigid bodies: the paper's 2. With 1 a floating cube sat too deep
-/// and a 900 kg/m^3 one sank (bench/rigid/archimedes.py, 8 spacings: the draft against the
-/// mass-conservation level +10…+14% for 300–700); with 2 it is −0.5…−3.8% for 300–900. The
-/// walls keep 1: the matrix loses its symmetry only at the bodies' particles.
-constexpr Real kDfsphBodyFactor = 2;
+/// k_b of DFSPH's boundary pressure term at the static walls and at the bodies' particles (see above).
+constexpr Real kDfsphBoundaryFactor = 2;
+constexpr Real kDfsphBodyFactor = 1;
 
 /// What one solve did.
 struct SolveReport {
@@ -79,7 +77,7 @@ class DfsphSolver {
     /// stops early — the tank at 3K measured 0.51 g from p alone), what probes and frames show.
     SolveReport solve_density(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
                               const NeighborList& boundary_nbrs, Real dt);
-    /// The pressure whose mirrored Eq. 12 (with kDfsphBoundaryFactor) pushes the bodies as the
+    /// The pressure whose mirrored Eq. 12 (with kDfsphBodyFactor) pushes the bodies as the
     /// two solves pushed the fluid over the step dt: p_i + P_i / dt [Pa], (N,).
     const std::vector<Real>& body_pressure(Real dt);
 

@@ -10,8 +10,11 @@
 //                      before anything moves, so that each fluid–body pair acts on both sides
 //                      with the same state (Newton's third law pair by pair).
 //   5. TimeStep        Δt of the scheme (it reads the bodies' speeds, Eq. 15)
-//   6. RigidBodies     Eqs. 13–14, Bullet by the same Δt as the fluid
-//   7. Integrate       the fluid's Euler step, the non-penetration guard, the blow-up check
+//   6. PressureSolve   pressure_solver = dfsph: the density solve, its a^p and the bodies' pressure forces
+//   7. RigidBodies     Eqs. 13–14, Bullet by the same Δt as the fluid
+//   8. Integrate       the fluid's Euler step, the non-penetration guard, the blow-up check
+// Under dfsph stage 3 also takes the DFSPH factors and the divergence solve, and stage 4 the
+// non-pressure accelerations only (sph/dfsph.hpp); the schemes that run it: constant and global.
 // A scheme owns its per-particle state (reordered with the fluid) and its part of
 // the checkpoint.
 #pragma once

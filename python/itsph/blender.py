@@ -168,3 +168,19 @@ def render_frame(run_dir: str | os.PathLike, frame: str = "last", out: str | os.
         bpy.ops.render.render(write_still=True)
     atomic_write(path, write)
     return path
+
+
+def render_sequence(run_dir: str | os.PathLike, frames: str = "all", *, resolution: tuple[int, int] = (640, 400),
+                    samples: int = 16, render=None) -> list[Path]:
+    """Render the frames `frames` of `run_dir` ('all', 'last' or a comma list, as `itsph render
+    --frames`), one PNG each in RUN_DIR/render/blender_NNNNN.png (NNNNN the frame number): a
+    picture sequence for a movie (e.g. ffmpeg -i render/blender_%05d.png). `render` is
+    render_frame (a test may pass another). Returns the paths in frame order."""
+    run = Path(run_dir)
+    pvd = run / "fluid.pvd"
+    if not pvd.is_file():
+        raise ValueError(f"{run}: not a run folder (no fluid.pvd)")
+    chosen = select_frames(frames, len(read_pvd(pvd)))
+    render = render or render_frame
+    return [Path(render(run, frame=str(k), resolution=resolution, samples=samples)) for k in chosen]
+

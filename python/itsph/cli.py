@@ -435,12 +435,19 @@ def _surface(args) -> int:
 def _blender(args) -> int:
     from . import blender
     try:
-        path = blender.render_frame(args.run_dir, frame=args.frame, out=args.out, samples=args.samples,
-                                    resolution=tuple(args.resolution))
+        if args.frames is not None:
+            if args.out is not None:
+                raise ValueError("--out names one picture; --frames writes RUN_DIR/render/blender_NNNNN.png")
+            paths = blender.render_sequence(args.run_dir, args.frames, samples=args.samples,
+                                            resolution=tuple(args.resolution))
+        else:
+            paths = [blender.render_frame(args.run_dir, frame=args.frame, out=args.out, samples=args.samples,
+                                          resolution=tuple(args.resolution))]
     except ImportError:
         print(f"itsph: {blender.INSTALL_HINT}", file=sys.stderr)
         return 2
-    print(path)
+    for path in paths:
+        print(path)
     return 0
 
 
@@ -533,6 +540,8 @@ def main(argv=None) -> int:
                         "(needs bpy: pip install itsph[blender])")
     bl.add_argument("run_dir")
     bl.add_argument("--frame", default="last", help="frame number or last (default)")
+    bl.add_argument("--frames", help="a picture sequence instead: all, last or a comma list of frame numbers, "
+                    "one RUN_DIR/render/blender_NNNNN.png each")
     bl.add_argument("--out", help="PNG path (default RUN_DIR/render/blender_NNNNN.png)")
     bl.add_argument("--samples", type=int, default=16, help="Cycles samples per pixel (default 16)")
     bl.add_argument("--resolution", type=int, nargs=2, default=[640, 400], metavar=("W", "H"))

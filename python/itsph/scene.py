@@ -57,6 +57,7 @@ def make_params(base: _core.SimParams | None = None, **settings) -> _core.SimPar
     settings = dict(settings)
     solver = settings.pop("pressure_solver", None)
     if solver is not None:
+        check_setting_type("pressure_solver", solver)
         try:
             p.apply_pressure_solver_defaults(solver)
         except (TypeError, ValueError) as err:
