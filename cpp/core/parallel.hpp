@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <vector>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -74,6 +75,23 @@ void parallel_for_dynamic(std::size_t n, std::size_t block, F&& f) {
         const std::size_t e = std::min(n, b + block);
         for (std::size_t i = b; i < e; ++i) f(i);
     }
+}
+
+/// Σ of f(i) over i in [0, n), in blocks of a fixed size summed in parallel, the blocks then
+/// added in order: the same bits for any thread count.
+template <class F>
+double ordered_sum(std::size_t n, F&& f) {
+    constexpr std::size_t kBlock = 1024;
+    const std::size_t blocks = (n + kBlock - 1) / kBlock;
+    std::vector<double> partial(blocks, 0);
+    parallel_for(blocks, [&](std::size_t b) {
+        double s = 0;
+        for (std::size_t i = b * kBlock, e = std::min(n, i + kBlock); i < e; ++i) s += f(i);
+        partial[b] = s;
+    });
+    double total = 0;
+    for (double s : partial) total += s;
+    return total;
 }
 
 }  // namespace itsph

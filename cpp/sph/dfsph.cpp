@@ -1,5 +1,7 @@
 #include "sph/dfsph.hpp"
 
+#include "core/parallel.hpp"
+
 #include <algorithm>
 #include <stdexcept>
 

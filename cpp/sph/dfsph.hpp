@@ -127,30 +127,4 @@ class DfsphSolver {
     std::vector<Real> m_pv;  ///< P of the last divergence solve [Pa s], (N,)
 };
 
-/// Σ of f(i) over i in [0, n) in blocks of a fixed size, the blocks summed in order: the same
-/// bits for any thread count.
-template <class F>
-Real ordered_sum(std::size_t n, F&& f);
-
-}  // namespace itsph
-
-#include "core/parallel.hpp"
-
-namespace itsph {
-
-template <class F>
-Real ordered_sum(std::size_t n, F&& f) {
-    constexpr std::size_t kBlock = 1024;
-    const std::size_t blocks = (n + kBlock - 1) / kBlock;
-    std::vector<Real> partial(blocks, 0);
-    parallel_for(blocks, [&](std::size_t b) {
-        Real s = 0;
-        for (std::size_t i = b * kBlock, e = std::min(n, i + kBlock); i < e; ++i) s += f(i);
-        partial[b] = s;
-    });
-    Real total = 0;
-    for (Real s : partial) total += s;
-    return total;
-}
-
 }  // namespace itsph

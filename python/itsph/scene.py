@@ -57,22 +57,14 @@ def make_params(base: _core.SimParams | None = None, **settings) -> _core.SimPar
     settings = dict(settings)
     solver = settings.pop("pressure_solver", None)
     if solver is not None:
-        check_setting_type("pressure_solver", solver)
-        try:
-            p.apply_pressure_solver_defaults(solver)
-        except (TypeError, ValueError) as err:
-            raise ValueError(f"pressure_solver: {err} (got {solver!r})") from None
+        _apply_with_defaults(p.apply_pressure_solver_defaults, "pressure_solver", solver)
     model, scheme = settings.pop("density_model", None), settings.pop("scheme", None)
     if model is not None:
         _set(p, "density_model", model)
         if scheme is None:
             p.apply_density_model_defaults()
     if scheme is not None:
-        check_setting_type("scheme", scheme)
-        try:
-            p.apply_scheme_defaults(scheme)
-        except (TypeError, ValueError) as err:
-            raise ValueError(f"scheme: {err} (got {scheme!r})") from None
+        _apply_with_defaults(p.apply_scheme_defaults, "scheme", scheme)
     for name, value in settings.items():
         _set(p, name, value)
     p.validate()
@@ -119,6 +111,15 @@ def check_setting_type(name: str, value) -> None:
                 "bool": "must be true or false", "vec3": f"must be 3 numbers{unit}",
                 "choice": f"must be {row['rule']}"}[kind]
         raise ValueError(f"{name}: {rule} (got {value!r})")
+
+
+def _apply_with_defaults(apply, name: str, value) -> None:
+    """A setting that brings defaults (SimParams.apply_NAME_defaults), with _set's errors."""
+    check_setting_type(name, value)
+    try:
+        apply(value)
+    except (TypeError, ValueError) as err:
+        raise ValueError(f"{name}: {err} (got {value!r})") from None
 
 
 def _set(p: _core.SimParams, name: str, value) -> None:
