@@ -497,3 +497,53 @@ def dfsph_step(x, v, xb, psi, mass, h, dt, a_np, p_warm, pv_warm, rho0=1000.0, m
     out["x"] = x + dt * out["v"]
     out["p"] = pi * rho2
     return out
+
+
+def dfsph_active_step(x, v, a_held, active, horizon, rho_held, xb, psi, mass, h, dt, a_np, p_warm, pv_warm,
+                      rho0=1000.0, max_error=0.05, max_error_v=0.1, iterations=(2, 100), iterations_v=(1, 100),
+                      dt_tolerance=None):
+    """One step of an individual scheme under DFSPH (sph/dfsph.hpp, SolveRows), densely: the
+    particles in `active` (bool, N) are solved, each row i over its horizon[i]; the others sleep
+    with their held acceleration a_held and density rho_held. A sleeping particle keeps its last
+    pressure p_warm in the density solve (none in the divergence solve) and responds to the
+    active ones' pi_i by the pair term m pi_i grad W_ij, which the solve counts and which it
+    then receives as an impulse (times the active one's horizon in the density solve, once in
+    the divergence solve). v: every particle's velocity at t, a_np: the active rows'
+    non-pressure acceleration (N, 3; rows of sleeping particles unused). The system step dt
+    integrates: active v' = v + dv_div + dt (a_np + a^p), sleeping v' = v + dv_div + dv_dens + dt a_held.
+    Returns dict(rho, p, pv (active rows), v (every particle after the step), iterations, iterations_v)."""
+    n = len(x)
+    act = np.asarray(active, bool)
+    A, S = np.flatnonzero(act), np.flatnonzero(~act)
+    vb = np.zeros_like(xb)
+    rho = density(x, xb, psi, mass, h)[A]
+    M, K = dfsph_operator(x, xb, psi, mass, h)
+    M3 = M.reshape(n, 3, n)
+    MA = M3[:, :, A].reshape(3 * n, len(A))  # every row's response to the active pi
+    KA = K[A]
+    out = {"rho": rho}
+    rho2 = rho**2
+    # divergence solve: the sleeping hold no P
+    rate = density_rate(x, v, xb, vb, psi, mass, h)[A]
+    count = within_support(x, x, h).sum(axis=1)[A] - 1
+    sparse = count < 20
+    tol_v = max_error_v / 100 * rho0 / (dt_tolerance or dt)
+    pi_v, out["iterations_v"], _ = dfsph_jacobi(-(KA @ MA), np.where(sparse, 0.0, -rate), pv_warm[A] / rho2, tol_v,
+                                                *iterations_v, fixed=sparse)
+    v1 = v - (MA @ pi_v).reshape(n, 3)  # the active's correction and the sleeping's impulse
+    out["pv"] = pi_v * rho2
+    # density solve: row i sees v*_j = v_j + h_i a_j, a_j the active's a_np or the sleeping's held a
+    acc = np.where(act[:, None], a_np, a_held)
+    rate = np.array([density_rate(x, v1 + horizon[i] * acc, xb, vb, psi, mass, h)[i] for i in A])
+    tau = horizon[A] ** 2
+    pi_s = p_warm[S] / np.asarray(rho_held)[S] ** 2
+    held = np.zeros((n, 3))
+    held[A] = -(M3[A][:, :, S] @ pi_s)  # the active rows feel the sleeping's held pressure
+    source = rho0 - (rho + horizon[A] * rate) - tau * (KA @ held.ravel())
+    pi, out["iterations"], _ = dfsph_jacobi(-tau[:, None] * (KA @ MA), source, p_warm[A] / rho2,
+                                            max_error / 100 * rho0, *iterations)
+    ap = held - (MA @ pi).reshape(n, 3)
+    impulse = -(MA @ (horizon[A] * pi)).reshape(n, 3)
+    out["v"] = np.where(act[:, None], v1 + dt * (a_np + ap), v1 + impulse + dt * a_held)
+    out["p"] = pi * rho2
+    return out

@@ -126,8 +126,6 @@ def test_viscosity_and_friction_are_taken_after_the_divergence_solve():
 
 
 @pytest.mark.parametrize("setting, value, field", [
-    ("scheme", "individual", "scheme"),
-    ("scheme", "individual-binned", "scheme"),
     ("density_model", "continuity", "density_model"),
     ("wall_pressure", "extrapolated", "wall_pressure"),
 ])

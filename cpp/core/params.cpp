@@ -208,7 +208,12 @@ const std::vector<ParamInfo>& parameter_table() {
          "schemes on the density model (continuity: 0.2); setting density_model sets it to that default"},
         {"lambda_nu", &P::lambda_nu, "-", at_least(0, "0: off"),
          "dfsph: viscous factor λ_ν, Δt ≤ λ_ν h/(c max(viscosity, boundary_friction)): the explicit viscosity "
-         "and wall friction scale with c, which no longer bounds the step"},
+         "and wall friction scale with c, which no longer bounds the step; under the individual schemes the "
+         "friction's bound holds only for the particles with boundary neighbours"},
+        {"step_ratio", &P::step_ratio, "-", at_least(0, "0: off"),
+         "individual schemes: no particle's step more than this times a neighbour's (Saitoh & Makino 2009), over "
+         "its own list and the active particles' fresh lists, so that a sleeping particle whose neighbour's step "
+         "dropped wakes at the next step; setting pressure_solver to dfsph sets it to 2"},
         {"reorder_every", &P::reorder_every, "steps", count_from(0, "0: never"),
          "steps between Z-order reorderings of the particle arrays, for locality (with neighbor_skin > 0: at the "
          "first rebuild of the lists after that many steps)"},
@@ -246,8 +251,9 @@ const std::vector<ParamInfo>& parameter_table() {
          "wcsph (p from ρ by the Tait equation, c bounds the step: lambda_c) or dfsph (divergence-free SPH, Bender "
          "& Koschier 2017: p solved by relaxed Jacobi iterations so that Dρ/Dt = 0 and ρ = ρ0; the step is bound "
          "by the flow alone, lambda_c unused; c only scales the viscosity and friction); dfsph needs summation "
-         "density and the constant or global scheme, and mirrors p_i at every boundary; setting it to dfsph sets "
-         "density_model, density_diffusion, initial_pressure and wall_pressure to their defaults and lambda_v to 0.2"},
+         "density and mirrors p_i at every boundary; setting it to dfsph sets density_model, density_diffusion, "
+         "initial_pressure and wall_pressure to their defaults, lambda_v to 0.2 and lambda_f to 0.25 under every "
+         "scheme, and step_ratio to 2"},
         {"dfsph_max_error", &P::dfsph_max_error, "%", above(0),
          "dfsph: the density solve stops when the average compression is at most this percentage of ρ0"},
         {"dfsph_max_error_v", &P::dfsph_max_error_v, "%", above(0),
@@ -267,8 +273,10 @@ const std::vector<ParamInfo>& parameter_table() {
 void apply_scheme_defaults(SimParams& p, Scheme s) {
     p.scheme = s;
     const SimParams defaults;  // the global scheme's
-    p.lambda_v = is_individual(s) ? 0.05 : p.pressure_solver == PressureSolver::Dfsph ? kDfsphLambdaV : defaults.lambda_v;
-    p.lambda_f = is_individual(s) ? 0.025 : defaults.lambda_f;
+    // Under dfsph every scheme takes the peer's CFL factor: the paper's individual factors are WCSPH's
+    const bool dfsph = p.pressure_solver == PressureSolver::Dfsph;
+    p.lambda_v = dfsph ? kDfsphLambdaV : is_individual(s) ? 0.05 : defaults.lambda_v;
+    p.lambda_f = is_individual(s) && !dfsph ? 0.025 : defaults.lambda_f;
     apply_density_model_defaults(p);
 }
 
@@ -285,7 +293,9 @@ void apply_pressure_solver_defaults(SimParams& p, PressureSolver s) {
     p.density_diffusion = defaults.density_diffusion;
     p.initial_pressure = defaults.initial_pressure;
     p.wall_pressure = defaults.wall_pressure;
-    if (!is_individual(p.scheme)) p.lambda_v = kDfsphLambdaV;
+    p.lambda_v = kDfsphLambdaV;
+    p.lambda_f = defaults.lambda_f;
+    p.step_ratio = kDfsphStepRatio;
 }
 
 void validate(const SimParams& p) {
@@ -310,8 +320,6 @@ void validate(const SimParams& p) {
     };
     if (p.density_model != DensityModel::Summation)
         conflict("density_model", choice_name(p.density_model), "DFSPH solves for the summation density (Eq. 9)");
-    if (p.scheme != Scheme::Constant && p.scheme != Scheme::Global)
-        conflict("scheme", choice_name(p.scheme), "DFSPH runs under the constant and global schemes");
     if (p.wall_pressure != WallPressure::Mirrored)
         conflict("wall_pressure", choice_name(p.wall_pressure), "DFSPH mirrors p_i at the walls");
     if (p.dfsph_min_iterations > p.dfsph_max_iterations)

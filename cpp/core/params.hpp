@@ -179,6 +179,8 @@ struct SimParams {
     Real lambda_c = 0.2;
     /// λ_ν: DFSPH's bound for its explicit viscosity and friction (time_stepping.hpp, viscous_dt).
     Real lambda_nu = 0.25;
+    /// The individual schemes' limiter between neighbours' steps (0: off; dfsph sets kDfsphStepRatio).
+    Real step_ratio = 0;
     int reorder_every = 32;
     /// Verlet skin [r]: candidates within h + skin·r reused until a particle moved half of it (0: off).
     Real neighbor_skin = 0;
@@ -302,18 +304,21 @@ void apply_density_model_defaults(SimParams& p);
 /// at 0.4, the WCSPH default, SPHERIC Test 2 at 15K blew up at 1.07 s (a spray particle at
 /// 257 m/s), at 0.2 it ran to 6 s.
 constexpr Real kDfsphLambdaV = 0.2;
+/// step_ratio under dfsph: no particle's step more than twice a neighbour's (stepping/time_stepping.hpp).
+constexpr Real kDfsphStepRatio = 2;
 
 /// Set p.pressure_solver to s with the settings it brings. Under dfsph the weakly
 /// compressible model's own settings go back to the engine's defaults (density_model summation,
 /// density_diffusion none, initial_pressure zero, wall_pressure mirrored), so that a scene tuned
 /// for WCSPH (dam-break-obstacle's continuity set) runs under DFSPH by naming the solver alone,
-/// and λ_v becomes kDfsphLambdaV (apply_scheme_defaults likewise under dfsph).
+/// and under every scheme λ_v becomes kDfsphLambdaV, λ_f the global default (apply_scheme_defaults
+/// likewise under dfsph) and step_ratio kDfsphStepRatio.
 void apply_pressure_solver_defaults(SimParams& p, PressureSolver s);
 
 /// Throws std::invalid_argument naming the first field (in table order) out of its
 /// rule, its value and the rule: "dt_max must be finite and > 0 [s], got -1"; then the
-/// rules between fields (pressure_solver = dfsph: summation density, constant or global
-/// scheme, no extrapolated walls; each minimum iteration count at most its maximum).
+/// rules between fields (pressure_solver = dfsph: summation density, no
+/// extrapolated walls; each minimum iteration count at most its maximum).
 void validate(const SimParams& p);
 
 }  // namespace itsph

@@ -3,6 +3,7 @@
 #include "core/parallel.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 
 namespace itsph {
@@ -10,6 +11,7 @@ namespace itsph {
 namespace {
 constexpr Real kOmega = 0.5;            ///< Jacobi relaxation (SPlisHSPlasH's)
 constexpr Index kMinNeighbors = 20;     ///< fewer fluid neighbours: no divergence source (SPlisHSPlasH's)
+constexpr Index kNone = std::numeric_limits<Index>::max();
 }  // namespace
 
 DfsphSolver::DfsphSolver(const SimParams& params, const WcsphConstants& constants)
@@ -44,22 +46,26 @@ void DfsphSolver::restore(const FieldSet& in) {
 }
 
 void DfsphSolver::compute_factors(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
-                                  const NeighborList& boundary_nbrs) {
+                                  const NeighborList& boundary_nbrs, const SolveRows& rows) {
     const std::size_t n = fluid.size();
-    if (fluid_nbrs.rows() != n || boundary_nbrs.rows() != n)
-        throw std::logic_error("DFSPH needs the lists of every fluid particle");
+    m_rows = rows;
+    m_count = rows.rows ? rows.rows->size() : n;
+    if (fluid_nbrs.rows() != m_count || boundary_nbrs.rows() != m_count)
+        throw std::logic_error("DFSPH needs the lists of every row it solves");
     resize(n);
     const SmoothingKernel& W = m_constants.kernel;
     m_grad.resize(fluid_nbrs.indices.size());
     m_bgrad.resize(boundary_nbrs.indices.size());
-    m_d.resize(n), m_b.resize(n), m_diag.resize(n), m_rho2.resize(n);
+    m_d.resize(m_count), m_b.resize(m_count), m_diag.resize(m_count), m_rho2.resize(m_count);
     const Real m = m_mass;
-    parallel_for_dynamic(n, 512, [&](std::size_t i) {
+    parallel_for_dynamic(m_count, 512, [&](std::size_t r) {
+        const Index i = particle(r);
         const Vec3 xi = fluid.x[i];
         Vec3 sum_grad = Vec3::Zero();
         Real sum_sq = 0, sum_w = 0, boundary_w = 0;
-        for (Index e = fluid_nbrs.begin(i); e < fluid_nbrs.end(i); ++e) {
-            const Vec3 xij = xi - fluid.x[fluid_nbrs.indices[e]];
+        for (Index e = fluid_nbrs.begin(r); e < fluid_nbrs.end(r); ++e) {
+            const Index j = fluid_nbrs.indices[e];
+            const Vec3 xij = xi - fluid.x[j];
             const Real r2 = xij.squaredNorm();
             sum_w += W.w(std::sqrt(r2));
             const Vec3 g = xij * W.grad_factor(r2);
@@ -68,7 +74,7 @@ void DfsphSolver::compute_factors(FluidState& fluid, const BoundarySet& boundary
             sum_sq += g.squaredNorm();
         }
         Vec3 b = Vec3::Zero(), bk = Vec3::Zero();  // Σ_k Ψ_k ∇W_ik, and each term times its k_b
-        for (Index e = boundary_nbrs.begin(i); e < boundary_nbrs.end(i); ++e) {
+        for (Index e = boundary_nbrs.begin(r); e < boundary_nbrs.end(r); ++e) {
             const Index k = boundary_nbrs.indices[e];
             const Vec3 xik = xi - boundary.x[k];
             const Real r2 = xik.squaredNorm();
@@ -81,66 +87,123 @@ void DfsphSolver::compute_factors(FluidState& fluid, const BoundarySet& boundary
         // Eq. 9 in the same pass, with the sums in the order of compute_density_pressure (the same bits)
         fluid.rho[i] = m * sum_w + boundary_w;
         const Vec3 d = m * sum_grad + b;
-        m_d[i] = d;
-        m_b[i] = bk;
-        m_diag[i] = (m * sum_grad + bk).dot(d) + m * m * sum_sq;  // −A_ii / τ
-        m_rho2[i] = fluid.rho[i] * fluid.rho[i];
+        m_d[r] = d;
+        m_b[r] = bk;
+        m_diag[r] = (m * sum_grad + bk).dot(d) + m * m * sum_sq;  // −A_ii / τ
+        m_rho2[r] = fluid.rho[i] * fluid.rho[i];
     });
+    find_touched(fluid_nbrs, n);
 }
 
-void DfsphSolver::density_rates(const std::vector<Vec3>& v, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
-                                const NeighborList& boundary_nbrs, std::vector<Real>& rate) const {
-    rate.resize(v.size());
-    parallel_for_dynamic(v.size(), 512, [&](std::size_t i) {
-        const Vec3 vi = v[i];
+void DfsphSolver::find_touched(const NeighborList& fluid_nbrs, std::size_t n) {
+    m_touched.clear(), m_touch_row.clear(), m_touch_entry.clear(), m_impulse.clear();
+    m_touch_offsets.assign(1, 0);
+    if (!m_rows.rows) return;
+    const std::vector<std::uint8_t>& active = *m_rows.active;
+    m_touch_slot.assign(n, kNone);
+    std::vector<Index> count;
+    for (std::size_t r = 0; r < m_count; ++r)
+        for (Index e = fluid_nbrs.begin(r); e < fluid_nbrs.end(r); ++e) {
+            const Index j = fluid_nbrs.indices[e];
+            if (active[j]) continue;
+            if (m_touch_slot[j] == kNone) {
+                m_touch_slot[j] = static_cast<Index>(m_touched.size());
+                m_touched.push_back(j);
+                count.push_back(0);
+            }
+            ++count[m_touch_slot[j]];
+        }
+    for (const Index c : count) m_touch_offsets.push_back(m_touch_offsets.back() + c);
+    m_touch_row.resize(m_touch_offsets.back()), m_touch_entry.resize(m_touch_offsets.back());
+    std::vector<Index> fill(m_touch_offsets.begin(), m_touch_offsets.end() - 1);
+    for (std::size_t r = 0; r < m_count; ++r)
+        for (Index e = fluid_nbrs.begin(r); e < fluid_nbrs.end(r); ++e) {
+            const Index j = fluid_nbrs.indices[e];
+            if (active[j]) continue;
+            const Index k = fill[m_touch_slot[j]]++;
+            m_touch_row[k] = static_cast<Index>(r);
+            m_touch_entry[k] = e;
+        }
+}
+
+template <class Weight>
+Vec3 DfsphSolver::response(std::size_t t, const Weight& weight) const {
+    Vec3 sum = Vec3::Zero();
+    for (Index k = m_touch_offsets[t]; k < m_touch_offsets[t + 1]; ++k) {
+        const Index r = m_touch_row[k];
+        sum += (weight(r) * m_pi[particle(r)]) * m_grad[m_touch_entry[k]];  // −π_i ∇W_ji = π_i ∇W_ij
+    }
+    return m_mass * sum;
+}
+
+template <class Weight>
+void DfsphSolver::compute_impulses(const Weight& weight) {
+    m_impulse.resize(m_touched.size());
+    parallel_for(m_touched.size(), [&](std::size_t t) { m_impulse[t] = response(t, weight); });
+}
+
+template <class Velocity>
+void DfsphSolver::density_rates(const Velocity& velocity, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
+                                const NeighborList& boundary_nbrs) {
+    m_rate.resize(m_count);
+    parallel_for_dynamic(m_count, 512, [&](std::size_t r) {
+        const Vec3 vi = velocity(r, particle(r));
         Real fluid_sum = 0, boundary_sum = 0;
-        for (Index e = fluid_nbrs.begin(i); e < fluid_nbrs.end(i); ++e)
-            fluid_sum += (vi - v[fluid_nbrs.indices[e]]).dot(m_grad[e]);
-        for (Index e = boundary_nbrs.begin(i); e < boundary_nbrs.end(i); ++e)
+        for (Index e = fluid_nbrs.begin(r); e < fluid_nbrs.end(r); ++e)
+            fluid_sum += (vi - velocity(r, fluid_nbrs.indices[e])).dot(m_grad[e]);
+        for (Index e = boundary_nbrs.begin(r); e < boundary_nbrs.end(r); ++e)
             boundary_sum += (vi - boundary.v[boundary_nbrs.indices[e]]).dot(m_bgrad[e]);
-        rate[i] = m_mass * fluid_sum + boundary_sum;  // Eq. 1
+        m_rate[r] = m_mass * fluid_sum + boundary_sum;  // Eq. 1
     });
 }
 
 void DfsphSolver::pressure_accelerations(const NeighborList& fluid_nbrs) {
-    m_ap.resize(m_pi.size());
-    parallel_for_dynamic(m_pi.size(), 512, [&](std::size_t i) {
+    parallel_for_dynamic(m_count, 512, [&](std::size_t r) {
+        const Index i = particle(r);
         const Real pi = m_pi[i];
         Vec3 sum = Vec3::Zero();
-        for (Index e = fluid_nbrs.begin(i); e < fluid_nbrs.end(i); ++e)
+        for (Index e = fluid_nbrs.begin(r); e < fluid_nbrs.end(r); ++e)
             sum += (pi + m_pi[fluid_nbrs.indices[e]]) * m_grad[e];
-        m_ap[i] = -m_mass * sum - pi * m_b[i];  // Eqs. 5 and 10, each boundary term with its k_b
+        m_ap[i] = -m_mass * sum - pi * m_b[r];  // Eqs. 5 and 10, each boundary term with its k_b
     });
+    // The sleeping neighbours' response to the active particles' π (their own π is held)
+    parallel_for(m_touched.size(), [&](std::size_t t) { m_ap[m_touched[t]] = response(t, [](std::size_t) { return Real(1); }); });
 }
 
-SolveReport DfsphSolver::iterate(const NeighborList& fluid_nbrs, Real tau, Real tolerance, int min_iterations,
+void DfsphSolver::start_solve(std::size_t n) {
+    m_pi.resize(n);
+    if (m_rows.rows) std::fill(m_ap.begin(), m_ap.end(), Vec3::Zero());
+    m_ap.resize(n, Vec3::Zero());
+    m_source.resize(m_count), m_tau.resize(m_count), m_error.resize(m_count);
+}
+
+SolveReport DfsphSolver::iterate(const NeighborList& fluid_nbrs, Real tolerance, int min_iterations,
                                  int max_iterations, const std::vector<std::uint8_t>* fixed) {
-    const std::size_t n = m_pi.size();
-    m_error.resize(n);
     SolveReport report;
     Real average = 0;
     while (static_cast<int>(report.iterations) < max_iterations) {
         pressure_accelerations(fluid_nbrs);
-        parallel_for_dynamic(n, 512, [&](std::size_t i) {
+        parallel_for_dynamic(m_count, 512, [&](std::size_t r) {
+            const Index i = particle(r);
             Real sum = 0;
-            for (Index e = fluid_nbrs.begin(i); e < fluid_nbrs.end(i); ++e)
+            for (Index e = fluid_nbrs.begin(r); e < fluid_nbrs.end(r); ++e)
                 sum += m_ap[fluid_nbrs.indices[e]].dot(m_grad[e]);
-            const Real a_pi = tau * (m_ap[i].dot(m_d[i]) - m_mass * sum);  // (A π)_i
-            const Real residual = m_source[i] - a_pi;                    // > 0: expansion predicted
+            const Real a_pi = m_tau[r] * (m_ap[i].dot(m_d[r]) - m_mass * sum);  // (A π)_i
+            const Real residual = m_source[r] - a_pi;                          // > 0: expansion predicted
             // The error of the complementarity the solve asks for: a particle under pressure
             // must end at its target (|residual|), one without may end expanded (compression only).
             // A warm start that pushes too hard shows as expansion under pressure: counting
             // compression alone, as SPlisHSPlasH does, would stop on it and inject energy.
-            if (fixed && (*fixed)[i]) {  // held at π = 0
-                m_error[i] = 0;
+            if (fixed && (*fixed)[r]) {  // held at π = 0
+                m_error[r] = 0;
                 return;
             }
-            m_error[i] = m_pi[i] > 0 ? std::abs(residual) : std::max(-residual, Real(0));
-            const Real diag = tau * m_diag[i];
+            m_error[r] = m_pi[i] > 0 ? std::abs(residual) : std::max(-residual, Real(0));
+            const Real diag = m_tau[r] * m_diag[r];
             m_pi[i] = diag > 0 ? std::max(m_pi[i] - kOmega * residual / diag, Real(0)) : Real(0);  // A_ii = −diag
         });
         ++report.iterations;
-        average = n ? ordered_sum(n, [&](std::size_t i) { return m_error[i]; }) / static_cast<Real>(n) : 0;
+        average = m_count ? ordered_sum(m_count, [&](std::size_t r) { return m_error[r]; }) / static_cast<Real>(m_count) : 0;
         if (static_cast<int>(report.iterations) >= min_iterations && average <= tolerance) break;
     }
     pressure_accelerations(fluid_nbrs);  // of the final π
@@ -152,53 +215,62 @@ SolveReport DfsphSolver::solve_divergence(FluidState& fluid, const BoundarySet& 
                                           const NeighborList& fluid_nbrs, const NeighborList& boundary_nbrs, Real dt) {
     const std::size_t n = fluid.size();
     if (m_params.dfsph_max_iterations_v == 0) return {};
-    density_rates(fluid.v, boundary, fluid_nbrs, boundary_nbrs, m_rate);
-    m_source.resize(n), m_pi.resize(n), m_sparse.resize(n);
-    parallel_for(n, [&](std::size_t i) {
+    density_rates([&](std::size_t, Index j) { return fluid.v[j]; }, boundary, fluid_nbrs, boundary_nbrs);
+    start_solve(n);
+    m_sparse.resize(m_count);
+    if (m_rows.rows) std::fill(m_pi.begin(), m_pi.end(), Real(0));  // the sleeping: no impulse
+    parallel_for(m_count, [&](std::size_t r) {
+        const Index i = particle(r);
         // A particle with few neighbours (spray, a drop meeting the surface) takes no part: its
         // row is weakly coupled, and a drop falling onto the surface at 3.9 m/s got P/Δt = 8 MPa
         // from one iteration and left at 38 m/s (SPHERIC 15K, 1.296 s) when it did.
-        m_sparse[i] = fluid_nbrs.end(i) - fluid_nbrs.begin(i) - 1 < kMinNeighbors;  // itself excluded
-        m_source[i] = m_sparse[i] ? Real(0) : -m_rate[i];
-        m_pi[i] = m_sparse[i] ? Real(0) : m_pv[i] / m_rho2[i];  // warm start
+        m_sparse[r] = fluid_nbrs.end(r) - fluid_nbrs.begin(r) - 1 < kMinNeighbors;  // itself excluded
+        m_source[r] = m_sparse[r] ? Real(0) : -m_rate[r];
+        m_tau[r] = 1;
+        m_pi[i] = m_sparse[r] ? Real(0) : m_pv[i] / m_rho2[r];  // warm start
     });
     const Real tolerance = m_params.dfsph_max_error_v / 100 * m_rest_density / dt;
-    SolveReport r = iterate(fluid_nbrs, 1, tolerance, m_params.dfsph_min_iterations_v, m_params.dfsph_max_iterations_v,
-                            &m_sparse);
-    r.error *= dt;  // per Δt
-    parallel_for(n, [&](std::size_t i) {
+    SolveReport report = iterate(fluid_nbrs, tolerance, m_params.dfsph_min_iterations_v,
+                                 m_params.dfsph_max_iterations_v, &m_sparse);
+    report.error *= dt;  // per Δt
+    parallel_for(m_count, [&](std::size_t r) {
+        const Index i = particle(r);
         fluid.v[i] += m_ap[i];  // Δt a^p with P = p Δt
-        m_pv[i] = m_pi[i] * m_rho2[i];
+        m_pv[i] = m_pi[i] * m_rho2[r];
     });
-    return r;
+    compute_impulses([](std::size_t) { return Real(1); });
+    return report;
 }
 
 SolveReport DfsphSolver::solve_density(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
-                                       const NeighborList& boundary_nbrs, Real dt) {
+                                       const NeighborList& boundary_nbrs, Real dt, const std::vector<Real>* horizons) {
     const std::size_t n = fluid.size();
-    m_vstar.resize(n);
-    parallel_for(n, [&](std::size_t i) { m_vstar[i] = fluid.v[i] + dt * fluid.a[i]; });
-    density_rates(m_vstar, boundary, fluid_nbrs, boundary_nbrs, m_rate);
-    m_source.resize(n), m_pi.resize(n);
-    parallel_for(n, [&](std::size_t i) {
-        const Real rho_star = fluid.rho[i] + dt * m_rate[i];
-        m_source[i] = m_rest_density - rho_star;
-        m_pi[i] = m_p[i] / m_rho2[i];  // warm start
+    m_horizon = horizons;
+    // v* of neighbour j over row r's horizon: v_j + Δt_r a_j (a_j held by a sleeping j)
+    density_rates([&](std::size_t r, Index j) { return Vec3(fluid.v[j] + horizon(r, dt) * fluid.a[j]); }, boundary,
+                  fluid_nbrs, boundary_nbrs);
+    start_solve(n);
+    if (m_rows.rows)  // the sleeping keep their last pressure
+        parallel_for(n, [&](std::size_t j) { m_pi[j] = m_p[j] / (fluid.rho[j] * fluid.rho[j]); });
+    parallel_for(m_count, [&](std::size_t r) {
+        const Index i = particle(r);
+        const Real h = horizon(r, dt);
+        const Real rho_star = fluid.rho[i] + h * m_rate[r];
+        m_source[r] = m_rest_density - rho_star;
+        m_tau[r] = h * h;
+        m_pi[i] = m_p[i] / m_rho2[r];  // warm start
     });
     const Real tolerance = m_params.dfsph_max_error / 100 * m_rest_density;
-    const SolveReport r = iterate(fluid_nbrs, dt * dt, tolerance, m_params.dfsph_min_iterations, m_params.dfsph_max_iterations);
-    parallel_for(n, [&](std::size_t i) {
+    const SolveReport report = iterate(fluid_nbrs, tolerance, m_params.dfsph_min_iterations, m_params.dfsph_max_iterations);
+    parallel_for(m_count, [&](std::size_t r) {
+        const Index i = particle(r);
         fluid.a[i] += m_ap[i];
-        m_p[i] = m_pi[i] * m_rho2[i];
-        fluid.p[i] = m_p[i] + m_pv[i] / dt;  // the pressure that acts over the step: both solves'
+        m_p[i] = m_pi[i] * m_rho2[r];
+        fluid.p[i] = m_p[i] + m_pv[i] / horizon(r, dt);  // the pressure that acts over the horizon: both solves'
     });
-    return r;
-}
-
-const std::vector<Real>& DfsphSolver::body_pressure(Real dt) {
-    m_body_p.resize(m_p.size());
-    parallel_for(m_p.size(), [&](std::size_t i) { m_body_p[i] = m_p[i] + m_pv[i] / dt; });
-    return m_body_p;
+    compute_impulses([&](std::size_t r) { return horizon(r, dt); });
+    m_horizon = nullptr;
+    return report;
 }
 
 }  // namespace itsph

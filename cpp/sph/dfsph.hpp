@@ -60,26 +60,51 @@ struct SolveReport {
     Real error = 0;                ///< the average error it stopped at, in % of ρ0 (divergence: per Δt)
 };
 
+/// The particles a solve is over (the stepping scheme's active set).
+///
+/// Under the global schemes every particle, each over the step Δt. Under the individual
+/// schemes the active rows (row r: particle rows[r]), each over its own step Δt_i, its horizon:
+/// it holds the acceleration found now until it is next active. The sleeping particles
+/// are a moving boundary at their extrapolated state: they move with their held v and a
+/// (their displacement enters ρ*), keep their last pressure in the density solve and none in
+/// the divergence solve (that impulse acted once, at their update). They respond to the
+/// active particles' pressure as the active ones do to each other's — the pair's term
+/// −m π_i ∇W_ji — but as an impulse at t (the active i's over its horizon, Δt_i m π_i ∇W_ij),
+/// which the scheme adds to their held motion (sleeping_impulses): the pair conserves momentum,
+/// and the solve's diagonal keeps every neighbour's m² |∇W_ij|². Without the response a
+/// particle active among sleeping ones can hardly change its own density (in the bulk
+/// Σ_j ∇W_ij ≈ 0): SPHERIC at 8K under individual-binned measured p = 1.2 MPa and 34 m/s
+/// on one particle woken alone by the guard.
+struct SolveRows {
+    const std::vector<Index>* rows = nullptr;           ///< the active particles; null: all
+    const std::vector<std::uint8_t>* active = nullptr;  ///< per particle, 1 when active; null: all
+};
+
 class DfsphSolver {
    public:
     DfsphSolver(const SimParams& params, const WcsphConstants& constants);
 
     /// ρ (Eq. 9, into fluid.rho), ∇W_ij and Ψ_k ∇W_ik of the lists, D_i, B_i and the diagonal
-    /// of A, at the current x, in one pass over the pairs.
+    /// of A, at the current x, in one pass over the pairs of the rows (the lists' rows).
     void compute_factors(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
-                         const NeighborList& boundary_nbrs);
-    /// The divergence solve on v: v += a^p(P). `dt` is the tolerance's Δt (the last step's).
+                         const NeighborList& boundary_nbrs, const SolveRows& rows = {});
+    /// The divergence solve on v of the rows: v += a^p(P). `dt` is the tolerance's Δt (the last step's).
     SolveReport solve_divergence(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
                                  const NeighborList& boundary_nbrs, Real dt);
-    /// The density solve for the step dt: a += a^p(p) with v* = v + Δt a (a: the non-pressure
-    /// acceleration); fluid.p becomes the pressure that acted over the step, p + P/Δt (both
+    /// The density solve of the rows for the step dt (each row over its horizon): a += a^p(p)
+    /// with v* = v + Δt a (a: the non-pressure acceleration of the rows, the held one of the
+    /// sleeping); fluid.p becomes the pressure that acts over the horizon, p + P/Δt (both
     /// solves': at rest the divergence solve carries part of the weight when the density solve
-    /// stops early — the tank at 3K measured 0.51 g from p alone), what probes and frames show.
+    /// stops early — the tank at 3K measured 0.51 g from p alone), what probes and frames show,
+    /// and what pushes the bodies (Eq. 12 mirrored with kDfsphBodyFactor).
+    /// `horizon`: Δt_i per row [s] (null: every row's is dt).
     SolveReport solve_density(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
-                              const NeighborList& boundary_nbrs, Real dt);
-    /// The pressure whose mirrored Eq. 12 (with kDfsphBodyFactor) pushes the bodies as the
-    /// two solves pushed the fluid over the step dt: p_i + P_i / dt [Pa], (N,).
-    const std::vector<Real>& body_pressure(Real dt);
+                              const NeighborList& boundary_nbrs, Real dt, const std::vector<Real>* horizon = nullptr);
+
+    /// After a solve with sleeping particles: those next to an active one, and the impulse Δv
+    /// [m/s] of the active particles' pressure on each, to be added to their held motion.
+    const std::vector<Index>& sleeping_touched() const { return m_touched; }
+    const std::vector<Vec3>& sleeping_impulses() const { return m_impulse; }
 
     /// The warm starts: last density-solve pressure p [Pa] and divergence-solve P [Pa s], (N,).
     const std::vector<Real>& pressure() const { return m_p; }
@@ -93,35 +118,59 @@ class DfsphSolver {
     void restore(const FieldSet& in);
 
    private:
-    /// Relaxed Jacobi on (A π) = s with factor τ; returns the report; π in m_pi, a^p in m_ap.
+    /// The particle of row r.
+    Index particle(std::size_t r) const { return m_rows.rows ? (*m_rows.rows)[r] : static_cast<Index>(r); }
+    /// Row r's horizon: its Δt_i, or the step's dt.
+    Real horizon(std::size_t r, Real dt) const { return m_horizon ? (*m_horizon)[r] : dt; }
+    /// Relaxed Jacobi on (A π) = s with τ_r = m_tau[r]; returns the report; π in m_pi, a^p in m_ap.
     /// Rows flagged in `fixed` stay at π = 0 (they feel their neighbours' pressure, have none).
-    SolveReport iterate(const NeighborList& fluid_nbrs, Real tau, Real tolerance, int min_iterations,
-                        int max_iterations, const std::vector<std::uint8_t>* fixed = nullptr);
-    /// a^p of every particle from m_pi.
+    SolveReport iterate(const NeighborList& fluid_nbrs, Real tolerance, int min_iterations, int max_iterations,
+                        const std::vector<std::uint8_t>* fixed = nullptr);
+    /// a^p of every row from m_pi (the sleeping particles' a^p stays 0).
     void pressure_accelerations(const NeighborList& fluid_nbrs);
-    /// Dρ_i/Dt of every particle from the velocities `v` (fluid) and the boundary's.
-    void density_rates(const std::vector<Vec3>& v, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
-                       const NeighborList& boundary_nbrs, std::vector<Real>& rate) const;
+    /// Dρ_i/Dt of every row from the velocities velocity(r, j) of the fluid and the boundary's.
+    template <class Velocity>
+    void density_rates(const Velocity& velocity, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
+                       const NeighborList& boundary_nbrs);
+    /// m_ap zeroed for every particle, the per-row arrays sized.
+    void start_solve(std::size_t particles);
+    /// The sleeping particles next to the rows, and for each the pairs (row, entry) it is in, in
+    /// row order (serial: the same for any thread count).
+    void find_touched(const NeighborList& fluid_nbrs, std::size_t particles);
+    /// Σ over the active neighbours i of sleeping j of weight(r) m π_i ∇W_ij (row r: particle i).
+    template <class Weight>
+    Vec3 response(std::size_t t, const Weight& weight) const;
+    /// The impulses of the solve just made on the sleeping particles (weight(r): Δt_i or 1).
+    template <class Weight>
+    void compute_impulses(const Weight& weight);
 
     Real m_mass;         ///< m [kg]
     Real m_rest_density; ///< ρ0 [kg/m^3]
     const SimParams& m_params;
     const WcsphConstants& m_constants;
     // Per step (rebuilt by compute_factors; not state)
+    SolveRows m_rows;             ///< the step's rows
+    const std::vector<Real>* m_horizon = nullptr;  ///< the density solve's horizons (null: Δt)
+    std::size_t m_count = 0;      ///< rows
     std::vector<Vec3> m_grad;     ///< ∇W_ij per fluid pair of the lists [1/m^4]
     std::vector<Vec3> m_bgrad;    ///< Ψ_k ∇W_ik per boundary pair [kg/m^4]
-    std::vector<Vec3> m_d;        ///< D_i [kg/m^4], (N,)
-    std::vector<Vec3> m_b;        ///< B_i = Σ_k k_b Ψ_k ∇W_ik [kg/m^4], (N,)
-    std::vector<Real> m_diag;     ///< −A_ii / τ [kg^2/m^8], (N,)
-    std::vector<Real> m_rho2;     ///< ρ_i² [kg^2/m^6], (N,)
-    std::vector<Real> m_source;   ///< s_i [kg/m^3 or kg/m^3/s], (N,)
-    std::vector<std::uint8_t> m_sparse;  ///< fewer than 20 fluid neighbours: out of the divergence solve, (N,)
-    std::vector<Real> m_pi;       ///< π_i of the iteration, (N,)
-    std::vector<Vec3> m_ap;       ///< a^p_i of the iteration, (N,)
-    std::vector<Real> m_error;    ///< the error of each particle in the last iteration, (N,)
-    std::vector<Real> m_rate;     ///< Dρ/Dt scratch, (N,)
-    std::vector<Vec3> m_vstar;    ///< v* scratch, (N,)
-    std::vector<Real> m_body_p;   ///< body_pressure's result, (N,)
+    std::vector<Vec3> m_d;        ///< D_i [kg/m^4], per row
+    std::vector<Vec3> m_b;        ///< B_i = Σ_k k_b Ψ_k ∇W_ik [kg/m^4], per row
+    std::vector<Real> m_diag;     ///< −A_ii / τ [kg^2/m^8], per row
+    std::vector<Real> m_rho2;     ///< ρ_i² [kg^2/m^6], per row
+    std::vector<Real> m_source;   ///< s_i [kg/m^3 or kg/m^3/s], per row
+    std::vector<Real> m_tau;      ///< τ of the solve, per row
+    std::vector<std::uint8_t> m_sparse;  ///< fewer than 20 fluid neighbours: out of the divergence solve, per row
+    std::vector<Real> m_pi;       ///< π_j of the iteration, (N,)
+    std::vector<Vec3> m_ap;       ///< a^p_j of the iteration, (N,)
+    std::vector<Real> m_error;    ///< the error of each row in the last iteration
+    std::vector<Real> m_rate;     ///< Dρ/Dt scratch, per row
+    std::vector<Index> m_touched;        ///< sleeping particles next to a row
+    std::vector<Index> m_touch_offsets;  ///< CSR offsets of their pairs (touched + 1,)
+    std::vector<Index> m_touch_row;      ///< the row of each pair
+    std::vector<Index> m_touch_entry;    ///< the entry (into the fluid lists) of each pair
+    std::vector<Index> m_touch_slot;     ///< per particle: its slot in m_touched, or kNone (N,)
+    std::vector<Vec3> m_impulse;         ///< Δv of each touched particle from the last solve
     // State (warm starts; reordered, checkpointed)
     std::vector<Real> m_p;   ///< p of the last density solve [Pa], (N,)
     std::vector<Real> m_pv;  ///< P of the last divergence solve [Pa s], (N,)

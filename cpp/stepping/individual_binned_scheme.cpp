@@ -30,6 +30,10 @@ Real IndividualBinnedScheme::system_step(World& w, Real max_dt) {
     return static_cast<Real>(next - m_tick) * tau;
 }
 
+Real IndividualBinnedScheme::commit_horizon(Index i, Real dt) {
+    return m_force_all ? dt : static_cast<Real>(m_bins.due_tick[i] - m_tick) * tick_seconds();  // to its next update
+}
+
 Real IndividualBinnedScheme::advance_clock(Real, Real) {
     m_tick = m_next_tick;  // time counts ticks: no rounding drift, exact activity
     return static_cast<Real>(m_tick) * tick_seconds();

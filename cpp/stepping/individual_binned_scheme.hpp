@@ -29,6 +29,7 @@ class IndividualBinnedScheme : public IndividualScheme {
     void select_active_rows(World& world) override;        // line 2: due_tick ≤ tick
     Real system_step(World& world, Real max_dt) override;  // lines 17–18 with bins
     void restart(std::size_t i, Real t_next) override;
+    Real commit_horizon(Index i, Real dt) override;        // to the due tick
 
    private:
     Real tick_seconds() const { return std::ldexp(m_dt_max, -kTickBits); }  ///< one tick [s]

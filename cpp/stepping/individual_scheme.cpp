@@ -1,7 +1,9 @@
 #include "stepping/individual_scheme.hpp"
 
 #include <algorithm>
+#include <cmath>
 
+#include "stepping/global_scheme.hpp"
 #include "stepping/time_stepping.hpp"
 #include "world/world.hpp"
 
@@ -15,6 +17,8 @@ IndividualScheme::IndividualScheme(const SimParams& params, const std::vector<Ve
 Real IndividualScheme::step(World& w, Real max_dt) {
     FluidState& f = w.fluid();
     const Real t = w.time();
+    const bool dfsph = w.dfsph() != nullptr;
+    const bool rates = !w.density_is_state() && !dfsph;  // line 11: WCSPH's summation density sleeps on dρ/dt
     Real dt = 0;
     w.timed(Stage::Grid, [&] {
         w.build_grid();                                                     //    (reorders m_state when due)
@@ -25,22 +29,30 @@ Real IndividualScheme::step(World& w, Real max_dt) {
         w.compute_density_pressure(&m_active);                              // 5–7. ρ_i(t), p_i(t) of the active
         // 8–9: the sleeping ones' ρ_last + (t − t_last) dρ/dt_last. Under the continuity model
         // stage 7 already advanced every particle's ρ so (its Euler step, like x and v).
-        if (!w.density_is_state())
+        if (rates)
             interpolate_inactive_density(f, m_state, t, [&](Real rho) { return w.constants().pressure(rho); });
         w.compute_body_pressures();                                         //    p_k from the fluid at t
+        w.solve_divergence({&m_active, &m_state.active});                   //    DFSPH: ρ, α of the active, and
+        if (dfsph) take_impulses(w);                                        //    their divergence solve
     });
     w.timed(Stage::Accelerations, [&] {
-        const bool summation = !w.density_is_state();
-        w.compute_accelerations(&m_active, summation ? &m_drho : nullptr);  // 10. dv_i/dt, 11. dρ_i/dt
-        if (summation) store_density_rates();                               //     (continuity: in 25)
-        record_active(m_state, f, m_active, t, w.params());                 // 12–13. Δt'_i, t_last = t
+        w.compute_accelerations(&m_active, rates ? &m_drho : nullptr);      // 10. dv_i/dt, 11. dρ_i/dt
+        if (rates) store_density_rates();                                   //     (continuity: in 25)
+        record_active(m_state, f, m_active, t, w.params(), w.boundary_neighbors());  // 12–13. Δt'_i, t_last = t
         w.compute_body_forces();                                            // 14–15. Eq. 12
     });
     w.timed(Stage::TimeStep, [&] {
         update_lists_and_dt(w);                                             // 16. every particle's neighbours,
-                                                                            // 17. Δt_i = min_j Δt'_j
+                                                                            // 17. Δt_i = min_j Δt'_j, limited
         dt = system_step(w, max_dt);                                        // 17–18. bodies; Δt = min_i Δt_i
         w.update_extrema();
+    });
+    if (dfsph) w.timed(Stage::PressureSolve, [&] {                          //     DFSPH: the density solve of the
+        m_horizon.resize(m_active.size());                                  //     active, each over its Δt_i
+        for (std::size_t r = 0; r < m_active.size(); ++r) m_horizon[r] = commit_horizon(m_active[r], dt);
+        w.solve_pressure(dt, &m_horizon);
+        record_accelerations(m_state, f, m_active);                         // 13. dv_i/dt with a^p
+        take_impulses(w);
     });
     w.timed(Stage::RigidBodies, [&] { w.advance_bodies(dt); });            // 19–22. Eqs. 13–14, Bullet
     w.timed(Stage::Integrate, [&] { integrate(w, dt); });                  // 23–26. v, x from the last state
@@ -48,11 +60,40 @@ Real IndividualScheme::step(World& w, Real max_dt) {
     return dt;                                                              // 27. t = t + Δt (World::step)
 }
 
-void IndividualScheme::select_active_rows(World& w) { select_active(m_state, w.time(), m_force_all, m_active); }
+Real IndividualScheme::commit_horizon(Index i, Real dt) {
+    if (m_force_all) return dt;
+    // A whole number of system steps, no more than Δt_i: with the nearest-time rule of
+    // select_active_rows the particle is next updated after exactly that many at this Δt.
+    const Real steps = std::max(Real(1), std::floor(m_state.individual_dt[i] / dt));
+    return m_state.individual_dt[i] = steps * dt;
+}
+
+void IndividualScheme::take_impulses(World& w) {
+    const DfsphSolver& solver = *w.dfsph();
+    const std::vector<Index>& touched = solver.sleeping_touched();
+    const std::vector<Vec3>& dv = solver.sleeping_impulses();
+    FluidState& f = w.fluid();
+    const Real t = w.time();
+    // An impulse at t on a sleeping particle, in its held motion: v_last + Δv, and x_last moved
+    // back by (t − t_last) Δv, so that lines 25–26 give v + Δv and x + (t' − t) Δv from here on.
+    parallel_for(touched.size(), [&](std::size_t k) {
+        const Index j = touched[k];
+        f.v[j] += dv[k];
+        m_state.v_last[j] += dv[k];
+        m_state.x_last[j] -= (t - m_state.t_last[j]) * dv[k];
+    });
+}
+
+void IndividualScheme::select_active_rows(World& w) {
+    const Real slack = w.dfsph() ? w.last_report().dt / 2 : 0;  // DFSPH: the nearest system time
+    select_active(m_state, w.time(), m_force_all, m_active, slack);
+}
 
 Real IndividualScheme::system_step(World& w, Real max_dt) {
     w.wake_near_bodies(m_state.individual_dt);  // line 17 with moving boundary neighbours
-    return std::min({min_individual_dt(m_state), w.params().dt_max, max_dt, w.body_cfl_dt()});  // line 18 (Eq. 21)
+    const Real dt = std::min({min_individual_dt(m_state), w.params().dt_max, w.body_cfl_dt()});  // line 18 (Eq. 21)
+    // DFSPH, as the global scheme: no sliver step before an output or probe time (sph/dfsph.hpp)
+    return w.dfsph() ? landing_dt(dt, max_dt) : std::min(dt, max_dt);
 }
 
 void IndividualScheme::update_lists_and_dt(World& w) {
@@ -64,7 +105,8 @@ void IndividualScheme::update_lists_and_dt(World& w) {
         m_all_nbrs.assign(all);
         m_all_lists_valid = true;
     }
-    compute_individual_dt(m_state, m_all_nbrs);
+    compute_individual_dt(m_state, m_all_nbrs, /*sleeping_shrink_only=*/w.dfsph() != nullptr);
+    limit_step_ratio(m_state, m_all_nbrs, m_active, w.params().step_ratio, m_scratch);
 }
 
 void IndividualScheme::integrate(World& w, Real dt) {

@@ -37,6 +37,10 @@ class IndividualScheme : public SteppingScheme {
     virtual void select_active_rows(World& world);
     /// Lines 17–18 after Δt_i = min_j Δt'_j: moving bodies, then the system step.
     virtual Real system_step(World& world, Real max_dt);
+    /// DFSPH: how far ahead active particle i looks in the density solve, at the system step dt:
+    /// the time to its next update, over which it holds the acceleration found (dt when forced).
+    /// Here Δt_i rounded down to a whole number of steps dt (Δt_i becomes that).
+    virtual Real commit_horizon(Index i, Real dt);
     /// A particle the guard put back on a wall (x_last, v_last already set there) restarts
     /// at t_next and is woken next step.
     virtual void restart(std::size_t i, Real t_next);
@@ -54,8 +58,12 @@ class IndividualScheme : public SteppingScheme {
     /// Every particle's fluid neighbours (fresh rows for the active) and Δt_i over them (lines 16–17).
     void update_lists_and_dt(World& world);
     void integrate(World& world, Real dt);  ///< lines 23–26
+    /// DFSPH: the impulses of the solve just made on the sleeping particles, into their held motion.
+    void take_impulses(World& world);
 
     std::vector<Real> m_drho;      ///< dρ/dt of the active rows (line 11)
+    std::vector<Real> m_horizon;   ///< DFSPH: the active rows' horizons
+    std::vector<Real> m_scratch;   ///< limit_step_ratio's
     bool m_all_lists_valid = false;  ///< m_all_nbrs holds every particle's list
 };
 

@@ -17,20 +17,20 @@ Real condition_dt(const SimParams& p, Real v, Real a) {
     return dt;
 }
 
-Real viscous_dt(const SimParams& p) {
-    const Real coefficient = std::max(p.viscosity, p.boundary_friction);
+Real viscous_dt(const SimParams& p, bool at_boundary) {
+    const Real coefficient = at_boundary ? std::max(p.viscosity, p.boundary_friction) : p.viscosity;
     if (!(p.lambda_nu > 0) || !(coefficient > 0)) return std::numeric_limits<Real>::infinity();
     return p.lambda_nu * p.support() / (coefficient * p.speed_of_sound);
 }
 
-Real capped_condition_dt(const SimParams& p, Real v, Real a) {
+Real capped_condition_dt(const SimParams& p, Real v, Real a, bool at_boundary) {
     Real dt = std::min(condition_dt(p, v, a), p.dt_max);
     // The acoustic bound is the weakly compressible solver's: DFSPH's step is bound by the flow,
     // and by its explicit viscosity and wall friction, whose coefficients scale with c.
     if (p.pressure_solver == PressureSolver::Wcsph) {
         if (p.lambda_c > 0) dt = std::min(dt, p.lambda_c * p.support() / p.speed_of_sound);
     } else {
-        dt = std::min(dt, viscous_dt(p));
+        dt = std::min(dt, viscous_dt(p, at_boundary));
     }
     return dt;
 }
@@ -50,15 +50,16 @@ std::size_t select_rows(IndividualState& s, bool force_all, std::vector<Index>& 
 
 }  // namespace
 
-std::size_t select_active(IndividualState& s, Real t, bool force_all, std::vector<Index>& rows) {
-    return select_rows(s, force_all, rows, [&](std::size_t i) { return s.t_last[i] + s.individual_dt[i] <= t; });
+std::size_t select_active(IndividualState& s, Real t, bool force_all, std::vector<Index>& rows, Real slack) {
+    return select_rows(s, force_all, rows, [&](std::size_t i) { return s.t_last[i] + s.individual_dt[i] <= t + slack; });
 }
 
 void record_active(IndividualState& s, const FluidState& f, const std::vector<Index>& rows, Real t,
-                   const SimParams& p) {
+                   const SimParams& p, const NeighborList& boundary_nbrs) {
     parallel_for(rows.size(), [&](std::size_t r) {
         const Index i = rows[r];
-        s.condition_dt[i] = capped_condition_dt(p, f.v[i].norm(), f.a[i].norm());  // line 12
+        const bool at_boundary = boundary_nbrs.end(r) > boundary_nbrs.begin(r);
+        s.condition_dt[i] = capped_condition_dt(p, f.v[i].norm(), f.a[i].norm(), at_boundary);  // line 12
         s.x_last[i] = f.x[i];                                                        // line 13
         s.v_last[i] = f.v[i];
         s.a_last[i] = f.a[i];
@@ -67,9 +68,31 @@ void record_active(IndividualState& s, const FluidState& f, const std::vector<In
     });
 }
 
-void compute_individual_dt(IndividualState& s, const PersistentLists& nbrs) {
+void record_accelerations(IndividualState& s, const FluidState& f, const std::vector<Index>& rows) {
+    parallel_for(rows.size(), [&](std::size_t r) { s.a_last[rows[r]] = f.a[rows[r]]; });
+}
+
+void limit_step_ratio(IndividualState& s, const PersistentLists& nbrs, const std::vector<Index>& active, Real ratio,
+                      std::vector<Real>& limited) {
+    if (!(ratio > 0)) return;
+    limited.resize(s.size());
+    parallel_for(s.size(), [&](std::size_t i) {  // over i's own list (from its last update)
+        Real dt = s.individual_dt[i];
+        for (const Index* j = nbrs.begin(i); j != nbrs.end(i); ++j) dt = std::min(dt, ratio * s.individual_dt[*j]);
+        limited[i] = dt;
+    });
+    // Over the fresh lists of the active: serial, a min (the same for any order and thread count).
+    for (const Index j : active) {
+        const Real bound = ratio * s.individual_dt[j];
+        for (const Index* i = nbrs.begin(j); i != nbrs.end(j); ++i) limited[*i] = std::min(limited[*i], bound);
+    }
+    s.individual_dt.swap(limited);
+}
+
+void compute_individual_dt(IndividualState& s, const PersistentLists& nbrs, bool sleeping_shrink_only) {
     parallel_for(s.size(), [&](std::size_t i) {
-        s.individual_dt[i] = individual_dt_of(s, nbrs.begin(i), nbrs.end(i));
+        const Real dt = individual_dt_of(s, nbrs.begin(i), nbrs.end(i));
+        s.individual_dt[i] = sleeping_shrink_only && !s.active[i] ? std::min(dt, s.individual_dt[i]) : dt;
     });
 }
 

@@ -12,6 +12,7 @@
 
 #include "core/parallel.hpp"
 #include "core/params.hpp"
+#include "neighbors/neighbor_grid.hpp"
 #include "sph/fluid_state.hpp"
 #include "stepping/individual_state.hpp"
 
@@ -32,20 +33,25 @@ Real system_dt(const SimParams& p, const StateExtrema& e);
 
 /// The explicit viscosity's and wall friction's step under DFSPH: λ_ν h / (c max(α, σ)) (their
 /// damping rates grow as c max(α, σ) / h: SPHERIC at 110K, σ 0.1, blew up in its first steps at
-/// dt_max without it); infinite with λ_ν = 0 or no viscosity and friction.
-Real viscous_dt(const SimParams& p);
+/// dt_max without it); infinite with λ_ν = 0 or no viscosity and friction. The friction acts
+/// only on a particle with boundary neighbours: away from them (`at_boundary` false) the bound is
+/// the viscosity's alone, λ_ν h / (c α) (the individual schemes' per-particle steps).
+Real viscous_dt(const SimParams& p, bool at_boundary = true);
 
 /// The capped condition step of one particle: min(condition_dt, dt_max, λ_c h/c) (WCSPH),
 /// min(condition_dt, dt_max, viscous_dt) (DFSPH).
-/// With all particles, min_i of it equals system_dt of the global scheme bit for bit.
-Real capped_condition_dt(const SimParams& p, Real v, Real a);
+/// With all particles, min_i of it equals system_dt of the global scheme bit for bit (under
+/// DFSPH when a particle is at a boundary: the global step takes the friction's bound always).
+Real capped_condition_dt(const SimParams& p, Real v, Real a, bool at_boundary = true);
 
 // ---- Individual time stepping (paper Section V, Algorithm 1) -------------------
 class PersistentLists;
 
 /// Line 2, Eq. 22: particle i is active when its step has run out, t_last + Δt_i ≤ t
 /// (or always, with force_all_active). Fills `rows` with the active indices; returns their count.
-std::size_t select_active(IndividualState& s, Real t, bool force_all, std::vector<Index>& rows);
+/// With slack > 0, t_last + Δt_i ≤ t + slack: DFSPH's, half the last step, so that a particle is
+/// updated at the system time nearest its due time, not at the first after it (sph/dfsph.hpp).
+std::size_t select_active(IndividualState& s, Real t, bool force_all, std::vector<Index>& rows, Real slack = 0);
 
 /// Line 9: ρ_i(t) = ρ_last + (t − t_last) dρ/dt_last and p_i(t) of the inactive particles.
 template <class Pressure>
@@ -59,17 +65,29 @@ void interpolate_inactive_density(FluidState& f, const IndividualState& s, Real 
 
 /// Lines 12–13 for the active rows: Δt'_i, and the current state becomes the last one.
 /// (dρ/dt_last is recorded by the Euler step, from the velocities it computes.)
+/// `boundary_nbrs`: the rows' boundary lists (a row with none has no wall friction, viscous_dt).
 void record_active(IndividualState& s, const FluidState& f, const std::vector<Index>& rows, Real t,
-                   const SimParams& p);
+                   const SimParams& p, const NeighborList& boundary_nbrs);
+/// Line 13 again for the acceleration of the active rows, once DFSPH's density solve added a^p.
+void record_accelerations(IndividualState& s, const FluidState& f, const std::vector<Index>& rows);
 
 /// Line 17: Δt_i = min over i's fluid neighbours j (itself included) of Δt'_j, for every particle.
-void compute_individual_dt(IndividualState& s, const PersistentLists& all_neighbors);
+/// With sleeping_shrink_only (DFSPH) a sleeping particle's Δt_i may shrink, not grow: it was
+/// given the acceleration for the step it was updated with.
+void compute_individual_dt(IndividualState& s, const PersistentLists& all_neighbors, bool sleeping_shrink_only = false);
 /// Eq. 20, Δt_i = min over the neighbours [first, last) of Δt'_j (infinite without any).
 inline Real individual_dt_of(const IndividualState& s, const Index* first, const Index* last) {
     Real dt = std::numeric_limits<Real>::infinity();
     for (const Index* j = first; j != last; ++j) dt = std::min(dt, s.condition_dt[*j]);
     return dt;
 }
+
+/// Line 17's limiter (Saitoh & Makino 2009): no particle's step more than `ratio` times a
+/// neighbour's, over its own list and over the fresh lists of the active — which hold the
+/// particles that entered a sleeping particle's support since its last update, so that one
+/// whose neighbour's step dropped is woken at the next step. No-op with ratio 0.
+void limit_step_ratio(IndividualState& s, const PersistentLists& all_neighbors, const std::vector<Index>& active,
+                      Real ratio, std::vector<Real>& scratch);
 
 /// Line 18: Δt = min_i Δt_i.
 Real min_individual_dt(const IndividualState& s);

@@ -301,9 +301,9 @@ void World::compute_body_pressures() {
     });
 }
 
-void World::solve_divergence() {
+void World::solve_divergence(const SolveRows& rows) {
     if (!m_dfsph) return;
-    m_dfsph->compute_factors(m_fluid, m_boundary, m_fluid_nbrs, m_boundary_nbrs);
+    m_dfsph->compute_factors(m_fluid, m_boundary, m_fluid_nbrs, m_boundary_nbrs, rows);
     // The tolerance is per Δt: the last step's (the first step's: dt_max, or dt_fixed).
     const Real dt = m_report.dt > 0 ? m_report.dt
                                     : (m_params.scheme == Scheme::Constant ? m_params.dt_fixed : m_params.dt_max);
@@ -315,10 +315,10 @@ void World::compute_accelerations(const std::vector<Index>* rows, std::vector<Re
                                  /*with_pressure=*/!m_dfsph);
 }
 
-void World::solve_pressure(Real dt) {
+void World::solve_pressure(Real dt, const std::vector<Real>* horizons) {
     if (!m_dfsph) return;
-    m_report.density_solve = m_dfsph->solve_density(m_fluid, m_boundary, m_fluid_nbrs, m_boundary_nbrs, dt);
-    if (m_bodies) m_bodies->add_pressure_forces(m_fluid, m_boundary, m_dfsph->body_pressure(dt), kDfsphBodyFactor);
+    m_report.density_solve = m_dfsph->solve_density(m_fluid, m_boundary, m_fluid_nbrs, m_boundary_nbrs, dt, horizons);
+    if (m_bodies) m_bodies->add_pressure_forces(m_fluid, m_boundary, m_fluid.p, kDfsphBodyFactor);
 }
 
 void World::compute_density_rates(const std::vector<Index>* rows, std::vector<Real>& drho) const {

@@ -114,8 +114,9 @@ class World {
     /// 3. p_k of the body particles (with extrapolate_body_pressure; no-op without bodies) and
     ///    of the static walls' (with wall_pressure = extrapolated), Adami et al. 2012
     void compute_body_pressures();
-    /// 3. pressure_solver = dfsph: ρ with the DFSPH factors, and the divergence solve on v (no-op under wcsph)
-    void solve_divergence();
+    /// 3. pressure_solver = dfsph: ρ with the DFSPH factors, and the divergence solve on v, of
+    ///    the rows (every particle by default; the lists are theirs) (no-op under wcsph)
+    void solve_divergence(const SolveRows& rows = {});
     /// 4. Eqs. 5, 10, 11, viscosity, gravity for `rows`; under dfsph without the pressure terms
     void compute_accelerations(const std::vector<Index>* rows = nullptr, std::vector<Real>* rate = nullptr);
     /// 8. dρ/dt (Eq. 1 and the density diffusion) of `rows` (all when null) from the current
@@ -131,7 +132,8 @@ class World {
     void wake_near_bodies(std::vector<Real>& individual_dt) const;
     /// 6. pressure_solver = dfsph: the density solve for the step dt, its pressure acceleration
     ///    added to a, and both solves' pressure forces added to the bodies' (no-op under wcsph)
-    void solve_pressure(Real dt);
+    ///    `horizons`: each row's Δt_i under the individual schemes (null: dt for every particle)
+    void solve_pressure(Real dt, const std::vector<Real>* horizons = nullptr);
     /// 7. Eqs. 13–14, Bullet by dt, body particles follow (no-op without bodies)
     void advance_bodies(Real dt);
     /// 8. For every particle: move(i) (the scheme's Euler step), then the non-penetration
