@@ -442,24 +442,27 @@ def dfsph_operator(x, xb, psi, mass, h, kb=2.0):
     return M.reshape(3 * n, n), K.reshape(n, 3 * n)
 
 
-def dfsph_jacobi(A, source, pi, tolerance, min_iterations, max_iterations, omega=0.5, fixed=None):
+def dfsph_jacobi(A, source, pi, tolerance, min_iterations, max_iterations, omega=0.5, fixed=None, others=None):
     """Projected, relaxed Jacobi on A pi = source with pi >= 0: pi_i <- max(pi_i + omega r_i / A_ii, 0),
     r = source - A pi. The error of an iteration is the average over the particles of |r_i| where
     pi_i > 0 and max(-r_i, 0) where pi_i = 0 (before its update); it stops when that is at most
     `tolerance` after at least min_iterations, or after max_iterations. Rows in `fixed` (bool) stay
-    at pi = 0 with no error. Returns (pi, iterations, error)."""
+    at pi = 0 with no error. With others = (sum, count) the average is (sum of the rows' errors +
+    sum) / count, and the rows' errors of the last iteration are returned too (the individual
+    schemes: the sleeping particles' last errors). Returns (pi, iterations, error[, row errors])."""
     fixed = np.zeros(len(source), bool) if fixed is None else np.asarray(fixed, bool)
     pi = np.where(fixed, 0.0, np.array(pi, float))
     diag = np.where(fixed, 0.0, np.diag(A))
-    it, err = 0, 0.0
+    it, err, rows = 0, 0.0, np.zeros(len(source))
     while it < max_iterations:
         r = source - A @ pi
-        err = np.mean(np.where(fixed, 0.0, np.where(pi > 0, np.abs(r), np.maximum(-r, 0.0))))
+        rows = np.where(fixed, 0.0, np.where(pi > 0, np.abs(r), np.maximum(-r, 0.0)))
+        err = np.mean(rows) if others is None else (rows.sum() + others[0]) / others[1]
         pi = np.where(diag < 0, np.maximum(pi + omega * r / np.where(diag < 0, diag, 1.0), 0.0), 0.0)
         it += 1
         if it >= min_iterations and err <= tolerance:
             break
-    return pi, it, err
+    return (pi, it, err) if others is None else (pi, it, err, rows)
 
 
 def dfsph_step(x, v, xb, psi, mass, h, dt, a_np, p_warm, pv_warm, rho0=1000.0, max_error=0.05, max_error_v=0.1,
@@ -500,7 +503,7 @@ def dfsph_step(x, v, xb, psi, mass, h, dt, a_np, p_warm, pv_warm, rho0=1000.0, m
 
 
 def dfsph_active_step(x, v, a_held, active, horizon, rho_held, xb, psi, mass, h, dt, a_np, p_warm, pv_warm,
-                      rho0=1000.0, max_error=0.05, max_error_v=0.1, iterations=(2, 100), iterations_v=(1, 100),
+                      error, error_v, rho0=1000.0, max_error=0.05, max_error_v=0.1, iterations=(2, 100), iterations_v=(1, 100),
                       dt_tolerance=None):
     """One step of an individual scheme under DFSPH (sph/dfsph.hpp, SolveRows), densely: the
     particles in `active` (bool, N) are solved, each row i over its horizon[i]; the others sleep
@@ -511,7 +514,10 @@ def dfsph_active_step(x, v, a_held, active, horizon, rho_held, xb, psi, mass, h,
     the divergence solve). v: every particle's velocity at t, a_np: the active rows'
     non-pressure acceleration (N, 3; rows of sleeping particles unused). The system step dt
     integrates: active v' = v + dv_div + dt (a_np + a^p), sleeping v' = v + dv_div + dv_dens + dt a_held.
-    Returns dict(rho, p, pv (active rows), v (every particle after the step), iterations, iterations_v)."""
+    Each solve stops on the average error over every particle, a sleeping one counted with its
+    error of its last solve (error, error_v: (N,), updated here for the active).
+    Returns dict(rho, p, pv (active rows), v (every particle after the step), iterations, iterations_v,
+    error, error_v)."""
     n = len(x)
     act = np.asarray(active, bool)
     A, S = np.flatnonzero(act), np.flatnonzero(~act)
@@ -528,8 +534,11 @@ def dfsph_active_step(x, v, a_held, active, horizon, rho_held, xb, psi, mass, h,
     count = within_support(x, x, h).sum(axis=1)[A] - 1
     sparse = count < 20
     tol_v = max_error_v / 100 * rho0 / (dt_tolerance or dt)
-    pi_v, out["iterations_v"], _ = dfsph_jacobi(-(KA @ MA), np.where(sparse, 0.0, -rate), pv_warm[A] / rho2, tol_v,
-                                                *iterations_v, fixed=sparse)
+    pi_v, out["iterations_v"], _, rows_v = dfsph_jacobi(-(KA @ MA), np.where(sparse, 0.0, -rate), pv_warm[A] / rho2,
+                                                        tol_v, *iterations_v, fixed=sparse,
+                                                        others=(np.sum(error_v[S]), n))
+    out["error_v"] = np.array(error_v, float)
+    out["error_v"][A] = rows_v
     v1 = v - (MA @ pi_v).reshape(n, 3)  # the active's correction and the sleeping's impulse
     out["pv"] = pi_v * rho2
     # density solve: row i sees v*_j = v_j + h_i a_j, a_j the active's a_np or the sleeping's held a
@@ -540,8 +549,10 @@ def dfsph_active_step(x, v, a_held, active, horizon, rho_held, xb, psi, mass, h,
     held = np.zeros((n, 3))
     held[A] = -(M3[A][:, :, S] @ pi_s)  # the active rows feel the sleeping's held pressure
     source = rho0 - (rho + horizon[A] * rate) - tau * (KA @ held.ravel())
-    pi, out["iterations"], _ = dfsph_jacobi(-tau[:, None] * (KA @ MA), source, p_warm[A] / rho2,
-                                            max_error / 100 * rho0, *iterations)
+    pi, out["iterations"], _, rows = dfsph_jacobi(-tau[:, None] * (KA @ MA), source, p_warm[A] / rho2,
+                                                  max_error / 100 * rho0, *iterations, others=(np.sum(error[S]), n))
+    out["error"] = np.array(error, float)
+    out["error"][A] = rows
     ap = held - (MA @ pi).reshape(n, 3)
     impulse = -(MA @ (horizon[A] * pi)).reshape(n, 3)
     out["v"] = np.where(act[:, None], v1 + dt * (a_np + ap), v1 + impulse + dt * a_held)

@@ -199,7 +199,7 @@ def meta_with(arrays, **changes):
     (lambda a: {"id": a["id"].astype(np.float64)}, "'id' must have dtype uint32, got float64"),
     (lambda a: {"id": np.zeros_like(a["id"])}, "'id' must be a permutation"),
     (lambda a: {"nbr_indices": a["nbr_indices"] + 10**6}, "'nbr_indices' must be < 294"),
-    (lambda a: {"version": np.array(99)}, "'version' must be 3 (this itsph), got 99"),
+    (lambda a: {"version": np.array(99)}, "'version' must be 4 (this itsph), got 99"),
     (lambda a: {"meta": meta_with(a, version=2)}, "'meta.version' must be 1 (this itsph), got 2"),
     (lambda a: {"meta": None}, "missing the field 'meta'"),
     (lambda a: {"v": np.full_like(a["v"], np.nan)}, "'v' must be finite"),

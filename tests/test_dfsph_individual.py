@@ -65,15 +65,15 @@ def test_active_set_step_matches_the_dense_reference(scheme, stopping):
     if stopping == "tolerance":
         its, kw = dict(dfsph_max_error=0.002, dfsph_max_error_v=0.02), dict(max_error=0.002, max_error_v=0.02)
     w = world(scheme, x, v, xb, **its)
-    w.step()  # every particle active at t = 0
     mass = w.mass
     psi = ref.boundary_psi(np.asarray(w.boundary_volumes), 1000.0)
     xb_e = np.asarray(w.boundary_positions)
+    error, error_v = np.zeros(len(x)), np.zeros(len(x))  # each particle's error in its last solve
     sleeping = beyond = impulses = 0
-    for _ in range(6):
+    for _ in range(7):  # the first step: every particle active, each over its own horizon
         before = {k: in_start_order(w, getattr(w, k)) for k in ("positions", "velocities", "accelerations",
                                                                 "densities", "dfsph_pressures", "dfsph_divergence_pressures")}
-        dt_tolerance = w.last_report["dt"]
+        dt_tolerance = w.last_report["dt"] if w.step_count else w.params.dt_max
         w.step()
         active = in_start_order(w, w.active).astype(bool)
         horizon = in_start_order(w, horizons(w, scheme))
@@ -81,8 +81,9 @@ def test_active_set_step_matches_the_dense_reference(scheme, stopping):
         assert np.all(horizon[active] >= dt * (1 - 1e-12))
         out = ref.dfsph_active_step(before["positions"], before["velocities"], before["accelerations"], active,
                                     horizon, before["densities"], xb_e, psi, mass, H, dt, np.tile(G, (len(x), 1)),
-                                    before["dfsph_pressures"], before["dfsph_divergence_pressures"],
+                                    before["dfsph_pressures"], before["dfsph_divergence_pressures"], error, error_v,
                                     dt_tolerance=dt_tolerance, **kw)
+        error, error_v = out["error"], out["error_v"]
         assert w.last_report["density_iterations"] == out["iterations"]
         assert w.last_report["divergence_iterations"] == out["iterations_v"]
         assert np.abs(in_start_order(w, w.densities)[active] - out["rho"]).max() < 1e-9

@@ -20,8 +20,9 @@ namespace itsph {
 
 struct WorldCheckpoint {
     /// The layout below; bumped on any change (2: escaped particles; 3: the pressure_solve stage,
-    /// the DFSPH warm starts and iteration counts).
-    static constexpr int kVersion = 3;
+    /// the DFSPH warm starts and iteration counts; 4: the DFSPH errors per particle, for the
+    /// individual schemes' stopping rule).
+    static constexpr int kVersion = 4;
     Real time = 0;                      ///< t [s]
     RunStats stats;                     ///< totals so far (stats.steps drives the reorder schedule)
     StepReport report;                  ///< the last step's report

@@ -18,31 +18,27 @@ DfsphSolver::DfsphSolver(const SimParams& params, const WcsphConstants& constant
     : m_mass(constants.mass), m_rest_density(constants.rest_density), m_params(params), m_constants(constants) {}
 
 void DfsphSolver::resize(std::size_t n) {
-    m_p.resize(n, 0);
-    m_pv.resize(n, 0);
+    for_each_state(*this, [&](const char*, std::vector<Real>& a) { a.resize(n, 0); });
 }
 
 void DfsphSolver::permute(const std::vector<Index>& order) {
-    permute_array(m_p, order);
-    permute_array(m_pv, order);
+    for_each_state(*this, [&](const char*, std::vector<Real>& a) { permute_array(a, order); });
 }
 
 void DfsphSolver::save(FieldSet& out) const {
-    out.push_back(NamedField{"dfsph_p", m_p});
-    out.push_back(NamedField{"dfsph_pv", m_pv});
+    for_each_state(*this, [&](const char* name, const std::vector<Real>& a) { out.push_back(NamedField{name, a}); });
 }
 
 void DfsphSolver::check(const FieldSet& in, std::size_t particles) const {
-    for (const char* name : {"dfsph_p", "dfsph_pv"}) {
+    for_each_state(*this, [&](const char* name, const std::vector<Real>&) {
         const auto& a = field_of<Real>(in, name);
         check_rows(a, particles, name);
         check_finite(a, name);
-    }
+    });
 }
 
 void DfsphSolver::restore(const FieldSet& in) {
-    m_p = field_of<Real>(in, "dfsph_p");
-    m_pv = field_of<Real>(in, "dfsph_pv");
+    for_each_state(*this, [&](const char* name, std::vector<Real>& a) { a = field_of<Real>(in, name); });
 }
 
 void DfsphSolver::compute_factors(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
@@ -178,9 +174,17 @@ void DfsphSolver::start_solve(std::size_t n) {
 }
 
 SolveReport DfsphSolver::iterate(const NeighborList& fluid_nbrs, Real tolerance, int min_iterations,
-                                 int max_iterations, const std::vector<std::uint8_t>* fixed) {
+                                 int max_iterations, std::vector<Real>& last_error, const std::vector<std::uint8_t>* fixed) {
     SolveReport report;
     Real average = 0;
+    // The stopping rule averages over the fluid, as under the global schemes: a sleeping particle
+    // counts with the error its last solve left it at (counting it as 0 would loosen the
+    // tolerance by the sleeping fraction; leaving it out tightens it: the active rows are the
+    // hard ones, and SPHERIC at 15K took 2.1x the global scheme's iterations per step).
+    const std::size_t n = last_error.size();
+    const std::vector<std::uint8_t>* active = m_rows.active;
+    const Real sleeping = m_rows.rows ? ordered_sum(n, [&](std::size_t j) { return (*active)[j] ? Real(0) : last_error[j]; })
+                                      : Real(0);
     while (static_cast<int>(report.iterations) < max_iterations) {
         pressure_accelerations(fluid_nbrs);
         parallel_for_dynamic(m_count, 512, [&](std::size_t r) {
@@ -203,10 +207,11 @@ SolveReport DfsphSolver::iterate(const NeighborList& fluid_nbrs, Real tolerance,
             m_pi[i] = diag > 0 ? std::max(m_pi[i] - kOmega * residual / diag, Real(0)) : Real(0);  // A_ii = −diag
         });
         ++report.iterations;
-        average = m_count ? ordered_sum(m_count, [&](std::size_t r) { return m_error[r]; }) / static_cast<Real>(m_count) : 0;
+        average = n ? (ordered_sum(m_count, [&](std::size_t r) { return m_error[r]; }) + sleeping) / static_cast<Real>(n) : 0;
         if (static_cast<int>(report.iterations) >= min_iterations && average <= tolerance) break;
     }
     pressure_accelerations(fluid_nbrs);  // of the final π
+    parallel_for(m_count, [&](std::size_t r) { last_error[particle(r)] = m_error[r]; });
     report.error = 100 * average / m_rest_density;
     return report;
 }
@@ -231,7 +236,7 @@ SolveReport DfsphSolver::solve_divergence(FluidState& fluid, const BoundarySet& 
     });
     const Real tolerance = m_params.dfsph_max_error_v / 100 * m_rest_density / dt;
     SolveReport report = iterate(fluid_nbrs, tolerance, m_params.dfsph_min_iterations_v,
-                                 m_params.dfsph_max_iterations_v, &m_sparse);
+                                 m_params.dfsph_max_iterations_v, m_error_v, &m_sparse);
     report.error *= dt;  // per Δt
     parallel_for(m_count, [&](std::size_t r) {
         const Index i = particle(r);
@@ -261,7 +266,8 @@ SolveReport DfsphSolver::solve_density(FluidState& fluid, const BoundarySet& bou
         m_pi[i] = m_p[i] / m_rho2[r];  // warm start
     });
     const Real tolerance = m_params.dfsph_max_error / 100 * m_rest_density;
-    const SolveReport report = iterate(fluid_nbrs, tolerance, m_params.dfsph_min_iterations, m_params.dfsph_max_iterations);
+    const SolveReport report =
+        iterate(fluid_nbrs, tolerance, m_params.dfsph_min_iterations, m_params.dfsph_max_iterations, m_error_p);
     parallel_for(m_count, [&](std::size_t r) {
         const Index i = particle(r);
         fluid.a[i] += m_ap[i];

@@ -124,8 +124,9 @@ class DfsphSolver {
     Real horizon(std::size_t r, Real dt) const { return m_horizon ? (*m_horizon)[r] : dt; }
     /// Relaxed Jacobi on (A π) = s with τ_r = m_tau[r]; returns the report; π in m_pi, a^p in m_ap.
     /// Rows flagged in `fixed` stay at π = 0 (they feel their neighbours' pressure, have none).
+    /// `last_error`: each particle's error when last solved (N,), the sleeping ones' in the average.
     SolveReport iterate(const NeighborList& fluid_nbrs, Real tolerance, int min_iterations, int max_iterations,
-                        const std::vector<std::uint8_t>* fixed = nullptr);
+                        std::vector<Real>& last_error, const std::vector<std::uint8_t>* fixed = nullptr);
     /// a^p of every row from m_pi (the sleeping particles' a^p stays 0).
     void pressure_accelerations(const NeighborList& fluid_nbrs);
     /// Dρ_i/Dt of every row from the velocities velocity(r, j) of the fluid and the boundary's.
@@ -171,9 +172,16 @@ class DfsphSolver {
     std::vector<Index> m_touch_entry;    ///< the entry (into the fluid lists) of each pair
     std::vector<Index> m_touch_slot;     ///< per particle: its slot in m_touched, or kNone (N,)
     std::vector<Vec3> m_impulse;         ///< Δv of each touched particle from the last solve
-    // State (warm starts; reordered, checkpointed)
-    std::vector<Real> m_p;   ///< p of the last density solve [Pa], (N,)
-    std::vector<Real> m_pv;  ///< P of the last divergence solve [Pa s], (N,)
+    // State (warm starts and errors; reordered, checkpointed), in for_each_state
+    std::vector<Real> m_p;        ///< p of the last density solve [Pa], (N,)
+    std::vector<Real> m_pv;       ///< P of the last divergence solve [Pa s], (N,)
+    std::vector<Real> m_error_p;  ///< each particle's error in its last density solve [kg/m^3], (N,)
+    std::vector<Real> m_error_v;  ///< each particle's error in its last divergence solve [kg/m^3/s], (N,)
+
+    template <class Self, class F>
+    static void for_each_state(Self& s, F&& f) {
+        f("dfsph_p", s.m_p), f("dfsph_pv", s.m_pv), f("dfsph_error", s.m_error_p), f("dfsph_error_v", s.m_error_v);
+    }
 };
 
 }  // namespace itsph
