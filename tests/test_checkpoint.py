@@ -77,18 +77,27 @@ def test_restored_floating_box_is_bit_exact(scheme):
     assert np.array_equal(ha[-len(hb):], hb)  # the whole per-step series after the restore
 
 
-@pytest.mark.parametrize("scene, particles, until", [("dam-break", 1000, 0.2), ("floating-box", 3000, 0.1)])
-def test_restored_dfsph_run_is_bit_exact_and_needs_its_warm_starts(scene, particles, until):
-    """pressure_solver = dfsph: the solves' warm starts (dfsph_p, dfsph_pv) are state. Restored,
-    the run continues bit for bit; restored with the density solve's warm start zeroed, it does
-    not (a checkpoint that forgot them would pass the first assert only by luck)."""
-    a, b, contacts = halves(itsph.Scene.builtin(scene, particles, pressure_solver="dfsph"), until)
+TIGHT = dict(dfsph_max_error=0.01, dfsph_min_iterations=1)  # stops decided by the errors, not the minimum
+
+
+@pytest.mark.parametrize("scene, particles, until, scheme, field, settings", [
+    ("dam-break", 1000, 0.2, "global", "dfsph_p", {}), ("floating-box", 3000, 0.1, "global", "dfsph_p", {}),
+    ("dam-break", 2000, 0.2, "individual", "dfsph_error", TIGHT),
+    ("floating-box", 3000, 0.1, "individual-binned", "dfsph_p", {})])
+def test_restored_dfsph_run_is_bit_exact_and_needs_its_state(scene, particles, until, scheme, field, settings):
+    """pressure_solver = dfsph: the solves' warm starts (dfsph_p, dfsph_pv) are state, and under the
+    individual schemes each particle's last errors (dfsph_error, dfsph_error_v: the sleeping ones'
+    enter the stopping rule). Restored, the run continues bit for bit; restored with one of
+    them zeroed, it does not (a checkpoint that forgot it would pass the first assert only by luck)."""
+    a, b, contacts = halves(itsph.Scene.builtin(scene, particles, pressure_solver="dfsph", scheme=scheme, **settings),
+                            until)
     assert contacts == 0 and equal(a, b)
     assert a.stats["density_iterations"] == b.stats["density_iterations"] > 0
 
     def cold(state):
-        state["dfsph_p"][:] = 0.0
-    c, d, _ = halves(itsph.Scene.builtin(scene, particles, pressure_solver="dfsph"), until, cold)
+        state[field][:] = 0.0
+    c, d, _ = halves(itsph.Scene.builtin(scene, particles, pressure_solver="dfsph", scheme=scheme, **settings),
+                     until, cold)
     assert not equal(c, d)
 
 

@@ -121,3 +121,70 @@ def test_forced_active_individual_is_global_and_binned_is_constant():
         assert runs[a][0] == pytest.approx(runs[b][0], abs=1e-15)
         assert np.abs(runs[a][1] - runs[b][1]).max() <= 1e-12
         assert runs[a][2] == runs[b][2]
+
+
+@pytest.mark.parametrize("dt_max", [0.02, 0.017])
+def test_step_rules_match_reference(dt_max):
+    """The first step of a block at rest on a floor, under individual + dfsph, against NumPy:
+    Δt'_i = min(dt_max, λ_ν h / (c σ)) for a particle with boundary neighbours and λ_ν h / (c α)
+    without (the wall friction acts only there); Δt_i = min over the neighbours of Δt'_j; the
+    limiter, Δt_i <= 2 min_j Δt_j (step_ratio 2, which dfsph brings); the system step the least
+    of them; each particle's horizon rounded down to whole steps. Catches the friction's bound
+    applied everywhere (every step the wall's), a missing limiter (the block's top at dt_max
+    beside particles at a quarter of it) and an unquantised horizon (then the particle is
+    updated at the first system time after it: up to twice as late as its solve assumed)."""
+    x, _, xb = cloud()
+    x = np.round((x - 0.03) / (2 * R)) * 2 * R + 0.03 + np.random.default_rng(1).uniform(-0.1, 0.1, x.shape) * R
+    alpha, sigma, c, lam_nu = 0.01, 0.1, 20.0, 0.25
+    w = world("individual", x, np.zeros_like(x), xb, viscosity=alpha, boundary_friction=sigma, dt_max=dt_max,
+              lambda_f=100.0)
+    assert w.params.step_ratio == 2 and w.params.lambda_nu == lam_nu
+    w.step()
+    x0 = in_start_order(w, w.positions)  # (moved by one step: the lists were made before)
+    at_wall = np.array([len(s) > 0 for s in ref.neighbor_sets(x, np.asarray(w.boundary_positions), H)])
+    cond = np.minimum(dt_max, lam_nu * H / (c * np.where(at_wall, sigma, alpha)))
+    nbrs = [list(s) for s in ref.neighbor_sets(x, x, H)]
+    ind = np.array([cond[s].min() for s in nbrs])
+    lim = np.array([min(ind[i], 2 * ind[s].min()) for i, s in enumerate(nbrs)])
+    dt = lim.min()
+    committed = np.maximum(1, np.floor(lim / dt)) * dt
+    assert np.allclose(in_start_order(w, w.condition_dt), cond, rtol=1e-14, atol=0)
+    assert w.last_report["dt"] == pytest.approx(dt, rel=1e-14)
+    assert np.allclose(in_start_order(w, w.individual_dt), committed, rtol=1e-14, atol=0)
+    assert at_wall.any() and not at_wall.all() and np.any(lim < ind)  # both bounds and the limiter exercised
+    assert np.any(committed < lim) == (dt_max == 0.017)  # the rounding, where the steps are not multiples
+    assert np.abs(x0 - x).max() < 1e-3
+
+
+def pool_with_block():
+    scene = itsph.Scene.box_tank((0, 0, 0), (0.4, 0.6, 0.2), particle_radius=0.005, pressure_solver="dfsph")
+    scene.add_fluid_block((0, 0, 0), (0.4, 0.1, 0.2)).add_fluid_block((0.15, 0.25, 0.05), (0.25, 0.35, 0.15))
+    scene.auto_speed_of_sound()
+    return scene, None
+
+
+def jet_into_pool():
+    scene = itsph.Scene.box_tank((0, 0, 0), (0.5, 1.0, 0.1), particle_radius=0.005, speed_of_sound=50.0,
+                                 pressure_solver="dfsph")
+    scene.add_fluid_block((0, 0, 0), (0.5, 0.1, 0.1)).add_fluid_block((0.02, 0.15, 0.03), (0.08, 0.19, 0.07))
+    return scene, (4.0, -1.0, 0.0)
+
+
+@pytest.mark.parametrize("scheme", ["individual", "individual-binned"])
+@pytest.mark.parametrize("make,until", [(pool_with_block, 0.5), (jet_into_pool, 0.3)])
+def test_sleeping_particles_wake_in_time(make, until, scheme):
+    """A falling block or a jet reaches sleeping water under DFSPH: the boundary particles stop
+    every particle (the guard never acts) while most of the pool sleeps. Catches sleepers woken
+    too late — a particle entering a sleeping one's support after its last update is in neither
+    its list nor its step (the limiter's scatter over the active particles' fresh lists wakes
+    it) — and a solve that lets the jet through the sleeping pool."""
+    scene, jet_velocity = make()
+    sim = itsph.Simulation(scene, scheme=scheme)
+    if jet_velocity is not None:
+        jet = np.array(sim.positions)[:, 1] > 0.14
+        sim.velocities[jet] = jet_velocity
+    sim.advance(until)  # a blow-up raises
+    print(f"{make.__name__}, dfsph {scheme}: {sim.world.fluid_count} particles, average active fraction "
+          f"{sim.stats['avg_active_fraction']:.3f}, wall corrections {sim.stats['boundary_corrections']}")
+    assert sim.stats["boundary_corrections"] == 0
+    assert sim.stats["avg_active_fraction"] < 0.9

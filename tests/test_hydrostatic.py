@@ -10,7 +10,7 @@ G = 9.81
 
 
 @pytest.mark.slow  # 13.9 s (global) and 33.6 s (individual) on one core of a 2-core AMD EPYC VM
-@pytest.mark.parametrize("scheme", ["global", "individual"])
+@pytest.mark.parametrize("scheme", ["global", "individual", "dfsph:global", "dfsph:individual-binned"])
 def test_tank_at_rest_has_hydrostatic_pressure(scheme):
     """Averaged over the last second of three: p = rho0 g d within 5% in three depth bins
     away from the walls, d measured from the surface that the fluid's mass fills at rho0;
@@ -22,7 +22,8 @@ def test_tank_at_rest_has_hydrostatic_pressure(scheme):
     moves the surface by a fraction of a spacing), and leaks through a wall."""
     from itsph import metrics  # (local: the module's imports are left as they are)
 
-    scene = itsph.Scene.builtin("hydrostatic-tank", particles=3000, scheme=scheme)
+    solver, _, scheme = scheme.rpartition(":")  # "dfsph:<scheme>": under pressure_solver = dfsph
+    scene = itsph.Scene.builtin("hydrostatic-tank", particles=3000, scheme=scheme, pressure_solver=solver or "wcsph")
     sim = itsph.Simulation(scene)
     p = sim.params
     h = p.support
@@ -63,7 +64,7 @@ def test_tank_at_rest_has_hydrostatic_pressure(scheme):
     assert abs(level) < 0.75
     assert sim.stats["boundary_corrections"] == 0
     assert sim.world.fluid_count == len(np.unique(sim.ids))
-    if scheme == "individual":
+    if scheme != "global":
         assert sim.stats["avg_active_fraction"] < 0.5  # most particles sleep at any step
 
 

@@ -35,6 +35,10 @@ def run(threads, path, scene, particles, scheme, until, settings):
     # DFSPH: the solves' average errors are summed in fixed blocks (their stops too)
     ("dam-break", 4000, "global", 0.08, 20, 0.5, {"pressure_solver": "dfsph", "dfsph_max_error": 0.01}),
     ("floating-box", 600, "global", 0.04, 8, 0.05, {"pressure_solver": "dfsph"}),
+    # DFSPH under the individual schemes: the touched sleeping particles and the limiter's
+    # scatter are gathered in row order, the stops averaged over the fluid in fixed blocks
+    ("dam-break", 2000, "individual", 0.1, 20, 0.5, {"pressure_solver": "dfsph"}),
+    ("floating-box", 600, "individual-binned", 0.04, 8, 0.05, {"pressure_solver": "dfsph"}),
 ])
 def test_one_and_two_threads_agree_bit_for_bit(tmp_path, scene, particles, scheme, until, min_steps, min_speed,
                                                settings):

@@ -96,30 +96,41 @@ void DfsphSolver::find_touched(const NeighborList& fluid_nbrs, std::size_t n) {
     m_touch_offsets.assign(1, 0);
     if (!m_rows.rows) return;
     const std::vector<std::uint8_t>& active = *m_rows.active;
+    // The rows' entries of sleeping neighbours, in row order: counted and listed in parallel ...
+    std::vector<Index> start(m_count + 1, 0);
+    parallel_for(m_count, [&](std::size_t r) {
+        Index c = 0;
+        for (Index e = fluid_nbrs.begin(r); e < fluid_nbrs.end(r); ++e) c += !active[fluid_nbrs.indices[e]];
+        start[r + 1] = c;
+    });
+    for (std::size_t r = 0; r < m_count; ++r) start[r + 1] += start[r];
+    std::vector<Index> pair_row(start[m_count]), pair_entry(start[m_count]);
+    parallel_for(m_count, [&](std::size_t r) {
+        Index k = start[r];
+        for (Index e = fluid_nbrs.begin(r); e < fluid_nbrs.end(r); ++e)
+            if (!active[fluid_nbrs.indices[e]]) pair_row[k] = static_cast<Index>(r), pair_entry[k++] = e;
+    });
+    // ... then grouped by sleeping particle, serially over those pairs only (the same for any
+    // thread count; each group in row order)
     m_touch_slot.assign(n, kNone);
     std::vector<Index> count;
-    for (std::size_t r = 0; r < m_count; ++r)
-        for (Index e = fluid_nbrs.begin(r); e < fluid_nbrs.end(r); ++e) {
-            const Index j = fluid_nbrs.indices[e];
-            if (active[j]) continue;
-            if (m_touch_slot[j] == kNone) {
-                m_touch_slot[j] = static_cast<Index>(m_touched.size());
-                m_touched.push_back(j);
-                count.push_back(0);
-            }
-            ++count[m_touch_slot[j]];
+    for (const Index e : pair_entry) {
+        const Index j = fluid_nbrs.indices[e];
+        if (m_touch_slot[j] == kNone) {
+            m_touch_slot[j] = static_cast<Index>(m_touched.size());
+            m_touched.push_back(j);
+            count.push_back(0);
         }
+        ++count[m_touch_slot[j]];
+    }
     for (const Index c : count) m_touch_offsets.push_back(m_touch_offsets.back() + c);
-    m_touch_row.resize(m_touch_offsets.back()), m_touch_entry.resize(m_touch_offsets.back());
+    m_touch_row.resize(pair_entry.size()), m_touch_entry.resize(pair_entry.size());
     std::vector<Index> fill(m_touch_offsets.begin(), m_touch_offsets.end() - 1);
-    for (std::size_t r = 0; r < m_count; ++r)
-        for (Index e = fluid_nbrs.begin(r); e < fluid_nbrs.end(r); ++e) {
-            const Index j = fluid_nbrs.indices[e];
-            if (active[j]) continue;
-            const Index k = fill[m_touch_slot[j]]++;
-            m_touch_row[k] = static_cast<Index>(r);
-            m_touch_entry[k] = e;
-        }
+    for (std::size_t k = 0; k < pair_entry.size(); ++k) {
+        const Index slot = fill[m_touch_slot[fluid_nbrs.indices[pair_entry[k]]]]++;
+        m_touch_row[slot] = pair_row[k];
+        m_touch_entry[slot] = pair_entry[k];
+    }
 }
 
 template <class Weight>

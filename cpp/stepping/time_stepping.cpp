@@ -81,10 +81,25 @@ void limit_step_ratio(IndividualState& s, const PersistentLists& nbrs, const std
         for (const Index* j = nbrs.begin(i); j != nbrs.end(i); ++j) dt = std::min(dt, ratio * s.individual_dt[*j]);
         limited[i] = dt;
     });
-    // Over the fresh lists of the active: serial, a min (the same for any order and thread count).
-    for (const Index j : active) {
-        const Real bound = ratio * s.individual_dt[j];
-        for (const Index* i = nbrs.begin(j); i != nbrs.end(j); ++i) limited[*i] = std::min(limited[*i], bound);
+    // Over the fresh lists of the active, onto the sleeping (an active particle's own fresh list
+    // holds the same pairs: done above): found in parallel, applied serially — a min, the same
+    // for any order and thread count.
+    std::vector<Index> start(active.size() + 1, 0);
+    parallel_for(active.size(), [&](std::size_t r) {
+        Index c = 0;
+        for (const Index* i = nbrs.begin(active[r]); i != nbrs.end(active[r]); ++i) c += !s.active[*i];
+        start[r + 1] = c;
+    });
+    for (std::size_t r = 0; r < active.size(); ++r) start[r + 1] += start[r];
+    std::vector<Index> target(start.back());
+    parallel_for(active.size(), [&](std::size_t r) {
+        Index k = start[r];
+        for (const Index* i = nbrs.begin(active[r]); i != nbrs.end(active[r]); ++i)
+            if (!s.active[*i]) target[k++] = *i;
+    });
+    for (std::size_t r = 0; r < active.size(); ++r) {
+        const Real bound = ratio * s.individual_dt[active[r]];
+        for (Index k = start[r]; k < start[r + 1]; ++k) limited[target[k]] = std::min(limited[target[k]], bound);
     }
     s.individual_dt.swap(limited);
 }
