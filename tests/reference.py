@@ -502,16 +502,17 @@ def dfsph_step(x, v, xb, psi, mass, h, dt, a_np, p_warm, pv_warm, rho0=1000.0, m
     return out
 
 
-def dfsph_active_step(x, v, a_held, active, horizon, rho_held, xb, psi, mass, h, dt, a_np, p_warm, pv_warm,
-                      error, error_v, rho0=1000.0, max_error=0.05, max_error_v=0.1, iterations=(2, 100), iterations_v=(1, 100),
-                      dt_tolerance=None):
+def dfsph_active_step(x, v, a_held, active, horizon, remaining, rho_held, xb, psi, mass, h, dt, a_np, p_warm,
+                      pv_warm, error, error_v, rho0=1000.0, max_error=0.05, max_error_v=0.1, iterations=(2, 100),
+                      iterations_v=(1, 100), dt_tolerance=None):
     """One step of an individual scheme under DFSPH (sph/dfsph.hpp, SolveRows), densely: the
     particles in `active` (bool, N) are solved, each row i over its horizon[i]; the others sleep
-    with their held acceleration a_held and density rho_held. A sleeping particle keeps its last
-    pressure p_warm in the density solve (none in the divergence solve) and responds to the
-    active ones' pi_i by the pair term m pi_i grad W_ij, which the solve counts and which it
-    then receives as an impulse (times the active one's horizon in the density solve, once in
-    the divergence solve). v: every particle's velocity at t, a_np: the active rows'
+    with their held acceleration a_held and density rho_held, each for remaining[j] more.
+    A sleeping particle keeps its last pressure p_warm in the density solve (none in the
+    divergence solve) and answers the active ones' by impulses: in the divergence solve
+    m pi_i grad W_ij (once), in the density solve T_j m (pi_i - pi0_i) grad W_ij (the change of
+    the push it holds, pi0 the warm start, over the T_j it still sleeps), which row i sees over
+    its step as dv_j / h_i. v: every particle's velocity at t, a_np: the active rows'
     non-pressure acceleration (N, 3; rows of sleeping particles unused). The system step dt
     integrates: active v' = v + dv_div + dt (a_np + a^p), sleeping v' = v + dv_div + dv_dens + dt a_held.
     Each solve stops on the average error over every particle, a sleeping one counted with its
@@ -525,11 +526,12 @@ def dfsph_active_step(x, v, a_held, active, horizon, rho_held, xb, psi, mass, h,
     rho = density(x, xb, psi, mass, h)[A]
     M, K = dfsph_operator(x, xb, psi, mass, h)
     M3 = M.reshape(n, 3, n)
+    K3 = K.reshape(n, n, 3)
     MA = M3[:, :, A].reshape(3 * n, len(A))  # every row's response to the active pi
     KA = K[A]
     out = {"rho": rho}
     rho2 = rho**2
-    # divergence solve: the sleeping hold no P
+    # divergence solve: the sleeping hold no P and take the reaction once
     rate = density_rate(x, v, xb, vb, psi, mass, h)[A]
     count = within_support(x, x, h).sum(axis=1)[A] - 1
     sparse = count < 20
@@ -543,18 +545,25 @@ def dfsph_active_step(x, v, a_held, active, horizon, rho_held, xb, psi, mass, h,
     out["pv"] = pi_v * rho2
     # density solve: row i sees v*_j = v_j + h_i a_j, a_j the active's a_np or the sleeping's held a
     acc = np.where(act[:, None], a_np, a_held)
+    hA = horizon[A]
     rate = np.array([density_rate(x, v1 + horizon[i] * acc, xb, vb, psi, mass, h)[i] for i in A])
-    tau = horizon[A] ** 2
+    tau = hA**2
     pi_s = p_warm[S] / np.asarray(rho_held)[S] ** 2
-    held = np.zeros((n, 3))
-    held[A] = -(M3[A][:, :, S] @ pi_s)  # the active rows feel the sleeping's held pressure
-    source = rho0 - (rho + horizon[A] * rate) - tau * (KA @ held.ravel())
-    pi, out["iterations"], _, rows = dfsph_jacobi(-tau[:, None] * (KA @ MA), source, p_warm[A] / rho2,
-                                                  max_error / 100 * rho0, *iterations, others=(np.sum(error[S]), n))
+    pi0 = p_warm[A] / rho2
+    K_AA, K_AS = K3[A][:, A, :], K3[A][:, S, :]
+    M_AA = M3[A][:, :, A]
+    TM_SA = np.asarray(remaining)[S][:, None, None] * M3[S][:, :, A]  # the sleeping's impulse per unit pi
+    held = -np.einsum("jkl,l->jk", M3[A][:, :, S], pi_s)  # the active rows feel the sleeping's held pressure
+    KM = np.einsum("ijk,jkl->il", K_AA, M_AA) + np.einsum("ijk,jkl->il", K_AS, TM_SA) / hA[:, None]
+    const = np.einsum("ijk,jk->i", K_AA, held) + np.einsum("ijk,jk->i", K_AS, np.einsum("jkl,l->jk", TM_SA, pi0)) / hA
+    source = rho0 - (rho + hA * rate) - tau * const
+    pi, out["iterations"], _, rows = dfsph_jacobi(-tau[:, None] * KM, source, pi0, max_error / 100 * rho0,
+                                                  *iterations, others=(np.sum(error[S]), n))
     out["error"] = np.array(error, float)
     out["error"][A] = rows
-    ap = held - (MA @ pi).reshape(n, 3)
-    impulse = -(MA @ (horizon[A] * pi)).reshape(n, 3)
-    out["v"] = np.where(act[:, None], v1 + dt * (a_np + ap), v1 + impulse + dt * a_held)
+    v2 = v1.copy()
+    v2[A] += dt * (a_np[A] + held - np.einsum("jkl,l->jk", M_AA, pi))
+    v2[S] += -np.einsum("jkl,l->jk", TM_SA, pi - pi0) + dt * a_held[S]
+    out["v"] = v2
     out["p"] = pi * rho2
     return out

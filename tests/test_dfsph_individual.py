@@ -42,12 +42,14 @@ def in_start_order(w, a):
 
 
 def horizons(w, scheme):
-    """Each particle's horizon in the step just taken: the binned scheme's time to the due tick,
-    the continuous scheme's committed Δt_i."""
+    """Each particle's time from the step just taken (its start t) to its next update: the binned
+    scheme's due tick; the continuous scheme's t_last + Δt_i (Δt_i committed for the active),
+    at least the step."""
+    t = w.last_report["t"]
     if scheme == "individual":
-        return np.array(w.individual_dt)
+        return np.maximum(np.array(w.t_last) + np.array(w.individual_dt) - t, w.last_report["dt"])
     tau = w.params.dt_max * 2.0 ** -TICK_BITS
-    return (np.array(w.due_ticks, dtype=np.int64) - round(w.last_report["t"] / tau)) * tau
+    return (np.array(w.due_ticks, dtype=np.int64) - round(t / tau)) * tau
 
 
 @pytest.mark.parametrize("scheme", ["individual", "individual-binned"])
@@ -80,7 +82,8 @@ def test_active_set_step_matches_the_dense_reference(scheme, stopping):
         dt = w.last_report["dt"]
         assert np.all(horizon[active] >= dt * (1 - 1e-12))
         out = ref.dfsph_active_step(before["positions"], before["velocities"], before["accelerations"], active,
-                                    horizon, before["densities"], xb_e, psi, mass, H, dt, np.tile(G, (len(x), 1)),
+                                    horizon, horizon, before["densities"], xb_e, psi, mass, H, dt,
+                                    np.tile(G, (len(x), 1)),
                                     before["dfsph_pressures"], before["dfsph_divergence_pressures"], error, error_v,
                                     dt_tolerance=dt_tolerance, **kw)
         error, error_v = out["error"], out["error_v"]

@@ -133,20 +133,18 @@ void DfsphSolver::find_touched(const NeighborList& fluid_nbrs, std::size_t n) {
     }
 }
 
-template <class Weight>
-Vec3 DfsphSolver::response(std::size_t t, const Weight& weight) const {
+Vec3 DfsphSolver::response(std::size_t t) const {
     Vec3 sum = Vec3::Zero();
     for (Index k = m_touch_offsets[t]; k < m_touch_offsets[t + 1]; ++k) {
-        const Index r = m_touch_row[k];
-        sum += (weight(r) * m_pi[particle(r)]) * m_grad[m_touch_entry[k]];  // −π_i ∇W_ji = π_i ∇W_ij
+        const Index i = particle(m_touch_row[k]);
+        sum += (m_pi[i] - m_pi0[i]) * m_grad[m_touch_entry[k]];  // −Δπ_i ∇W_ji = Δπ_i ∇W_ij
     }
-    return m_mass * sum;
+    return (m_remaining ? (*m_remaining)[m_touched[t]] : Real(1)) * (m_mass * sum);
 }
 
-template <class Weight>
-void DfsphSolver::compute_impulses(const Weight& weight) {
+void DfsphSolver::compute_impulses() {
     m_impulse.resize(m_touched.size());
-    parallel_for(m_touched.size(), [&](std::size_t t) { m_impulse[t] = response(t, weight); });
+    parallel_for(m_touched.size(), [&](std::size_t t) { m_impulse[t] = m_ap[m_touched[t]]; });
 }
 
 template <class Velocity>
@@ -173,15 +171,34 @@ void DfsphSolver::pressure_accelerations(const NeighborList& fluid_nbrs) {
             sum += (pi + m_pi[fluid_nbrs.indices[e]]) * m_grad[e];
         m_ap[i] = -m_mass * sum - pi * m_b[r];  // Eqs. 5 and 10, each boundary term with its k_b
     });
-    // The sleeping neighbours' response to the active particles' π (their own π is held)
-    parallel_for(m_touched.size(), [&](std::size_t t) { m_ap[m_touched[t]] = response(t, [](std::size_t) { return Real(1); }); });
+    // The sleeping neighbours' answer to the active particles' π (their own π is held): an impulse
+    parallel_for(m_touched.size(), [&](std::size_t t) { m_ap[m_touched[t]] = response(t); });
 }
 
 void DfsphSolver::start_solve(std::size_t n) {
     m_pi.resize(n);
     if (m_rows.rows) std::fill(m_ap.begin(), m_ap.end(), Vec3::Zero());
     m_ap.resize(n, Vec3::Zero());
-    m_source.resize(m_count), m_tau.resize(m_count), m_error.resize(m_count);
+    m_source.resize(m_count), m_tau.resize(m_count), m_step.resize(m_count), m_error.resize(m_count);
+    m_pi0.resize(n);
+    m_diag_sleeping.assign(m_count, 0);
+}
+
+void DfsphSolver::sleeping_diagonal(const NeighborList& fluid_nbrs) {
+    if (!m_rows.rows) return;
+    const std::vector<std::uint8_t>& active = *m_rows.active;
+    // A sleeping j answers π_i by the impulse T_j m π_i ∇W_ij, Δv_j / h_i over row i's step:
+    // its part of the diagonal is m² |∇W_ij|² T_j / h_i (1 in compute_factors' sum)
+    parallel_for(m_count, [&](std::size_t r) {
+        Real extra = 0;
+        for (Index e = fluid_nbrs.begin(r); e < fluid_nbrs.end(r); ++e) {
+            const Index j = fluid_nbrs.indices[e];
+            if (active[j]) continue;
+            const Real remaining = m_remaining ? (*m_remaining)[j] : Real(1);
+            extra += (remaining / m_step[r] - 1) * m_grad[e].squaredNorm();
+        }
+        m_diag_sleeping[r] = m_mass * m_mass * extra;
+    });
 }
 
 SolveReport DfsphSolver::iterate(const NeighborList& fluid_nbrs, Real tolerance, int min_iterations,
@@ -200,9 +217,13 @@ SolveReport DfsphSolver::iterate(const NeighborList& fluid_nbrs, Real tolerance,
         pressure_accelerations(fluid_nbrs);
         parallel_for_dynamic(m_count, 512, [&](std::size_t r) {
             const Index i = particle(r);
-            Real sum = 0;
-            for (Index e = fluid_nbrs.begin(r); e < fluid_nbrs.end(r); ++e)
-                sum += m_ap[fluid_nbrs.indices[e]].dot(m_grad[e]);
+            Real sum = 0, sleeping_sum = 0;  // a sleeping j's m_ap is an impulse: over row r's step, Δv_j / h_r
+            for (Index e = fluid_nbrs.begin(r); e < fluid_nbrs.end(r); ++e) {
+                const Index j = fluid_nbrs.indices[e];
+                if (!active || (*active)[j]) sum += m_ap[j].dot(m_grad[e]);
+                else sleeping_sum += m_ap[j].dot(m_grad[e]);
+            }
+            if (active) sum += sleeping_sum / m_step[r];
             const Real a_pi = m_tau[r] * (m_ap[i].dot(m_d[r]) - m_mass * sum);  // (A π)_i
             const Real residual = m_source[r] - a_pi;                          // > 0: expansion predicted
             // The error of the complementarity the solve asks for: a particle under pressure
@@ -214,7 +235,7 @@ SolveReport DfsphSolver::iterate(const NeighborList& fluid_nbrs, Real tolerance,
                 return;
             }
             m_error[r] = m_pi[i] > 0 ? std::abs(residual) : std::max(-residual, Real(0));
-            const Real diag = m_tau[r] * m_diag[r];
+            const Real diag = m_tau[r] * (m_diag[r] + m_diag_sleeping[r]);
             m_pi[i] = diag > 0 ? std::max(m_pi[i] - kOmega * residual / diag, Real(0)) : Real(0);  // A_ii = −diag
         });
         ++report.iterations;
@@ -242,9 +263,12 @@ SolveReport DfsphSolver::solve_divergence(FluidState& fluid, const BoundarySet& 
         // from one iteration and left at 38 m/s (SPHERIC 15K, 1.296 s) when it did.
         m_sparse[r] = fluid_nbrs.end(r) - fluid_nbrs.begin(r) - 1 < kMinNeighbors;  // itself excluded
         m_source[r] = m_sparse[r] ? Real(0) : -m_rate[r];
-        m_tau[r] = 1;
+        m_tau[r] = 1, m_step[r] = 1;
+        m_pi0[i] = 0;
         m_pi[i] = m_sparse[r] ? Real(0) : m_pv[i] / m_rho2[r];  // warm start
     });
+    m_remaining = nullptr;  // an impulse that acts once, in full
+    sleeping_diagonal(fluid_nbrs);
     const Real tolerance = m_params.dfsph_max_error_v / 100 * m_rest_density / dt;
     SolveReport report = iterate(fluid_nbrs, tolerance, m_params.dfsph_min_iterations_v,
                                  m_params.dfsph_max_iterations_v, m_error_v, &m_sparse);
@@ -254,14 +278,16 @@ SolveReport DfsphSolver::solve_divergence(FluidState& fluid, const BoundarySet& 
         fluid.v[i] += m_ap[i];  // Δt a^p with P = p Δt
         m_pv[i] = m_pi[i] * m_rho2[r];
     });
-    compute_impulses([](std::size_t) { return Real(1); });
+    compute_impulses();
     return report;
 }
 
 SolveReport DfsphSolver::solve_density(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
-                                       const NeighborList& boundary_nbrs, Real dt, const std::vector<Real>* horizons) {
+                                       const NeighborList& boundary_nbrs, Real dt, const std::vector<Real>* horizons,
+                                       const std::vector<Real>* remaining) {
     const std::size_t n = fluid.size();
     m_horizon = horizons;
+    m_remaining = remaining;
     // v* of neighbour j over row r's horizon: v_j + Δt_r a_j (a_j held by a sleeping j)
     density_rates([&](std::size_t r, Index j) { return Vec3(fluid.v[j] + horizon(r, dt) * fluid.a[j]); }, boundary,
                   fluid_nbrs, boundary_nbrs);
@@ -273,9 +299,10 @@ SolveReport DfsphSolver::solve_density(FluidState& fluid, const BoundarySet& bou
         const Real h = horizon(r, dt);
         const Real rho_star = fluid.rho[i] + h * m_rate[r];
         m_source[r] = m_rest_density - rho_star;
-        m_tau[r] = h * h;
-        m_pi[i] = m_p[i] / m_rho2[r];  // warm start
+        m_tau[r] = h * h, m_step[r] = h;
+        m_pi[i] = m_pi0[i] = m_p[i] / m_rho2[r];  // warm start, and what the sleeping neighbours hold
     });
+    sleeping_diagonal(fluid_nbrs);
     const Real tolerance = m_params.dfsph_max_error / 100 * m_rest_density;
     const SolveReport report =
         iterate(fluid_nbrs, tolerance, m_params.dfsph_min_iterations, m_params.dfsph_max_iterations, m_error_p);
@@ -285,8 +312,8 @@ SolveReport DfsphSolver::solve_density(FluidState& fluid, const BoundarySet& bou
         m_p[i] = m_pi[i] * m_rho2[r];
         fluid.p[i] = m_p[i] + m_pv[i] / horizon(r, dt);  // the pressure that acts over the horizon: both solves'
     });
-    compute_impulses([&](std::size_t r) { return horizon(r, dt); });
-    m_horizon = nullptr;
+    compute_impulses();
+    m_horizon = nullptr, m_remaining = nullptr;
     return report;
 }
 

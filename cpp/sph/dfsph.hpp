@@ -97,9 +97,11 @@ class DfsphSolver {
     /// solves': at rest the divergence solve carries part of the weight when the density solve
     /// stops early — the tank at 3K measured 0.51 g from p alone), what probes and frames show,
     /// and what pushes the bodies (Eq. 12 mirrored with kDfsphBodyFactor).
-    /// `horizon`: Δt_i per row [s] (null: every row's is dt).
+    /// `horizon`: Δt_i per row [s] (null: every row's is dt); `remaining`: per particle, a sleeping
+    /// one's time to its next update [s] (null: no sleeping particles).
     SolveReport solve_density(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
-                              const NeighborList& boundary_nbrs, Real dt, const std::vector<Real>* horizon = nullptr);
+                              const NeighborList& boundary_nbrs, Real dt, const std::vector<Real>* horizon = nullptr,
+                              const std::vector<Real>* remaining = nullptr);
 
     /// After a solve with sleeping particles: those next to an active one, and the impulse Δv
     /// [m/s] of the active particles' pressure on each, to be added to their held motion.
@@ -138,12 +140,13 @@ class DfsphSolver {
     /// The sleeping particles next to the rows, and for each the pairs (row, entry) it is in, in
     /// row order (serial: the same for any thread count).
     void find_touched(const NeighborList& fluid_nbrs, std::size_t particles);
-    /// Σ over the active neighbours i of sleeping j of weight(r) m π_i ∇W_ij (row r: particle i).
-    template <class Weight>
-    Vec3 response(std::size_t t, const Weight& weight) const;
-    /// The impulses of the solve just made on the sleeping particles (weight(r): Δt_i or 1).
-    template <class Weight>
-    void compute_impulses(const Weight& weight);
+    /// The impulse on touched sleeping particle t: T_t m Σ_i (π_i − π0_i) ∇W_ij over its active
+    /// neighbours i (T: its remaining time, 1 in the divergence solve).
+    Vec3 response(std::size_t t) const;
+    /// The impulses of the solve just made on the sleeping particles (their m_ap).
+    void compute_impulses();
+    /// The sleeping neighbours' part of each row's diagonal (m_diag counts each with 1).
+    void sleeping_diagonal(const NeighborList& fluid_nbrs);
 
     Real m_mass;         ///< m [kg]
     Real m_rest_density; ///< ρ0 [kg/m^3]
@@ -161,6 +164,10 @@ class DfsphSolver {
     std::vector<Real> m_rho2;     ///< ρ_i² [kg^2/m^6], per row
     std::vector<Real> m_source;   ///< s_i [kg/m^3 or kg/m^3/s], per row
     std::vector<Real> m_tau;      ///< τ of the solve, per row
+    std::vector<Real> m_step;     ///< h_r of the solve (τ = h_r²), per row
+    std::vector<Real> m_diag_sleeping;  ///< the sleeping neighbours' change to −A_rr/τ, per row
+    std::vector<Real> m_pi0;      ///< π_i at the solve's start, what the sleeping neighbours hold, (N,)
+    const std::vector<Real>* m_remaining = nullptr;  ///< the density solve's sleeping times to update
     std::vector<std::uint8_t> m_sparse;  ///< fewer than 20 fluid neighbours: out of the divergence solve, per row
     std::vector<Real> m_pi;       ///< π_j of the iteration, (N,)
     std::vector<Vec3> m_ap;       ///< a^p_j of the iteration, (N,)

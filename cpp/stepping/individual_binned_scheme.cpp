@@ -34,6 +34,10 @@ Real IndividualBinnedScheme::commit_horizon(Index i, Real dt) {
     return m_force_all ? dt : static_cast<Real>(m_bins.due_tick[i] - m_tick) * tick_seconds();  // to its next update
 }
 
+Real IndividualBinnedScheme::time_to_update(Index j, Real) const {
+    return static_cast<Real>(m_bins.due_tick[j] - m_tick) * tick_seconds();
+}
+
 Real IndividualBinnedScheme::advance_clock(Real, Real) {
     m_tick = m_next_tick;  // time counts ticks: no rounding drift, exact activity
     return static_cast<Real>(m_tick) * tick_seconds();

@@ -19,6 +19,7 @@ Real IndividualScheme::step(World& w, Real max_dt) {
     const Real t = w.time();
     const bool dfsph = w.dfsph() != nullptr;
     const bool rates = !w.density_is_state() && !dfsph;  // line 11: WCSPH's summation density sleeps on dρ/dt
+    m_clock_now = t;
     Real dt = 0;
     w.timed(Stage::Grid, [&] {
         w.build_grid();                                                     //    (reorders m_state when due)
@@ -50,7 +51,9 @@ Real IndividualScheme::step(World& w, Real max_dt) {
     if (dfsph) w.timed(Stage::PressureSolve, [&] {                          //     DFSPH: the density solve of the
         m_horizon.resize(m_active.size());                                  //     active, each over its Δt_i
         for (std::size_t r = 0; r < m_active.size(); ++r) m_horizon[r] = commit_horizon(m_active[r], dt);
-        w.solve_pressure(dt, &m_horizon);
+        m_remaining.resize(f.size());
+        parallel_for(f.size(), [&](std::size_t j) { m_remaining[j] = m_state.active[j] ? Real(0) : time_to_update(j, dt); });
+        w.solve_pressure(dt, &m_horizon, &m_remaining);
         record_accelerations(m_state, f, m_active);                         // 13. dv_i/dt with a^p
         take_impulses(w);
     });
@@ -58,6 +61,10 @@ Real IndividualScheme::step(World& w, Real max_dt) {
     w.timed(Stage::Integrate, [&] { integrate(w, dt); });                  // 23–26. v, x from the last state
     w.set_active_count(m_active.size());
     return dt;                                                              // 27. t = t + Δt (World::step)
+}
+
+Real IndividualScheme::time_to_update(Index j, Real dt) const {
+    return std::max(m_state.t_last[j] + m_state.individual_dt[j] - m_clock_now, dt);
 }
 
 Real IndividualScheme::commit_horizon(Index i, Real dt) {

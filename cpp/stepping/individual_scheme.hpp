@@ -8,6 +8,12 @@
 // its last state (lines 23–26). With every particle forced active, the step is the
 // global scheme's, bit for bit (tests/test_individual.py).
 //
+// Under pressure_solver = dfsph (docs/pressure-solvers.md, "Individual steps under DFSPH") the
+// active particles' densities and both solves run over the active rows (sph/dfsph.hpp,
+// SolveRows), each row over its horizon (commit_horizon), with the sleeping particles a
+// moving boundary that answers by impulses (take_impulses); no density is extrapolated; the
+// particle is due at the system time nearest its due time, and its step only shrinks asleep.
+//
 // The scheme owns the per-particle state (IndividualState) and the persistent lists
 // of every particle's fluid neighbours (rows replaced in place for the active particles).
 #pragma once
@@ -41,6 +47,8 @@ class IndividualScheme : public SteppingScheme {
     /// the time to its next update, over which it holds the acceleration found (dt when forced).
     /// Here Δt_i rounded down to a whole number of steps dt (Δt_i becomes that).
     virtual Real commit_horizon(Index i, Real dt);
+    /// DFSPH: how long sleeping particle j still sleeps, from the step's start (at least dt).
+    virtual Real time_to_update(Index j, Real dt) const;
     /// A particle the guard put back on a wall (x_last, v_last already set there) restarts
     /// at t_next and is woken next step.
     virtual void restart(std::size_t i, Real t_next);
@@ -63,6 +71,8 @@ class IndividualScheme : public SteppingScheme {
 
     std::vector<Real> m_drho;      ///< dρ/dt of the active rows (line 11)
     std::vector<Real> m_horizon;   ///< DFSPH: the active rows' horizons
+    std::vector<Real> m_remaining; ///< DFSPH: the sleeping particles' times to their next update, (N,)
+    Real m_clock_now = 0;          ///< the step's start time
     std::vector<Real> m_scratch;   ///< limit_step_ratio's
     bool m_all_lists_valid = false;  ///< m_all_nbrs holds every particle's list
 };

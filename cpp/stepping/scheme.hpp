@@ -14,7 +14,8 @@
 //   7. RigidBodies     Eqs. 13–14, Bullet by the same Δt as the fluid
 //   8. Integrate       the fluid's Euler step, the non-penetration guard, the blow-up check
 // Under dfsph stage 3 also takes the DFSPH factors and the divergence solve, and stage 4 the
-// non-pressure accelerations only (sph/dfsph.hpp); the schemes that run it: constant and global.
+// non-pressure accelerations only (sph/dfsph.hpp); every scheme runs it, the individual ones
+// over their active particles (stepping/individual_scheme.hpp).
 // A scheme owns its per-particle state (reordered with the fluid) and its part of
 // the checkpoint.
 #pragma once

@@ -315,9 +315,10 @@ void World::compute_accelerations(const std::vector<Index>* rows, std::vector<Re
                                  /*with_pressure=*/!m_dfsph);
 }
 
-void World::solve_pressure(Real dt, const std::vector<Real>* horizons) {
+void World::solve_pressure(Real dt, const std::vector<Real>* horizons, const std::vector<Real>* remaining) {
     if (!m_dfsph) return;
-    m_report.density_solve = m_dfsph->solve_density(m_fluid, m_boundary, m_fluid_nbrs, m_boundary_nbrs, dt, horizons);
+    m_report.density_solve =
+        m_dfsph->solve_density(m_fluid, m_boundary, m_fluid_nbrs, m_boundary_nbrs, dt, horizons, remaining);
     if (m_bodies) m_bodies->add_pressure_forces(m_fluid, m_boundary, m_fluid.p, kDfsphBodyFactor);
 }
 

@@ -132,8 +132,9 @@ class World {
     void wake_near_bodies(std::vector<Real>& individual_dt) const;
     /// 6. pressure_solver = dfsph: the density solve for the step dt, its pressure acceleration
     ///    added to a, and both solves' pressure forces added to the bodies' (no-op under wcsph)
-    ///    `horizons`: each row's Δt_i under the individual schemes (null: dt for every particle)
-    void solve_pressure(Real dt, const std::vector<Real>* horizons = nullptr);
+    ///    `horizons`: each row's Δt_i under the individual schemes (null: dt for every particle),
+    ///    `remaining`: each sleeping particle's time to its next update
+    void solve_pressure(Real dt, const std::vector<Real>* horizons = nullptr, const std::vector<Real>* remaining = nullptr);
     /// 7. Eqs. 13–14, Bullet by dt, body particles follow (no-op without bodies)
     void advance_bodies(Real dt);
     /// 8. For every particle: move(i) (the scheme's Euler step), then the non-penetration
