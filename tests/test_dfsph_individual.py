@@ -58,9 +58,11 @@ def test_active_set_step_matches_the_dense_reference(scheme, stopping):
     """The second step, in which some particles sleep, against dfsph_active_step: the active
     rows' densities and both pressures, the iteration counts, and every particle's velocity
     after the step (the sleeping ones' through the impulses). Catches sleeping particles that
-    do not respond (a near-singular row: one particle woken alone got 1.2 MPa), that respond
-    without receiving the impulse, that push with a held divergence pressure, a horizon other
-    than the particle's own, or neighbours' v* without their held acceleration."""
+    do not answer (a near-singular row: one particle woken alone got 1.2 MPa), that answer
+    with the full push instead of its change over their remaining sleep (the tank at rest
+    rang), that answer without receiving the impulse, that push with a held divergence
+    pressure, a horizon other than the particle's own, or neighbours' v* without their held
+    acceleration."""
     x, v, xb = cloud()
     its = dict(dfsph_min_iterations=9, dfsph_max_iterations=9, dfsph_min_iterations_v=5, dfsph_max_iterations_v=5)
     kw = dict(iterations=(9, 9), iterations_v=(5, 5))

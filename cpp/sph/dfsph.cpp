@@ -188,12 +188,18 @@ void DfsphSolver::sleeping_diagonal(const NeighborList& fluid_nbrs) {
     if (!m_rows.rows) return;
     const std::vector<std::uint8_t>& active = *m_rows.active;
     // A sleeping j answers π_i by the impulse T_j m π_i ∇W_ij, Δv_j / h_i over row i's step:
-    // its part of the diagonal is m² |∇W_ij|² T_j / h_i (1 in compute_factors' sum)
+    // its part of the diagonal is m² |∇W_ij|² T_j / h_i (1 in compute_factors' sum), and the
+    // iterations read its m_ap through ∇W_ij / h_i (row_grad: no branch in their pair loop)
+    m_row_grad.resize(m_grad.size());
     parallel_for(m_count, [&](std::size_t r) {
         Real extra = 0;
         for (Index e = fluid_nbrs.begin(r); e < fluid_nbrs.end(r); ++e) {
             const Index j = fluid_nbrs.indices[e];
-            if (active[j]) continue;
+            if (active[j]) {
+                m_row_grad[e] = m_grad[e];
+                continue;
+            }
+            m_row_grad[e] = m_grad[e] / m_step[r];
             const Real remaining = m_remaining ? (*m_remaining)[j] : Real(1);
             extra += (remaining / m_step[r] - 1) * m_grad[e].squaredNorm();
         }
@@ -213,17 +219,14 @@ SolveReport DfsphSolver::iterate(const NeighborList& fluid_nbrs, Real tolerance,
     const std::vector<std::uint8_t>* active = m_rows.active;
     const Real sleeping = m_rows.rows ? ordered_sum(n, [&](std::size_t j) { return (*active)[j] ? Real(0) : last_error[j]; })
                                       : Real(0);
+    const std::vector<Vec3>& row_grad = m_rows.rows ? m_row_grad : m_grad;
     while (static_cast<int>(report.iterations) < max_iterations) {
         pressure_accelerations(fluid_nbrs);
         parallel_for_dynamic(m_count, 512, [&](std::size_t r) {
             const Index i = particle(r);
-            Real sum = 0, sleeping_sum = 0;  // a sleeping j's m_ap is an impulse: over row r's step, Δv_j / h_r
-            for (Index e = fluid_nbrs.begin(r); e < fluid_nbrs.end(r); ++e) {
-                const Index j = fluid_nbrs.indices[e];
-                if (!active || (*active)[j]) sum += m_ap[j].dot(m_grad[e]);
-                else sleeping_sum += m_ap[j].dot(m_grad[e]);
-            }
-            if (active) sum += sleeping_sum / m_step[r];
+            Real sum = 0;  // a sleeping j's m_ap is an impulse, Δv_j / h_r over row r's step: in row_grad
+            for (Index e = fluid_nbrs.begin(r); e < fluid_nbrs.end(r); ++e)
+                sum += m_ap[fluid_nbrs.indices[e]].dot(row_grad[e]);
             const Real a_pi = m_tau[r] * (m_ap[i].dot(m_d[r]) - m_mass * sum);  // (A π)_i
             const Real residual = m_source[r] - a_pi;                          // > 0: expansion predicted
             // The error of the complementarity the solve asks for: a particle under pressure

@@ -67,14 +67,17 @@ struct SolveReport {
 /// it holds the acceleration found now until it is next active. The sleeping particles
 /// are a moving boundary at their extrapolated state: they move with their held v and a
 /// (their displacement enters ρ*), keep their last pressure in the density solve and none in
-/// the divergence solve (that impulse acted once, at their update). They respond to the
-/// active particles' pressure as the active ones do to each other's — the pair's term
-/// −m π_i ∇W_ji — but as an impulse at t (the active i's over its horizon, Δt_i m π_i ∇W_ij),
-/// which the scheme adds to their held motion (sleeping_impulses): the pair conserves momentum,
-/// and the solve's diagonal keeps every neighbour's m² |∇W_ij|². Without the response a
-/// particle active among sleeping ones can hardly change its own density (in the bulk
-/// Σ_j ∇W_ij ≈ 0): SPHERIC at 8K under individual-binned measured p = 1.2 MPa and 34 m/s
-/// on one particle woken alone by the guard.
+/// the divergence solve (that impulse acted once, at their update). They answer: a sleeping j
+/// holds, in its acceleration, the push of an active neighbour i's pressure as it was at j's
+/// update; when π_i changes from π0_i (the warm start), j receives the change over the time T_j
+/// it still sleeps as an impulse at t, T_j m (π_i − π0_i) ∇W_ij (in the divergence solve, whose
+/// impulse acts once, m π_i ∇W_ij), which the scheme adds to its held motion (sleeping_impulses).
+/// The solve counts the answer (row i sees Δv_j / h_i over its step; the diagonal keeps
+/// m² |∇W_ij|² T_j / h_i), and the pair conserves momentum. Without an answer a particle active
+/// among sleeping ones can hardly change its own density (in the bulk Σ_j ∇W_ij ≈ 0): SPHERIC at
+/// 8K under individual-binned measured p = 1.2 MPa and 34 m/s on one particle woken alone by the
+/// guard. With the full push as the answer (counted twice: held and again) the tank at rest rang,
+/// its kinetic energy 10× global's.
 struct SolveRows {
     const std::vector<Index>* rows = nullptr;           ///< the active particles; null: all
     const std::vector<std::uint8_t>* active = nullptr;  ///< per particle, 1 when active; null: all
@@ -166,6 +169,7 @@ class DfsphSolver {
     std::vector<Real> m_tau;      ///< τ of the solve, per row
     std::vector<Real> m_step;     ///< h_r of the solve (τ = h_r²), per row
     std::vector<Real> m_diag_sleeping;  ///< the sleeping neighbours' change to −A_rr/τ, per row
+    std::vector<Vec3> m_row_grad;  ///< ∇W_ij, over h_r for a sleeping j: the iterations' row sums, per pair
     std::vector<Real> m_pi0;      ///< π_i at the solve's start, what the sleeping neighbours hold, (N,)
     const std::vector<Real>* m_remaining = nullptr;  ///< the density solve's sleeping times to update
     std::vector<std::uint8_t> m_sparse;  ///< fewer than 20 fluid neighbours: out of the divergence solve, per row

@@ -117,6 +117,11 @@ void dfsph_viscous_bound_replaces_the_acoustic_cap() {
     p.pressure_solver = PressureSolver::Dfsph;
     CHECK_REL(capped_condition_dt(p, 0.0, 0.0), 1.0 / 600, 1e-14);        // dfsph: the viscous bound
     CHECK_REL(capped_condition_dt(p, 16.0, 0.0), 0.4 * 0.04 / 16, 1e-15); // the flow's, when smaller
+    // Away from the walls (the individual schemes' particles without boundary neighbours) the
+    // friction does not act: α alone, 0.25·0.04/(0.05·20) = 0.01 s, capped by dt_max
+    CHECK_REL(viscous_dt(p, /*at_boundary=*/false), 0.01, 1e-14);
+    CHECK_REL(capped_condition_dt(p, 0.0, 0.0, /*at_boundary=*/false), 5e-3, 1e-15);
+    CHECK_REL(capped_condition_dt(p, 0.0, 0.0, /*at_boundary=*/true), 1.0 / 600, 1e-14);
     p.lambda_nu = 0;
     CHECK_REL(capped_condition_dt(p, 0.0, 0.0), 5e-3, 1e-15);             // off: dt_max
 }
