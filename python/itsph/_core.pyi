@@ -240,7 +240,7 @@ class SimParams:
     @property
     def lambda_nu(self) -> float:
         """
-        dfsph: viscous factor λ_ν, Δt ≤ λ_ν h/(c max(viscosity, boundary_friction)): the explicit viscosity and wall friction scale with c, which no longer bounds the step [-]
+        dfsph: viscous factor λ_ν, Δt ≤ λ_ν h/(c max(viscosity, boundary_friction)): the explicit viscosity and wall friction scale with c, which no longer bounds the step; under the individual schemes the friction's bound holds only for the particles with boundary neighbours [-]
         """
     @lambda_nu.setter
     def lambda_nu(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -280,7 +280,7 @@ class SimParams:
     @property
     def pressure_solver(self) -> str:
         """
-        wcsph (p from ρ by the Tait equation, c bounds the step: lambda_c) or dfsph (divergence-free SPH, Bender & Koschier 2017: p solved by relaxed Jacobi iterations so that Dρ/Dt = 0 and ρ = ρ0; the step is bound by the flow alone, lambda_c unused; c only scales the viscosity and friction); dfsph needs summation density and the constant or global scheme, and mirrors p_i at every boundary; setting it to dfsph sets density_model, density_diffusion, initial_pressure and wall_pressure to their defaults and lambda_v to 0.2
+        wcsph (p from ρ by the Tait equation, c bounds the step: lambda_c) or dfsph (divergence-free SPH, Bender & Koschier 2017: p solved by relaxed Jacobi iterations so that Dρ/Dt = 0 and ρ = ρ0; the step is bound by the flow alone, lambda_c unused; c only scales the viscosity and friction); dfsph needs summation density and mirrors p_i at every boundary; setting it to dfsph sets density_model, density_diffusion, initial_pressure and wall_pressure to their defaults, lambda_v to 0.2 and lambda_f to 0.25 under every scheme, and step_ratio to 2
         """
     @pressure_solver.setter
     def pressure_solver(self, arg1: str) -> None:
@@ -321,6 +321,14 @@ class SimParams:
         """
     @speed_of_sound.setter
     def speed_of_sound(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def step_ratio(self) -> float:
+        """
+        individual schemes: no particle's step more than this times a neighbour's (Saitoh & Makino 2009), over its own list and the active particles' fresh lists, so that a sleeping particle whose neighbour's step dropped wakes at the next step; setting pressure_solver to dfsph sets it to 2 [-]
+        """
+    @step_ratio.setter
+    def step_ratio(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def support(self) -> float:
