@@ -92,7 +92,7 @@ void DfsphSolver::compute_factors(FluidState& fluid, const BoundarySet& boundary
 }
 
 void DfsphSolver::find_touched(const NeighborList& fluid_nbrs, std::size_t n) {
-    m_touched.clear(), m_touch_row.clear(), m_touch_entry.clear(), m_impulse.clear();
+    m_touched.clear(), m_touch_row.clear(), m_touch_entry.clear();
     m_touch_offsets.assign(1, 0);
     if (!m_rows.rows) return;
     const std::vector<std::uint8_t>& active = *m_rows.active;
@@ -140,11 +140,6 @@ Vec3 DfsphSolver::response(std::size_t t) const {
         sum += (m_pi[i] - m_pi0[i]) * m_grad[m_touch_entry[k]];  // −Δπ_i ∇W_ji = Δπ_i ∇W_ij
     }
     return (m_remaining ? (*m_remaining)[m_touched[t]] : Real(1)) * (m_mass * sum);
-}
-
-void DfsphSolver::compute_impulses() {
-    m_impulse.resize(m_touched.size());
-    parallel_for(m_touched.size(), [&](std::size_t t) { m_impulse[t] = m_ap[m_touched[t]]; });
 }
 
 template <class Velocity>
@@ -208,18 +203,19 @@ void DfsphSolver::sleeping_diagonal(const NeighborList& fluid_nbrs) {
 }
 
 SolveReport DfsphSolver::iterate(const NeighborList& fluid_nbrs, Real tolerance, int min_iterations,
-                                 int max_iterations, std::vector<Real>& last_error, const std::vector<std::uint8_t>* fixed) {
+                                 int max_iterations, std::vector<Real>& last_error, const std::vector<Vec3>& row_grad,
+                                 const std::vector<std::uint8_t>* fixed) {
     SolveReport report;
     Real average = 0;
     // The stopping rule averages over the fluid, as under the global schemes: a sleeping particle
     // counts with the error its last solve left it at (counting it as 0 would loosen the
-    // tolerance by the sleeping fraction; leaving it out tightens it: the active rows are the
-    // hard ones, and SPHERIC at 15K took 2.1x the global scheme's iterations per step).
+    // tolerance by the sleeping fraction, leaving it out tighten it). For consistency with the
+    // global scheme, not for speed: SPHERIC at 15K took 4.36 density iterations a step with it,
+    // 4.24 averaging over the active rows only, 2.12 under global.
     const std::size_t n = last_error.size();
     const std::vector<std::uint8_t>* active = m_rows.active;
     const Real sleeping = m_rows.rows ? ordered_sum(n, [&](std::size_t j) { return (*active)[j] ? Real(0) : last_error[j]; })
                                       : Real(0);
-    const std::vector<Vec3>& row_grad = m_rows.rows ? m_row_grad : m_grad;
     while (static_cast<int>(report.iterations) < max_iterations) {
         pressure_accelerations(fluid_nbrs);
         parallel_for_dynamic(m_count, 512, [&](std::size_t r) {
@@ -270,18 +266,16 @@ SolveReport DfsphSolver::solve_divergence(FluidState& fluid, const BoundarySet& 
         m_pi0[i] = 0;
         m_pi[i] = m_sparse[r] ? Real(0) : m_pv[i] / m_rho2[r];  // warm start
     });
-    m_remaining = nullptr;  // an impulse that acts once, in full
-    sleeping_diagonal(fluid_nbrs);
+    m_remaining = nullptr;  // an impulse that acts once, in full: T = h = 1, no change to the diagonal
     const Real tolerance = m_params.dfsph_max_error_v / 100 * m_rest_density / dt;
     SolveReport report = iterate(fluid_nbrs, tolerance, m_params.dfsph_min_iterations_v,
-                                 m_params.dfsph_max_iterations_v, m_error_v, &m_sparse);
+                                 m_params.dfsph_max_iterations_v, m_error_v, m_grad, &m_sparse);
     report.error *= dt;  // per Δt
     parallel_for(m_count, [&](std::size_t r) {
         const Index i = particle(r);
         fluid.v[i] += m_ap[i];  // Δt a^p with P = p Δt
         m_pv[i] = m_pi[i] * m_rho2[r];
     });
-    compute_impulses();
     return report;
 }
 
@@ -308,14 +302,14 @@ SolveReport DfsphSolver::solve_density(FluidState& fluid, const BoundarySet& bou
     sleeping_diagonal(fluid_nbrs);
     const Real tolerance = m_params.dfsph_max_error / 100 * m_rest_density;
     const SolveReport report =
-        iterate(fluid_nbrs, tolerance, m_params.dfsph_min_iterations, m_params.dfsph_max_iterations, m_error_p);
+        iterate(fluid_nbrs, tolerance, m_params.dfsph_min_iterations, m_params.dfsph_max_iterations, m_error_p,
+                m_rows.rows ? m_row_grad : m_grad);
     parallel_for(m_count, [&](std::size_t r) {
         const Index i = particle(r);
         fluid.a[i] += m_ap[i];
         m_p[i] = m_pi[i] * m_rho2[r];
         fluid.p[i] = m_p[i] + m_pv[i] / horizon(r, dt);  // the pressure that acts over the horizon: both solves'
     });
-    compute_impulses();
     m_horizon = nullptr, m_remaining = nullptr;
     return report;
 }

@@ -106,10 +106,11 @@ class DfsphSolver {
                               const NeighborList& boundary_nbrs, Real dt, const std::vector<Real>* horizon = nullptr,
                               const std::vector<Real>* remaining = nullptr);
 
-    /// After a solve with sleeping particles: those next to an active one, and the impulse Δv
-    /// [m/s] of the active particles' pressure on each, to be added to their held motion.
+    /// After a solve with sleeping particles: those next to an active one; the impulse Δv [m/s]
+    /// of the active particles' pressure on sleeping particle j, to be added to its held motion,
+    /// is sleeping_impulse(j) (its m_ap).
     const std::vector<Index>& sleeping_touched() const { return m_touched; }
-    const std::vector<Vec3>& sleeping_impulses() const { return m_impulse; }
+    const Vec3& sleeping_impulse(Index j) const { return m_ap[j]; }
 
     /// The warm starts: last density-solve pressure p [Pa] and divergence-solve P [Pa s], (N,).
     const std::vector<Real>& pressure() const { return m_p; }
@@ -130,8 +131,11 @@ class DfsphSolver {
     /// Relaxed Jacobi on (A π) = s with τ_r = m_tau[r]; returns the report; π in m_pi, a^p in m_ap.
     /// Rows flagged in `fixed` stay at π = 0 (they feel their neighbours' pressure, have none).
     /// `last_error`: each particle's error when last solved (N,), the sleeping ones' in the average.
+    /// `row_grad`: the ∇W_ij the rows' sums read a neighbour's m_ap through (m_row_grad under the
+    /// density solve with sleeping neighbours, m_grad otherwise).
     SolveReport iterate(const NeighborList& fluid_nbrs, Real tolerance, int min_iterations, int max_iterations,
-                        std::vector<Real>& last_error, const std::vector<std::uint8_t>* fixed = nullptr);
+                        std::vector<Real>& last_error, const std::vector<Vec3>& row_grad,
+                        const std::vector<std::uint8_t>* fixed = nullptr);
     /// a^p of every row from m_pi (the sleeping particles' a^p stays 0).
     void pressure_accelerations(const NeighborList& fluid_nbrs);
     /// Dρ_i/Dt of every row from the velocities velocity(r, j) of the fluid and the boundary's.
@@ -146,9 +150,8 @@ class DfsphSolver {
     /// The impulse on touched sleeping particle t: T_t m Σ_i (π_i − π0_i) ∇W_ij over its active
     /// neighbours i (T: its remaining time, 1 in the divergence solve).
     Vec3 response(std::size_t t) const;
-    /// The impulses of the solve just made on the sleeping particles (their m_ap).
-    void compute_impulses();
-    /// The sleeping neighbours' part of each row's diagonal (m_diag counts each with 1).
+    /// The density solve: the sleeping neighbours' part of each row's diagonal (m_diag counts
+    /// each with 1) and m_row_grad (the divergence solve, T = h = 1, needs neither).
     void sleeping_diagonal(const NeighborList& fluid_nbrs);
 
     Real m_mass;         ///< m [kg]
@@ -182,7 +185,6 @@ class DfsphSolver {
     std::vector<Index> m_touch_row;      ///< the row of each pair
     std::vector<Index> m_touch_entry;    ///< the entry (into the fluid lists) of each pair
     std::vector<Index> m_touch_slot;     ///< per particle: its slot in m_touched, or kNone (N,)
-    std::vector<Vec3> m_impulse;         ///< Δv of each touched particle from the last solve
     // State (warm starts and errors; reordered, checkpointed), in for_each_state
     std::vector<Real> m_p;        ///< p of the last density solve [Pa], (N,)
     std::vector<Real> m_pv;       ///< P of the last divergence solve [Pa s], (N,)

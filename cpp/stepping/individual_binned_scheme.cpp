@@ -34,7 +34,7 @@ Real IndividualBinnedScheme::commit_horizon(Index i, Real dt) {
     return m_force_all ? dt : static_cast<Real>(m_bins.due_tick[i] - m_tick) * tick_seconds();  // to its next update
 }
 
-Real IndividualBinnedScheme::time_to_update(Index j, Real) const {
+Real IndividualBinnedScheme::time_to_update(Index j, Real, Real) const {
     return static_cast<Real>(m_bins.due_tick[j] - m_tick) * tick_seconds();
 }
 

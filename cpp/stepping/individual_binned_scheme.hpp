@@ -30,7 +30,7 @@ class IndividualBinnedScheme : public IndividualScheme {
     Real system_step(World& world, Real max_dt) override;  // lines 17–18 with bins
     void restart(std::size_t i, Real t_next) override;
     Real commit_horizon(Index i, Real dt) override;        // to the due tick
-    Real time_to_update(Index j, Real dt) const override;  // to the due tick
+    Real time_to_update(Index j, Real t, Real dt) const override;  // to the due tick
 
    private:
     Real tick_seconds() const { return std::ldexp(m_dt_max, -kTickBits); }  ///< one tick [s]

@@ -19,7 +19,6 @@ Real IndividualScheme::step(World& w, Real max_dt) {
     const Real t = w.time();
     const bool dfsph = w.dfsph() != nullptr;
     const bool rates = !w.density_is_state() && !dfsph;  // line 11: WCSPH's summation density sleeps on dρ/dt
-    m_clock_now = t;
     Real dt = 0;
     w.timed(Stage::Grid, [&] {
         w.build_grid();                                                     //    (reorders m_state when due)
@@ -52,7 +51,7 @@ Real IndividualScheme::step(World& w, Real max_dt) {
         m_horizon.resize(m_active.size());                                  //     active, each over its Δt_i
         for (std::size_t r = 0; r < m_active.size(); ++r) m_horizon[r] = commit_horizon(m_active[r], dt);
         m_remaining.resize(f.size());
-        parallel_for(f.size(), [&](std::size_t j) { m_remaining[j] = m_state.active[j] ? Real(0) : time_to_update(j, dt); });
+        parallel_for(f.size(), [&](std::size_t j) { m_remaining[j] = m_state.active[j] ? Real(0) : time_to_update(j, t, dt); });
         w.solve_pressure(dt, &m_horizon, &m_remaining);
         record_accelerations(m_state, f, m_active);                         // 13. dv_i/dt with a^p
         take_impulses(w);
@@ -63,8 +62,8 @@ Real IndividualScheme::step(World& w, Real max_dt) {
     return dt;                                                              // 27. t = t + Δt (World::step)
 }
 
-Real IndividualScheme::time_to_update(Index j, Real dt) const {
-    return std::max(m_state.t_last[j] + m_state.individual_dt[j] - m_clock_now, dt);
+Real IndividualScheme::time_to_update(Index j, Real t, Real dt) const {
+    return std::max(m_state.t_last[j] + m_state.individual_dt[j] - t, dt);
 }
 
 Real IndividualScheme::commit_horizon(Index i, Real dt) {
@@ -78,16 +77,17 @@ Real IndividualScheme::commit_horizon(Index i, Real dt) {
 void IndividualScheme::take_impulses(World& w) {
     const DfsphSolver& solver = *w.dfsph();
     const std::vector<Index>& touched = solver.sleeping_touched();
-    const std::vector<Vec3>& dv = solver.sleeping_impulses();
+
     FluidState& f = w.fluid();
     const Real t = w.time();
     // An impulse at t on a sleeping particle, in its held motion: v_last + Δv, and x_last moved
     // back by (t − t_last) Δv, so that lines 25–26 give v + Δv and x + (t' − t) Δv from here on.
     parallel_for(touched.size(), [&](std::size_t k) {
         const Index j = touched[k];
-        f.v[j] += dv[k];
-        m_state.v_last[j] += dv[k];
-        m_state.x_last[j] -= (t - m_state.t_last[j]) * dv[k];
+        const Vec3 dv = solver.sleeping_impulse(j);
+        f.v[j] += dv;
+        m_state.v_last[j] += dv;
+        m_state.x_last[j] -= (t - m_state.t_last[j]) * dv;
     });
 }
 

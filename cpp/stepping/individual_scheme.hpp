@@ -47,8 +47,8 @@ class IndividualScheme : public SteppingScheme {
     /// the time to its next update, over which it holds the acceleration found (dt when forced).
     /// Here Δt_i rounded down to a whole number of steps dt (Δt_i becomes that).
     virtual Real commit_horizon(Index i, Real dt);
-    /// DFSPH: how long sleeping particle j still sleeps, from the step's start (at least dt).
-    virtual Real time_to_update(Index j, Real dt) const;
+    /// DFSPH: how long sleeping particle j still sleeps, from the step's start t (at least dt).
+    virtual Real time_to_update(Index j, Real t, Real dt) const;
     /// A particle the guard put back on a wall (x_last, v_last already set there) restarts
     /// at t_next and is woken next step.
     virtual void restart(std::size_t i, Real t_next);
@@ -72,7 +72,6 @@ class IndividualScheme : public SteppingScheme {
     std::vector<Real> m_drho;      ///< dρ/dt of the active rows (line 11)
     std::vector<Real> m_horizon;   ///< DFSPH: the active rows' horizons
     std::vector<Real> m_remaining; ///< DFSPH: the sleeping particles' times to their next update, (N,)
-    Real m_clock_now = 0;          ///< the step's start time
     std::vector<Real> m_scratch;   ///< limit_step_ratio's
     bool m_all_lists_valid = false;  ///< m_all_nbrs holds every particle's list
 };
