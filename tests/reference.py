@@ -442,9 +442,12 @@ def dfsph_operator(x, xb, psi, mass, h, kb=2.0):
     return M.reshape(3 * n, n), K.reshape(n, 3 * n)
 
 
-def dfsph_jacobi(A, source, pi, tolerance, min_iterations, max_iterations, omega=0.5, fixed=None, others=None):
+def dfsph_jacobi(A, source, pi, tolerance, min_iterations, max_iterations, omega=0.5, fixed=None, others=None,
+                 chebyshev=0.0):
     """Projected, relaxed Jacobi on A pi = source with pi >= 0: pi_i <- max(pi_i + omega r_i / A_ii, 0),
-    r = source - A pi. The error of an iteration is the average over the particles of |r_i| where
+    r = source - A pi; with chebyshev = rho > 0, from the third iteration on (k >= 2, counted from 0) the
+    Jacobi value J is weighted with the iterate one back, pi <- max(w_k (J - pi_prev) + pi_prev, 0),
+    w_2 = 2 / (2 - rho^2), w_k+1 = 4 / (4 - rho^2 w_k) (Wang 2015). The error of an iteration is the average over the particles of |r_i| where
     pi_i > 0 and max(-r_i, 0) where pi_i = 0 (before its update); it stops when that is at most
     `tolerance` after at least min_iterations, or after max_iterations. Rows in `fixed` (bool) stay
     at pi = 0 with no error. With others = (sum, count) the average is (sum of the rows' errors +
@@ -454,11 +457,16 @@ def dfsph_jacobi(A, source, pi, tolerance, min_iterations, max_iterations, omega
     pi = np.where(fixed, 0.0, np.array(pi, float))
     diag = np.where(fixed, 0.0, np.diag(A))
     it, err, rows = 0, 0.0, np.zeros(len(source))
+    weight, previous = 1.0, pi
     while it < max_iterations:
         r = source - A @ pi
         rows = np.where(fixed, 0.0, np.where(pi > 0, np.abs(r), np.maximum(-r, 0.0)))
         err = np.mean(rows) if others is None else (rows.sum() + others[0]) / others[1]
-        pi = np.where(diag < 0, np.maximum(pi + omega * r / np.where(diag < 0, diag, 1.0), 0.0), 0.0)
+        jacobi = np.where(diag < 0, np.maximum(pi + omega * r / np.where(diag < 0, diag, 1.0), 0.0), 0.0)
+        if chebyshev > 0 and it >= 2:
+            weight = 2 / (2 - chebyshev**2) if it == 2 else 4 / (4 - chebyshev**2 * weight)
+            jacobi = np.where(fixed, 0.0, np.maximum(weight * (jacobi - previous) + previous, 0.0))
+        previous, pi = pi, jacobi
         it += 1
         if it >= min_iterations and err <= tolerance:
             break
@@ -466,13 +474,14 @@ def dfsph_jacobi(A, source, pi, tolerance, min_iterations, max_iterations, omega
 
 
 def dfsph_step(x, v, xb, psi, mass, h, dt, a_np, p_warm, pv_warm, rho0=1000.0, max_error=0.05, max_error_v=0.1,
-               iterations=(2, 100), iterations_v=(1, 100), dt_tolerance=None):
+               iterations=(2, 100), iterations_v=(1, 100), dt_tolerance=None, chebyshev=0.0):
     """One DFSPH step (Bender & Koschier 2017) with static boundaries, for fluid at x, v:
     the divergence solve on v (P = p dt, tau = 1, source -Drho/Dt; particles with fewer than 20
     fluid neighbours besides themselves held at P = 0), v* = v + dt a_np, the density solve (tau = dt^2,
     source rho0 - rho*, rho* = rho + dt Drho/Dt(v*)), v' = v* + dt a^p, x' = x + dt v'.
     pi = p / rho^2 throughout; a_np may be a function of the velocities after the divergence
     solve (the viscosity's). The divergence tolerance is max_error_v % of rho0 per dt_tolerance.
+    chebyshev: the density solve's rho (dfsph_jacobi; the divergence solve is plain Jacobi).
     Returns dict(x, v, p, pv, rho, iterations_v, iterations)."""
     vb = np.zeros_like(xb)
     rho = density(x, xb, psi, mass, h)
@@ -495,7 +504,7 @@ def dfsph_step(x, v, xb, psi, mass, h, dt, a_np, p_warm, pv_warm, rho0=1000.0, m
     vstar = v + dt * (a_np(v) if callable(a_np) else a_np)
     rho_star = rho + dt * density_rate(x, vstar, xb, vb, psi, mass, h)
     pi, out["iterations"], _ = dfsph_jacobi(-dt * dt * (K @ M), rho0 - rho_star, p_warm / rho2,
-                                            max_error / 100 * rho0, *iterations)
+                                            max_error / 100 * rho0, *iterations, chebyshev=chebyshev)
     out["v"] = vstar - dt * (M @ pi).reshape(-1, 3)
     out["x"] = x + dt * out["v"]
     out["p"] = pi * rho2
@@ -504,7 +513,7 @@ def dfsph_step(x, v, xb, psi, mass, h, dt, a_np, p_warm, pv_warm, rho0=1000.0, m
 
 def dfsph_active_step(x, v, a_held, active, horizon, remaining, rho_held, xb, psi, mass, h, dt, a_np, p_warm,
                       pv_warm, error, error_v, rho0=1000.0, max_error=0.05, max_error_v=0.1, iterations=(2, 100),
-                      iterations_v=(1, 100), dt_tolerance=None):
+                      iterations_v=(1, 100), dt_tolerance=None, chebyshev=0.0):
     """One step of an individual scheme under DFSPH (sph/dfsph.hpp, SolveRows), densely: the
     particles in `active` (bool, N) are solved, each row i over its horizon[i]; the others sleep
     with their held acceleration a_held and density rho_held, each for remaining[j] more.
@@ -558,7 +567,7 @@ def dfsph_active_step(x, v, a_held, active, horizon, remaining, rho_held, xb, ps
     const = np.einsum("ijk,jk->i", K_AA, held) + np.einsum("ijk,jk->i", K_AS, np.einsum("jkl,l->jk", TM_SA, pi0)) / hA
     source = rho0 - (rho + hA * rate) - tau * const
     pi, out["iterations"], _, rows = dfsph_jacobi(-tau[:, None] * KM, source, pi0, max_error / 100 * rho0,
-                                                  *iterations, others=(np.sum(error[S]), n))
+                                                  *iterations, others=(np.sum(error[S]), n), chebyshev=chebyshev)
     out["error"] = np.array(error, float)
     out["error"][A] = rows
     v2 = v1.copy()

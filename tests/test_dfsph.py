@@ -44,15 +44,18 @@ def in_start_order(w, a):
 
 @pytest.mark.parametrize("seed", [0, 1])
 @pytest.mark.parametrize("stopping", ["fixed", "tolerance"])
-def test_two_steps_match_the_dense_reference(seed, stopping):
+@pytest.mark.parametrize("chebyshev", [0.0, 0.9])
+def test_two_steps_match_the_dense_reference(seed, stopping, chebyshev):
     """Two steps (the second warm-started from the first) against dfsph_step: positions,
-    velocities, both solves' pressures and the iteration counts."""
+    velocities, both solves' pressures and the iteration counts, with plain relaxed Jacobi and
+    with Chebyshev's weights (a weight off by one iteration, or taken from the wrong iterate,
+    moves the pressures and the counts)."""
     x, v, xb = cloud(seed)
     dt = 2e-3
     its = dict(dfsph_min_iterations=12, dfsph_max_iterations=12, dfsph_min_iterations_v=7, dfsph_max_iterations_v=7)
     if stopping == "tolerance":  # a tight tolerance: several iterations, decided by the error
         its = dict(dfsph_max_error=0.002, dfsph_max_error_v=0.02)
-    w = _core.World(params(**its), DOMAIN, x, v, xb)
+    w = _core.World(params(dfsph_chebyshev=chebyshev, **its), DOMAIN, x, v, xb)
     mass = w.mass
     assert mass == pytest.approx(ref.lattice_mass(1000.0, H, 2 * R), rel=1e-12)
     psi = ref.boundary_psi(np.asarray(w.boundary_volumes), 1000.0)
@@ -63,6 +66,7 @@ def test_two_steps_match_the_dense_reference(seed, stopping):
         kw = dict(iterations=(12, 12), iterations_v=(7, 7))
     else:
         kw = dict(max_error=0.002, max_error_v=0.02)
+    kw["chebyshev"] = chebyshev
     X, V = x, v
     for step in range(2):
         out = ref.dfsph_step(X, V, xb_engine, psi, mass, H, dt, G, p, pv, dt_tolerance=dt, **kw)
@@ -120,7 +124,7 @@ def test_viscosity_and_friction_are_taken_after_the_divergence_solve():
                 + ref.friction_acceleration(x, vel, rho, xb_e, np.zeros_like(xb_e), psi, H, c, sigma))
 
     out = ref.dfsph_step(x, v, xb_e, psi, m, H, 2e-3, a_np, np.zeros(len(x)), np.zeros(len(x)),
-                         iterations=(6, 6), iterations_v=(4, 4))
+                         iterations=(6, 6), iterations_v=(4, 4), chebyshev=w.params.dfsph_chebyshev)
     w.step()
     assert np.abs(in_start_order(w, w.velocities) - out["v"]).max() < 1e-9 * np.abs(out["v"]).max()
 
@@ -165,3 +169,26 @@ def test_naming_dfsph_brings_its_settings_and_explicit_ones_win():
     assert make_params(pressure_solver="wcsph", density_model="continuity").density_model == "continuity"
     with pytest.raises(ValueError, match="pressure_solver must be 'wcsph' or 'dfsph', got 'iisph'"):
         make_params(pressure_solver="iisph")
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_chebyshev_weights_reach_the_tolerance_in_fewer_iterations(seed):
+    """At a tight tolerance, Chebyshev's weights (ρ 0.9, the default) stop the density solve in at
+    most 0.7 of plain relaxed Jacobi's iterations (measured on these clouds: 0.42–0.59), with the
+    density error within the tolerance and at the same solution: the pressures' mean deviation
+    from the converged one (1e-7 %) is below 1% of their mean (measured 0.03–0.5%; plain Jacobi
+    stops at 0.2–0.6%). Catches weights that do not accelerate (reset each iteration, or applied
+    to the wrong iterate) and weights that overshoot: started from the second iteration instead of
+    the third, they stopped 3.5–5.7% away."""
+    tol = 0.0005
+    runs = {}
+    for chebyshev, tolerance in ((0.0, 1e-7), (0.0, tol), (0.9, tol)):
+        x, v, xb = cloud(seed)
+        w = _core.World(params(dfsph_chebyshev=chebyshev, dfsph_max_error=tolerance, dfsph_max_iterations=20000),
+                        DOMAIN, x, v, xb)
+        w.step()
+        assert w.last_report["density_error"] <= tolerance
+        runs[chebyshev, tolerance] = (w.last_report["density_iterations"], in_start_order(w, w.dfsph_pressures))
+    (plain, _), (fast, p_fast), (_, p_exact) = runs[0.0, tol], runs[0.9, tol], runs[0.0, 1e-7]
+    assert fast <= 0.7 * plain
+    assert np.abs(p_fast - p_exact).mean() < 0.01 * p_exact.mean()

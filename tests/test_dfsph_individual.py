@@ -87,7 +87,7 @@ def test_active_set_step_matches_the_dense_reference(scheme, stopping):
                                     horizon, horizon, before["densities"], xb_e, psi, mass, H, dt,
                                     np.tile(G, (len(x), 1)),
                                     before["dfsph_pressures"], before["dfsph_divergence_pressures"], error, error_v,
-                                    dt_tolerance=dt_tolerance, **kw)
+                                    dt_tolerance=dt_tolerance, chebyshev=w.params.dfsph_chebyshev, **kw)
         error, error_v = out["error"], out["error_v"]
         assert w.last_report["density_iterations"] == out["iterations"]
         assert w.last_report["divergence_iterations"] == out["iterations_v"]

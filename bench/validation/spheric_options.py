@@ -45,6 +45,7 @@ OPTIONS = {
                                                               boundary_friction=0.0),
 }
 OPTIONS["dfsph"] = dict(pressure_solver="dfsph")  # issue 28: the solver with the settings it brings
+OPTIONS["dfsph, plain jacobi"] = dict(pressure_solver="dfsph", dfsph_chebyshev=0.0)  # no Chebyshev weights
 FREE_SLIP = dict(boundary_friction_model="normal")  # σ's Π_ik on the wall-normal approach only (issue 15)
 for _sigma in (0.1, 0.3):
     OPTIONS[f"+ adami walls, α 0.02, σ {_sigma}"] = dict(OPTIONS["+ adami walls, α 0.02, σ 0"], boundary_friction=_sigma)

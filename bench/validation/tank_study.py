@@ -68,6 +68,7 @@ OPTIONS = {
     "dfsph": dict(pressure_solver="dfsph"),
     "dfsph, max error 0.01%": dict(pressure_solver="dfsph", dfsph_max_error=0.01),
     "dfsph, max error 0.001%": dict(pressure_solver="dfsph", dfsph_max_error=0.001),
+    "dfsph, plain jacobi": dict(pressure_solver="dfsph", dfsph_chebyshev=0.0),
 }
 #: SPHERIC's best set (spheric_options.BEST, zero start) at σ 0.1, with Eq. 11 and with the free-slip form
 _BEST = dict(density_model="continuity", density_diffusion="fourtakas", wall_pressure="extrapolated", viscosity=0.02,

@@ -15,6 +15,9 @@
 // more neighbours; the cubic spline's is kept at 2d.
 #pragma once
 
+#include <cmath>
+#include <utility>
+
 #include "core/params.hpp"
 #include "core/types.hpp"
 
@@ -45,14 +48,7 @@ class SmoothingKernel {
     /// W(r) for a distance r ≥ 0 [1/m³]
     Real w(Real r) const {
         const Real q = r * m_inv_h;
-        if (q > 1) return 0;
-        if (wendland()) {
-            const Real s = 1 - q, s2 = s * s;
-            return m_sigma * (s2 * s2 * (1 + 4 * q));
-        }
-        if (q <= Real(0.5)) return m_sigma * (6 * q * q * (q - 1) + 1);
-        const Real s = 1 - q;
-        return m_sigma * 2 * s * s * s;
+        return q > 1 ? Real(0) : value(q);
     }
 
     /// ∇W(x) for x = x_i − x_j [1/m⁴]
@@ -62,21 +58,40 @@ class SmoothingKernel {
     Real grad_factor(Real r2) const {
         if (r2 >= m_h2 || r2 == 0) return 0;
         const Real r = std::sqrt(r2);
+        return dwdq(r * m_inv_h) / (r * m_h);
+    }
+
+    /// W(√r2) and grad_factor(r2) from one square root, bit for bit the two calls' values.
+    std::pair<Real, Real> w_and_grad_factor(Real r2) const {
+        const Real r = std::sqrt(r2);
         const Real q = r * m_inv_h;
-        Real dwdq;
-        if (wendland()) {
-            const Real s = 1 - q;
-            dwdq = -m_grad_sigma * q * (s * s * s);
-        } else if (q <= Real(0.5)) {
-            dwdq = m_grad_sigma * q * (3 * q - 2);
-        } else {
-            const Real s = 1 - q;
-            dwdq = -m_grad_sigma * s * s;
-        }
-        return dwdq / (r * m_h);
+        const Real w = q > 1 ? Real(0) : value(q);
+        if (r2 >= m_h2 || r2 == 0) return {w, Real(0)};
+        return {w, dwdq(q) / (r * m_h)};
     }
 
    private:
+    /// W(q) for q ≤ 1.
+    Real value(Real q) const {
+        if (wendland()) {
+            const Real s = 1 - q, s2 = s * s;
+            return m_sigma * (s2 * s2 * (1 + 4 * q));
+        }
+        if (q <= Real(0.5)) return m_sigma * (6 * q * q * (q - 1) + 1);
+        const Real s = 1 - q;
+        return m_sigma * 2 * s * s * s;
+    }
+    /// W'(q) for 0 < q < 1.
+    Real dwdq(Real q) const {
+        if (wendland()) {
+            const Real s = 1 - q;
+            return -m_grad_sigma * q * (s * s * s);
+        }
+        if (q <= Real(0.5)) return m_grad_sigma * q * (3 * q - 2);
+        const Real s = 1 - q;
+        return -m_grad_sigma * s * s;
+    }
+
     KernelKind m_kind;
     Real m_h, m_inv_h, m_h2, m_sigma, m_grad_sigma;
 };

@@ -266,6 +266,11 @@ const std::vector<ParamInfo>& parameter_table() {
          "dfsph: divergence solve iterations at least"},
         {"dfsph_max_iterations_v", &P::dfsph_max_iterations_v, "", count_from(0, nullptr),
          "dfsph: divergence solve iterations at most (0: no divergence solve)"},
+        {"dfsph_chebyshev", &P::dfsph_chebyshev, "-", ParamRule{0, 1, true, false, true, "0: off"},
+         "dfsph: the spectral radius ρ the Chebyshev acceleration of the density solve's relaxed Jacobi "
+         "iterations assumes (Wang 2015): from the third iteration on, π ← max(ω_k (π_Jacobi − π_prev) + "
+         "π_prev, 0), ω_2 = 2/(2 − ρ²), ω_k+1 = 4/(4 − ρ² ω_k); 0: plain relaxed Jacobi (the divergence "
+         "solve's, always)"},
     };
     return table;
 }

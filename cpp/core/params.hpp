@@ -209,6 +209,11 @@ struct SimParams {
     /// Iteration bounds of the divergence solve (SPlisHSPlasH: 1 and 100; 0 and 0: no divergence solve).
     int dfsph_min_iterations_v = 1;
     int dfsph_max_iterations_v = 100;
+    /// ρ of the Chebyshev acceleration of the density solve's Jacobi iterations (Wang 2015). Measured on
+    /// dam-break-obstacle under global (bench/results/README.md, issue 28 third session): 0.9 took
+    /// the density solve from 10.3 to 5.4 iterations a step at 32K (0.5 s) and from 20.5 to 8.9 at
+    /// 98K (0.1 s); 0.98 overshoots (12.7 at 32K, 0.3 s).
+    Real dfsph_chebyshev = 0.9;
 
     Real spacing() const { return 2 * particle_radius; }        ///< d [m]
     Real support() const { return support_factor * spacing(); }  ///< h [m]

@@ -11,6 +11,13 @@ namespace itsph {
 namespace {
 constexpr Real kOmega = 0.5;            ///< Jacobi relaxation (SPlisHSPlasH's)
 constexpr Index kMinNeighbors = 20;     ///< fewer fluid neighbours: no divergence source (SPlisHSPlasH's)
+/// The first iteration (counted from 0) Chebyshev's weights act on: the first two are plain, so
+/// that a solve the warm start leaves nearly converged (2 iterations, the minimum) is not pushed
+/// past its solution. Measured on dam-break-obstacle at 15K to 2 s (density / divergence
+/// iterations a step): from the second, 4.17 / 1.40; from the third, 3.89 / 1.16; from the
+/// fourth, 4.17 / 1.04; plain, 5.48 / 1.06. At 32K to 0.5 s from the third 5.67 / 1.02 against
+/// 10.33 / 1.03 plain.
+constexpr std::uint32_t kChebyshevStart = 2;
 constexpr Index kNone = std::numeric_limits<Index>::max();
 }  // namespace
 
@@ -63,8 +70,9 @@ void DfsphSolver::compute_factors(FluidState& fluid, const BoundarySet& boundary
             const Index j = fluid_nbrs.indices[e];
             const Vec3 xij = xi - fluid.x[j];
             const Real r2 = xij.squaredNorm();
-            sum_w += W.w(std::sqrt(r2));
-            const Vec3 g = xij * W.grad_factor(r2);
+            const auto [w, f] = W.w_and_grad_factor(r2);
+            sum_w += w;
+            const Vec3 g = xij * f;
             m_grad[e] = g;
             sum_grad += g;
             sum_sq += g.squaredNorm();
@@ -73,9 +81,9 @@ void DfsphSolver::compute_factors(FluidState& fluid, const BoundarySet& boundary
         for (Index e = boundary_nbrs.begin(r); e < boundary_nbrs.end(r); ++e) {
             const Index k = boundary_nbrs.indices[e];
             const Vec3 xik = xi - boundary.x[k];
-            const Real r2 = xik.squaredNorm();
-            boundary_w += boundary.psi[k] * W.w(std::sqrt(r2));
-            const Vec3 g = boundary.psi[k] * (xik * W.grad_factor(r2));
+            const auto [w, f] = W.w_and_grad_factor(xik.squaredNorm());
+            boundary_w += boundary.psi[k] * w;
+            const Vec3 g = boundary.psi[k] * (xik * f);
             m_bgrad[e] = g;
             b += g;
             bk += (k < boundary.static_count ? kDfsphBoundaryFactor : kDfsphBodyFactor) * g;
@@ -203,8 +211,8 @@ void DfsphSolver::sleeping_diagonal(const NeighborList& fluid_nbrs) {
 }
 
 SolveReport DfsphSolver::iterate(const NeighborList& fluid_nbrs, Real tolerance, int min_iterations,
-                                 int max_iterations, std::vector<Real>& last_error, const std::vector<Vec3>& row_grad,
-                                 const std::vector<std::uint8_t>* fixed) {
+                                 int max_iterations, Real chebyshev, std::vector<Real>& last_error,
+                                 const std::vector<Vec3>& row_grad, const std::vector<std::uint8_t>* fixed) {
     SolveReport report;
     Real average = 0;
     // The stopping rule averages over the fluid, as under the global schemes: a sleeping particle
@@ -216,7 +224,13 @@ SolveReport DfsphSolver::iterate(const NeighborList& fluid_nbrs, Real tolerance,
     const std::vector<std::uint8_t>* active = m_rows.active;
     const Real sleeping = m_rows.rows ? ordered_sum(n, [&](std::size_t j) { return (*active)[j] ? Real(0) : last_error[j]; })
                                       : Real(0);
+    // Chebyshev's weight ω_k of iteration k (1: plain Jacobi, before kChebyshevStart)
+    const Real rho2 = chebyshev * chebyshev;
+    Real weight = 1;
+    m_pi_prev.resize(m_count);
     while (static_cast<int>(report.iterations) < max_iterations) {
+        if (rho2 > 0 && report.iterations >= kChebyshevStart)
+            weight = report.iterations == kChebyshevStart ? 2 / (2 - rho2) : 4 / (4 - rho2 * weight);
         pressure_accelerations(fluid_nbrs);
         parallel_for_dynamic(m_count, 512, [&](std::size_t r) {
             const Index i = particle(r);
@@ -235,7 +249,10 @@ SolveReport DfsphSolver::iterate(const NeighborList& fluid_nbrs, Real tolerance,
             }
             m_error[r] = m_pi[i] > 0 ? std::abs(residual) : std::max(-residual, Real(0));
             const Real diag = m_tau[r] * (m_diag[r] + m_diag_sleeping[r]);
-            m_pi[i] = diag > 0 ? std::max(m_pi[i] - kOmega * residual / diag, Real(0)) : Real(0);  // A_ii = −diag
+            const Real jacobi = diag > 0 ? std::max(m_pi[i] - kOmega * residual / diag, Real(0)) : Real(0);  // A_ii = −diag
+            const Real previous = m_pi_prev[r];
+            m_pi_prev[r] = m_pi[i];
+            m_pi[i] = weight == 1 ? jacobi : std::max(weight * (jacobi - previous) + previous, Real(0));
         });
         ++report.iterations;
         average = n ? (ordered_sum(m_count, [&](std::size_t r) { return m_error[r]; }) + sleeping) / static_cast<Real>(n) : 0;
@@ -269,7 +286,7 @@ SolveReport DfsphSolver::solve_divergence(FluidState& fluid, const BoundarySet& 
     m_remaining = nullptr;  // an impulse that acts once, in full: T = h = 1, no change to the diagonal
     const Real tolerance = m_params.dfsph_max_error_v / 100 * m_rest_density / dt;
     SolveReport report = iterate(fluid_nbrs, tolerance, m_params.dfsph_min_iterations_v,
-                                 m_params.dfsph_max_iterations_v, m_error_v, m_grad, &m_sparse);
+                                 m_params.dfsph_max_iterations_v, /*chebyshev=*/0, m_error_v, m_grad, &m_sparse);
     report.error *= dt;  // per Δt
     parallel_for(m_count, [&](std::size_t r) {
         const Index i = particle(r);
@@ -302,7 +319,8 @@ SolveReport DfsphSolver::solve_density(FluidState& fluid, const BoundarySet& bou
     sleeping_diagonal(fluid_nbrs);
     const Real tolerance = m_params.dfsph_max_error / 100 * m_rest_density;
     const SolveReport report =
-        iterate(fluid_nbrs, tolerance, m_params.dfsph_min_iterations, m_params.dfsph_max_iterations, m_error_p,
+        iterate(fluid_nbrs, tolerance, m_params.dfsph_min_iterations, m_params.dfsph_max_iterations,
+                m_params.dfsph_chebyshev, m_error_p,
                 m_rows.rows ? m_row_grad : m_grad);
     parallel_for(m_count, [&](std::size_t r) {
         const Index i = particle(r);

@@ -21,8 +21,11 @@
 //                     than 20 fluid neighbours is held at P = 0 (SPlisHSPlasH zeroes its source)
 // with π ≥ 0 (no tension): a complementarity problem — a particle under pressure ends at its
 // target, one without may end below it (expanded) — solved by projected, relaxed Jacobi
-// iterations, ω = 0.5, π_i ← max(π_i − ω (s_i − (A π)_i) / (−A_ii), 0), on the diagonal of A,
-// the DFSPH factor:
+// iterations, ω = 0.5, π_i ← max(π_i − ω (s_i − (A π)_i) / (−A_ii), 0), the density solve's
+// accelerated by Chebyshev's semi-iterative weights (Wang 2015; SimParams::dfsph_chebyshev, ρ):
+// from the third iteration on π ← max(ω_k (π_Jacobi − π_prev) + π_prev, 0), ω_2 = 2/(2 − ρ²),
+// ω_k+1 = 4/(4 − ρ² ω_k) (ρ 0.9 halves the iterations at 32K; the problem and the stopping rule
+// are the same), on the diagonal of A, the DFSPH factor:
 //   −A_ii / τ = (Σ_j m ∇W_ij + Σ_k k_b Ψ_k ∇W_ik)·D_i + Σ_j m² |∇W_ij|²
 // (0 for a particle without neighbours: it is skipped). SPlisHSPlasH instead clamps the source,
 // s_i = ρ0 − max(ρ*_i, ρ0): an expanded particle then resists any compression from where it
@@ -128,13 +131,16 @@ class DfsphSolver {
     Index particle(std::size_t r) const { return m_rows.rows ? (*m_rows.rows)[r] : static_cast<Index>(r); }
     /// Row r's horizon: its Δt_i, or the step's dt.
     Real horizon(std::size_t r, Real dt) const { return m_horizon ? (*m_horizon)[r] : dt; }
-    /// Relaxed Jacobi on (A π) = s with τ_r = m_tau[r]; returns the report; π in m_pi, a^p in m_ap.
+    /// Relaxed Jacobi with Chebyshev's weights on (A π) = s with τ_r = m_tau[r]; returns the report; π in
+    /// m_pi, a^p in m_ap.
+    /// `chebyshev`: the weights' ρ (0: plain Jacobi; the divergence solve's, which mostly stops after
+    /// one iteration: with 0.9 SPHERIC at 15K took 5896 divergence iterations in 3000 steps, against 3000).
     /// Rows flagged in `fixed` stay at π = 0 (they feel their neighbours' pressure, have none).
     /// `last_error`: each particle's error when last solved (N,), the sleeping ones' in the average.
     /// `row_grad`: the ∇W_ij the rows' sums read a neighbour's m_ap through (m_row_grad under the
     /// density solve with sleeping neighbours, m_grad otherwise).
     SolveReport iterate(const NeighborList& fluid_nbrs, Real tolerance, int min_iterations, int max_iterations,
-                        std::vector<Real>& last_error, const std::vector<Vec3>& row_grad,
+                        Real chebyshev, std::vector<Real>& last_error, const std::vector<Vec3>& row_grad,
                         const std::vector<std::uint8_t>* fixed = nullptr);
     /// a^p of every row from m_pi (the sleeping particles' a^p stays 0).
     void pressure_accelerations(const NeighborList& fluid_nbrs);
@@ -179,6 +185,7 @@ class DfsphSolver {
     std::vector<Real> m_pi;       ///< π_j of the iteration, (N,)
     std::vector<Vec3> m_ap;       ///< a^p_j of the iteration, (N,)
     std::vector<Real> m_error;    ///< the error of each row in the last iteration
+    std::vector<Real> m_pi_prev;  ///< π of each row one iteration back (Chebyshev's)
     std::vector<Real> m_rate;     ///< Dρ/Dt scratch, per row
     std::vector<Index> m_touched;        ///< sleeping particles next to a row
     std::vector<Index> m_touch_offsets;  ///< CSR offsets of their pairs (touched + 1,)

@@ -102,6 +102,14 @@ class SimParams:
     def density_model(self, arg1: str) -> None:
         ...
     @property
+    def dfsph_chebyshev(self) -> float:
+        """
+        dfsph: the spectral radius ρ the Chebyshev acceleration of both solves' relaxed Jacobi iterations assumes (Wang 2015): from the second iteration on, π ← max(ω_k (π_Jacobi − π_prev) + π_prev, 0), ω_2 = 2/(2 − ρ²), ω_k+1 = 4/(4 − ρ² ω_k); 0: plain relaxed Jacobi [-]
+        """
+    @dfsph_chebyshev.setter
+    def dfsph_chebyshev(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def dfsph_max_error(self) -> float:
         """
         dfsph: the density solve stops when the average compression is at most this percentage of ρ0 [%]
