@@ -50,6 +50,7 @@ add_library(itsph_engine STATIC
   cpp/rigid/mesh_shape.cpp
   cpp/world/world.cpp
   cpp/world/outflow.cpp
+  cpp/scenes/probe_settings.cpp
   cpp/scenes/scene_setup.cpp
   cpp/scenes/scenes.cpp
   cpp/io/checkpoint.cpp

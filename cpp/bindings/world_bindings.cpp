@@ -3,6 +3,8 @@
 
 #include <type_traits>
 
+#include "stepping/individual_binned_scheme.hpp"
+#include "stepping/individual_scheme.hpp"
 #include "world/world.hpp"
 #include "arrays.hpp"
 
@@ -43,17 +45,29 @@ py::tuple csr(const NeighborList& n) {
                           py::array_t<Index>(n.indices.size(), n.indices.data()));
 }
 
+/// The individual schemes' per-particle state (null under the global schemes).
+const IndividualState* individual_state(const World& w) {
+    const auto* s = dynamic_cast<const IndividualScheme*>(&w.scheme());
+    return s ? &s->state() : nullptr;
+}
+
+/// The binned scheme's bins (null under the other schemes).
+const BinState* bin_state(const World& w) {
+    const auto* s = dynamic_cast<const IndividualBinnedScheme*>(&w.scheme());
+    return s ? &s->bins() : nullptr;
+}
+
 /// A read-only view of one array of the individual schemes' state (empty under the others).
 template <class T>
 py::array individual_view(py::object self, std::vector<T> IndividualState::*field) {
-    const IndividualState* s = self.cast<World&>().individual_state();
+    const IndividualState* s = individual_state(self.cast<World&>());
     static std::vector<T> none;
     return scalar_view(s ? const_cast<std::vector<T>&>(s->*field) : none, self, false);
 }
 
 template <class T>
 py::array bin_view(py::object self, std::vector<T> BinState::*field) {
-    const BinState* s = self.cast<World&>().bin_state();
+    const BinState* s = bin_state(self.cast<World&>());
     static std::vector<T> none;
     return scalar_view(s ? const_cast<std::vector<T>&>(s->*field) : none, self, false);
 }
@@ -198,8 +212,8 @@ void register_world(py::module_& m) {
                  const World& w = self.cast<const World&>();
                  py::dict out;
                  add_frame_fields(out, &w.fluid(), self);
-                 add_frame_fields(out, w.individual_state(), self);
-                 add_frame_fields(out, w.bin_state(), self);
+                 add_frame_fields(out, individual_state(w), self);
+                 add_frame_fields(out, bin_state(w), self);
                  return out;
              },
              "the per-particle arrays the fluid frames write, by point-data name (read-only views, in the "

@@ -6,8 +6,8 @@
 #pragma once
 
 #include "core/params.hpp"
-#include "io/probes.hpp"
-#include "world/world.hpp"
+#include "scenes/probe_settings.hpp"
+#include "scenes/scene_setup.hpp"
 
 namespace itsph {
 

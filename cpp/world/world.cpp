@@ -7,8 +7,6 @@
 #include "core/format.hpp"
 #include "core/parallel.hpp"
 #include "sph/extrapolated_pressure.hpp"
-#include "stepping/individual_binned_scheme.hpp"
-#include "stepping/individual_scheme.hpp"
 
 namespace itsph {
 
@@ -139,16 +137,6 @@ void World::init_boundary(std::vector<Vec3> xb) {
         m_dfsph = std::make_unique<DfsphSolver>(m_params, m_constants);
         m_dfsph->resize(m_fluid.size());
     }
-}
-
-const IndividualState* World::individual_state() const {
-    const auto* s = dynamic_cast<const IndividualScheme*>(m_scheme.get());
-    return s ? &s->state() : nullptr;
-}
-
-const BinState* World::bin_state() const {
-    const auto* s = dynamic_cast<const IndividualBinnedScheme*>(m_scheme.get());
-    return s ? &s->bins() : nullptr;
 }
 
 void World::step(Real max_dt) {

@@ -165,10 +165,6 @@ class World {
     /// Bytes of the neighbour lists, candidates and reference positions (not the grids).
     std::size_t neighbor_bytes() const;
     const SteppingScheme& scheme() const { return *m_scheme; }
-    /// The individual schemes' per-particle state (null under the global schemes).
-    const IndividualState* individual_state() const;
-    /// The binned scheme's bins (null under the other schemes).
-    const BinState* bin_state() const;
     /// The DFSPH solver (null under pressure_solver = wcsph).
     const DfsphSolver* dfsph() const { return m_dfsph.get(); }
     Real time() const { return m_time; }
