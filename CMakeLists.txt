@@ -31,6 +31,7 @@ add_library(itsph_engine STATIC
   cpp/core/params.cpp
   cpp/neighbors/distance_filter.cpp
   cpp/neighbors/neighbor_grid.cpp
+  cpp/neighbors/neighbor_search.cpp
   cpp/neighbors/persistent_lists.cpp
   cpp/neighbors/verlet_lists.cpp
   cpp/sph/fluid_state.cpp
@@ -47,6 +48,7 @@ add_library(itsph_engine STATIC
   cpp/stepping/individual_binned_scheme.cpp
   cpp/rigid/bullet_world.cpp
   cpp/rigid/body_coupling.cpp
+  cpp/rigid/body_log.cpp
   cpp/rigid/mesh_shape.cpp
   cpp/world/world.cpp
   cpp/world/outflow.cpp

@@ -23,10 +23,7 @@ WorldCheckpoint World::save_checkpoint() const {
     c.fields.push_back(NamedField{"body_particle_x", body_rows(m_boundary.x, m_boundary.static_count)});
     c.fields.push_back(NamedField{"body_particle_v", body_rows(m_boundary.v, m_boundary.static_count)});
     if (m_bodies) c.bodies = m_bodies->save();
-    // The Verlet candidates are rebuilt on restore from the positions they were built at.
-    c.fields.push_back(NamedField{"verlet_x_ref", m_fluid_verlet.built() ? m_x_ref : std::vector<Vec3>{}});
-    c.fields.push_back(NamedField{"verlet_body_x_ref", m_fluid_verlet.built() ? m_body_x_ref : std::vector<Vec3>{}});
-    c.fields.push_back(NamedField{"verlet_reordered_step", std::vector<std::uint64_t>{m_reordered_step}, true});
+    m_search.save(c.fields);
     return c;
 }
 
@@ -55,13 +52,7 @@ void World::restore_checkpoint(const WorldCheckpoint& c) {
         check_rows(field_of<Vec3>(c.fields, name), dynamic, name);
         check_finite(field_of<Vec3>(c.fields, name), name);
     }
-    const auto& x_ref = field_of<Vec3>(c.fields, "verlet_x_ref");
-    const auto& body_x_ref = field_of<Vec3>(c.fields, "verlet_body_x_ref");
-    check_rows(x_ref, x_ref.empty() ? 0 : n, "verlet_x_ref");
-    check_rows(body_x_ref, x_ref.empty() ? 0 : dynamic, "verlet_body_x_ref");
-    check_finite(x_ref, "verlet_x_ref");
-    check_finite(body_x_ref, "verlet_body_x_ref");
-    check_rows(field_of<std::uint64_t>(c.fields, "verlet_reordered_step"), 1, "verlet_reordered_step");
+    m_search.check(c.fields, n, dynamic);
     check_rows(c.bodies, m_bodies ? m_bodies->size() : 0, "body_origin");
     for (std::size_t b = 0; b < c.bodies.size(); ++b) {
         const BulletBodyState& s = c.bodies[b];
@@ -82,29 +73,13 @@ void World::restore_checkpoint(const WorldCheckpoint& c) {
     std::copy(bv.begin(), bv.end(), m_boundary.v.begin() + offset);
     if (m_bodies) {
         m_bodies->restore(c.bodies);
-        m_boundary_grid->build(m_boundary.x);
+        m_search.build_boundary_grid(m_boundary.x);
     }
-    restore_verlet_lists(x_ref, body_x_ref);
-    m_reordered_step = field_of<std::uint64_t>(c.fields, "verlet_reordered_step")[0];
+    m_search.restore(c.fields, m_boundary.x, m_boundary.static_count, m_bodies != nullptr);
     m_time = c.time;
     m_stats = c.stats;
     m_report = c.report;
     m_body_log.clear();
-}
-
-void World::restore_verlet_lists(const std::vector<Vec3>& x_ref, const std::vector<Vec3>& body_x_ref) {
-    m_fluid_verlet.clear();
-    m_boundary_verlet.clear();
-    if (!(m_fluid_verlet.skin() > 0) || x_ref.empty()) return;  // built at the next step
-    // The grids and candidates exactly as they were built from these positions.
-    std::vector<Vec3> xb = m_boundary.x;
-    std::copy(body_x_ref.begin(), body_x_ref.end(), xb.begin() + static_cast<std::ptrdiff_t>(m_boundary.static_count));
-    if (m_bodies) m_boundary_grid->build(xb);
-    m_fluid_grid->build(x_ref);
-    m_fluid_verlet.build(*m_fluid_grid, x_ref, x_ref);
-    m_boundary_verlet.build(*m_boundary_grid, x_ref, xb);
-    m_x_ref = x_ref;
-    m_body_x_ref = body_x_ref;
 }
 
 }  // namespace itsph

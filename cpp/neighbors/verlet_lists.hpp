@@ -6,8 +6,8 @@
 // are the candidates within h, filtered in the candidates' order: the pair loops see
 // exactly the pairs within the support, as with a fresh grid search, and the cost of a
 // step's lists follows the rows asked for (the individual schemes' active particles).
-// The World decides when to rebuild (world/world.cpp) from the largest displacement
-// since the build (max_displacement).
+// The neighbour search decides when to rebuild (neighbors/neighbor_search.cpp) from the
+// largest displacement since the build (max_displacement).
 #pragma once
 
 #include "neighbors/neighbor_grid.hpp"

@@ -1,6 +1,7 @@
 #include "world/outflow.hpp"
 
 #include <algorithm>
+#include <sstream>
 
 namespace itsph {
 
@@ -27,6 +28,30 @@ Real potential_range(const std::vector<Vec3>& x, Real mass, const Vec3& g) {
     for (const Vec3& p : x) lowest = std::min(lowest, up.dot(p));
     for (const Vec3& p : x) sum += up.dot(p) - lowest;
     return mass * gn * sum;
+}
+
+EnergyBound::EnergyBound(const std::vector<Vec3>& x, const std::vector<Vec3>& v, Real mass, const Vec3& g)
+    : m_mass(mass),
+      m_gravity(g),
+      m_energy0(mechanical_energy(x, v, mass, g)),
+      m_energy_scale(potential_range(x, mass, g)) {}
+
+std::string EnergyBound::check(const std::vector<Vec3>& x, const std::vector<Vec3>& v, Real escaped_energy,
+                               std::size_t& fastest) const {
+    if (!(m_energy_scale > 0) || x.empty()) return {};
+    const Real energy = mechanical_energy(x, v, m_mass, m_gravity) + escaped_energy;
+    const Real gain = (energy - m_energy0) / m_energy_scale;
+    if (!(gain > OutflowRule::kEnergyGainBound)) return {};
+    fastest = 0;
+    for (std::size_t i = 1; i < x.size(); ++i)
+        if (v[i].squaredNorm() > v[fastest].squaredNorm()) fastest = i;
+    std::ostringstream why;
+    why.precision(6);
+    why << ", the fastest; the fluid's mechanical energy, with the " << escaped_energy
+        << " J its escaped particles carried out, has risen by " << gain
+        << " of its initial potential range (" << m_energy_scale << " J) since t = 0, more than the bound "
+        << OutflowRule::kEnergyGainBound << " of outflow = 'remove'";
+    return why.str();
 }
 
 }  // namespace itsph

@@ -27,6 +27,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <string>
 
 #include "core/params.hpp"
 #include "core/types.hpp"
@@ -57,6 +58,25 @@ struct OutflowRule {
 
 /// The rule of p.outflow for a world of these solids (solids.has_container false: raw particles) and domain.
 OutflowRule outflow_rule(const SimParams& p, const SolidGeometry& solids, const Box& domain);
+
+/// outflow = remove: the detector for the fluid as a whole, its reference taken at t = 0.
+class EnergyBound {
+   public:
+    EnergyBound() = default;  ///< off: check() never fires
+    /// The reference of a fluid at x, v of particles of `mass` [kg] under gravity g [m/s^2].
+    EnergyBound(const std::vector<Vec3>& x, const std::vector<Vec3>& v, Real mass, const Vec3& g);
+    /// Empty while the fluid at x, v, with the `escaped_energy` [J] its escaped particles
+    /// carried out, has gained at most kEnergyGainBound of the initial potential range since
+    /// t = 0; otherwise the broken rule, for the blow-up report, and `fastest` the fastest particle.
+    std::string check(const std::vector<Vec3>& x, const std::vector<Vec3>& v, Real escaped_energy,
+                      std::size_t& fastest) const;
+
+   private:
+    Real m_mass = 0;
+    Vec3 m_gravity = Vec3::Zero();
+    Real m_energy0 = 0;       ///< mechanical energy of the fluid at t = 0 [J]
+    Real m_energy_scale = 0;  ///< its potential range at t = 0 [J]
+};
 
 /// ½ |v|² − g·x: the mechanical energy of a particle per unit mass [J/kg].
 inline Real specific_energy(const Vec3& x, const Vec3& v, const Vec3& g) { return Real(0.5) * v.squaredNorm() - g.dot(x); }

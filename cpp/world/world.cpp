@@ -25,10 +25,6 @@ const char* stage_name(Stage s) {
     return "?";
 }
 
-const char* const kBodyLogNames[kBodyLogColumns] = {
-    "step", "time", "body", "x",  "y",  "z",  "qw", "qx", "qy", "qz", "vx",
-    "vy",   "vz",   "wx",   "wy", "wz", "fx", "fy", "fz", "tx", "ty", "tz"};
-
 double RunStats::wall_seconds() const {
     double s = 0;
     for (double x : stage_seconds) s += x;
@@ -57,7 +53,7 @@ World::World(const SimParams& params, const SceneSetup& setup)
                                         std::to_string(scene.bodies.size()) +
                                         "): its energy bound counts the fluid's energy only");
         m_bodies = std::make_unique<BodyCoupling>(scene.bodies, m_solids, m_params, m_constants, m_boundary);
-        m_boundary_grid->build(m_boundary.x);
+        m_search.build_boundary_grid(m_boundary.x);
     }
     if (m_constants.density_is_state()) {
         const std::function<bool(const Vec3&)> solid = [&](const Vec3& p) {
@@ -96,30 +92,14 @@ World::World(const SimParams& params, const Box& domain, const std::vector<Vec3>
 void World::init_outflow() {
     m_outflow = outflow_rule(m_params, m_solids, m_domain);
     m_created = m_fluid.size();
-    if (!m_outflow.remove) return;
-    m_energy0 = mechanical_energy(m_fluid.x, m_fluid.v, m_constants.mass, m_params.gravity);
-    m_energy_scale = potential_range(m_fluid.x, m_constants.mass, m_params.gravity);
+    if (m_outflow.remove) m_energy_bound = EnergyBound(m_fluid.x, m_fluid.v, m_constants.mass, m_params.gravity);
 }
 
 World::~World() = default;
 
 void World::init_boundary(std::vector<Vec3> xb) {
-    const Real h = m_params.support();
-    // With a Verlet skin the cells are h + skin wide (the candidates' search); every other
-    // search of the grids (the bodies') still finds the points within h.
-    const Real skin = m_params.neighbor_skin * m_params.particle_radius;
-    m_fluid_grid = std::make_unique<NeighborGrid>(m_domain, h + skin, h);
-    m_fluid_verlet = VerletLists(h, skin);
-    m_boundary_verlet = VerletLists(h, skin);
-    // Static boundary particles are sorted by cell once and never again. (Points
-    // outside the domain fall into its border cells, which keeps the search exact.)
-    m_boundary_grid = std::make_unique<NeighborGrid>(m_domain, h + skin, h);
-    m_boundary_grid->build(xb);
-    const std::vector<Index> order = m_boundary_grid->locality_order();
-    std::vector<Vec3> sorted(xb.size());
-    for (std::size_t s = 0; s < xb.size(); ++s) sorted[s] = xb[order[s]];
-    m_boundary_grid->renumber(order);
-    m_boundary.x = std::move(sorted);
+    m_search = NeighborSearch(m_params, m_domain);
+    m_boundary.x = m_search.sort_boundary(xb);
     m_boundary.volume = akinci_volumes(m_boundary.x, m_constants.kernel);
     m_boundary.psi.resize(m_boundary.size());
     for (std::size_t b = 0; b < m_boundary.size(); ++b)
@@ -153,35 +133,12 @@ void World::step(Real max_dt) {
     m_stats.active_fraction_sum += m_report.active_fraction;
     m_stats.divergence_iterations += m_report.divergence_solve.iterations;
     m_stats.density_iterations += m_report.density_solve.iterations;
-    log_bodies();
+    if (m_bodies) m_body_log.record(m_stats.steps, m_time, m_bodies->bullet());
 }
 
 void World::set_active_count(std::size_t n) {
     m_report.active = n;
     m_report.active_fraction = m_fluid.empty() ? 0 : static_cast<Real>(n) / static_cast<Real>(m_fluid.size());
-}
-
-void World::log_bodies() {
-    if (!m_bodies || !m_record_body_log) return;
-    const BulletWorld& bullet = m_bodies->bullet();
-    for (std::size_t b = 0; b < bullet.size(); ++b) {
-        const RigidBodyState& s = bullet.state(b);
-        const Real row[kBodyLogColumns] = {
-            static_cast<Real>(m_stats.steps), m_time, static_cast<Real>(b),
-            s.position[0], s.position[1], s.position[2],
-            s.orientation.w(), s.orientation.x(), s.orientation.y(), s.orientation.z(),
-            s.velocity[0], s.velocity[1], s.velocity[2],
-            s.angular_velocity[0], s.angular_velocity[1], s.angular_velocity[2],
-            s.fluid_force[0], s.fluid_force[1], s.fluid_force[2],
-            s.fluid_torque[0], s.fluid_torque[1], s.fluid_torque[2]};
-        m_body_log.insert(m_body_log.end(), row, row + kBodyLogColumns);
-    }
-}
-
-std::vector<Real> World::take_body_log() {
-    std::vector<Real> out;
-    out.swap(m_body_log);
-    return out;
 }
 
 bool World::advance_to(Real t_end, const std::function<bool()>& stop, int check_every) {
@@ -199,84 +156,43 @@ bool World::advance_to(Real t_end, const std::function<bool()>& stop, int check_
 }
 
 void World::build_grid() {
-    m_lists_due = verlet_due();  // every step without a skin
-    if (m_bodies && m_lists_due) m_boundary_grid->build(m_boundary.x);  // bodies move their boundary particles
-    // Between list builds the fluid grid may be stale: a fluid particle has moved less than
-    // the skin since, and cells are h + skin, so a search of radius h (the extrapolated
-    // walls') still finds it among the 27 cells (tests/test_verlet.py, continuity-adami).
-    if (m_lists_due || m_bodies) m_fluid_grid->build(m_fluid.x);  // the bodies search it every step
-    if (m_lists_due && reorder_due()) {
+    if (m_search.build_grids(m_fluid.x, m_boundary.x, m_boundary.static_count, m_bodies != nullptr, m_stats.steps))
         permute_fluid();
-        m_reordered_step = m_stats.steps;
-    }
 }
 
 void World::permute_fluid() {
-    const std::vector<Index> order = m_fluid_grid->locality_order();
+    const std::vector<Index> order = m_search.locality_order();
     m_fluid.permute(order);
     m_scheme->permute(order);
     if (m_dfsph) m_dfsph->permute(order);
-    m_fluid_grid->renumber(order);
-}
-
-bool World::reorder_due() const {
-    if (m_params.reorder_every <= 0) return false;
-    const auto every = static_cast<std::uint64_t>(m_params.reorder_every);
-    if (!m_fluid_verlet.skin()) return m_stats.steps % every == 0;
-    // Under a skin only when the lists are rebuilt anyway, at least `every` steps apart.
-    return m_reordered_step == kNever || m_stats.steps - m_reordered_step >= every;
-}
-
-bool World::verlet_due() const {
-    if (!(m_fluid_verlet.skin() > 0) || !m_fluid_verlet.built()) return true;
-    // A pair within h now was within h + skin at the build while d_i + d_j < skin.
-    const Real d_fluid = max_displacement(m_fluid.x, m_x_ref);
-    const Real d_body = max_displacement(m_boundary.x, m_body_x_ref, m_boundary.static_count);
-    return d_fluid + std::max(d_fluid, d_body) >= m_fluid_verlet.skin();
-}
-
-void World::build_verlet_lists() {
-    m_fluid_verlet.build(*m_fluid_grid, m_fluid.x, m_fluid.x);
-    m_boundary_verlet.build(*m_boundary_grid, m_fluid.x, m_boundary.x);
-    m_x_ref = m_fluid.x;
-    m_body_x_ref.assign(m_boundary.x.begin() + static_cast<std::ptrdiff_t>(m_boundary.static_count), m_boundary.x.end());
+    m_search.renumber(order);
 }
 
 void World::reorder() {
-    m_fluid_grid->build(m_fluid.x);
+    m_search.build_fluid_grid(m_fluid.x);
     permute_fluid();
-    m_fluid_verlet.clear();  // the candidates hold the old indices
-    m_boundary_verlet.clear();
+    m_search.clear_candidates();  // they hold the old indices
 }
 
 void World::find_neighbors(const std::vector<Index>* rows) {
-    if (m_fluid_verlet.skin() > 0) {
-        if (m_lists_due) build_verlet_lists();
-        m_boundary_verlet.find_neighbors(m_fluid.x, m_boundary.x, rows, m_boundary_nbrs);
-    } else {
-        m_boundary_grid->find_neighbors(m_fluid.x, m_boundary.x, rows, m_boundary_nbrs);
-    }
-    if (m_lists_due) ++m_list_builds;
-    find_fluid_neighbors(rows, m_fluid_nbrs);
-    if (m_bodies) m_bodies->find_fluid_neighbors(*m_fluid_grid, m_fluid, m_boundary);
-    if (m_constants.extrapolate_wall_pressure) m_fluid_grid->find_neighbors(m_boundary.x, m_fluid.x, &m_wall_rows, m_wall_nbrs);
+    m_search.find_neighbors(m_fluid.x, m_boundary.x, m_boundary.static_count, rows);
+    if (m_bodies) m_bodies->find_fluid_neighbors(m_search.fluid_grid(), m_fluid, m_boundary);
+    if (m_constants.extrapolate_wall_pressure)
+        m_search.fluid_grid().find_neighbors(m_boundary.x, m_fluid.x, &m_wall_rows, m_wall_nbrs);
 }
 
 void World::find_fluid_neighbors(const std::vector<Index>* rows, NeighborList& out) const {
-    if (m_fluid_verlet.skin() > 0) m_fluid_verlet.find_neighbors(m_fluid.x, m_fluid.x, rows, out);
-    else m_fluid_grid->find_neighbors(m_fluid.x, m_fluid.x, rows, out);
+    m_search.find_fluid_neighbors(m_fluid.x, rows, out);
 }
 
-std::size_t World::neighbor_bytes() const {
-    auto list = [](const NeighborList& l) { return sizeof(Index) * (l.offsets.capacity() + l.indices.capacity()); };
-    return list(m_fluid_nbrs) + list(m_boundary_nbrs) + m_fluid_verlet.bytes() + m_boundary_verlet.bytes() +
-           sizeof(Vec3) * (m_x_ref.capacity() + m_body_x_ref.capacity()) + m_scheme->neighbor_bytes();
-}
+std::size_t World::neighbor_bytes() const { return m_search.bytes() + m_scheme->neighbor_bytes(); }
 
 void World::compute_density_pressure(const std::vector<Index>* rows) {
     if (m_dfsph) return;  // DFSPH: ρ comes with its factors (solve_divergence), p from its solves
     if (m_constants.density_is_state()) update_pressures(m_fluid, m_constants);  // ρ(t) of every particle is current
-    else itsph::compute_density_pressure(m_fluid, m_boundary, m_fluid_nbrs, m_boundary_nbrs, rows, m_constants);
+    else
+        itsph::compute_density_pressure(m_fluid, m_boundary, fluid_neighbors(), boundary_neighbors(), rows,
+                                        m_constants);
 }
 
 void World::compute_body_pressures() {
@@ -291,27 +207,28 @@ void World::compute_body_pressures() {
 
 void World::solve_divergence(const SolveRows& rows) {
     if (!m_dfsph) return;
-    m_dfsph->compute_factors(m_fluid, m_boundary, m_fluid_nbrs, m_boundary_nbrs, rows);
+    m_dfsph->compute_factors(m_fluid, m_boundary, fluid_neighbors(), boundary_neighbors(), rows);
     // The tolerance is per Δt: the last step's (the first step's: dt_max, or dt_fixed).
     const Real dt = m_report.dt > 0 ? m_report.dt
                                     : (m_params.scheme == Scheme::Constant ? m_params.dt_fixed : m_params.dt_max);
-    m_report.divergence_solve = m_dfsph->solve_divergence(m_fluid, m_boundary, m_fluid_nbrs, m_boundary_nbrs, dt);
+    m_report.divergence_solve =
+        m_dfsph->solve_divergence(m_fluid, m_boundary, fluid_neighbors(), boundary_neighbors(), dt);
 }
 
 void World::compute_accelerations(const std::vector<Index>* rows, std::vector<Real>* rate) {
-    itsph::compute_accelerations(m_fluid, m_boundary, m_fluid_nbrs, m_boundary_nbrs, rows, m_constants, rate,
+    itsph::compute_accelerations(m_fluid, m_boundary, fluid_neighbors(), boundary_neighbors(), rows, m_constants, rate,
                                  /*with_pressure=*/!m_dfsph);
 }
 
 void World::solve_pressure(Real dt, const std::vector<Real>* horizons, const std::vector<Real>* remaining) {
     if (!m_dfsph) return;
     m_report.density_solve =
-        m_dfsph->solve_density(m_fluid, m_boundary, m_fluid_nbrs, m_boundary_nbrs, dt, horizons, remaining);
+        m_dfsph->solve_density(m_fluid, m_boundary, fluid_neighbors(), boundary_neighbors(), dt, horizons, remaining);
     if (m_bodies) m_bodies->add_pressure_forces(m_fluid, m_boundary, m_fluid.p, kDfsphBodyFactor);
 }
 
 void World::compute_density_rates(const std::vector<Index>* rows, std::vector<Real>& drho) const {
-    itsph::compute_density_rates(m_fluid, m_boundary, m_fluid_nbrs, m_boundary_nbrs, rows, m_constants, drho);
+    itsph::compute_density_rates(m_fluid, m_boundary, fluid_neighbors(), boundary_neighbors(), rows, m_constants, drho);
 }
 
 void World::compute_body_forces() {
@@ -361,27 +278,7 @@ void World::remove_escaped() {
     if (m_dfsph) m_dfsph->permute(kept);
     // Everything else that holds fluid indices is rebuilt at the next step: the grid and the
     // Verlet candidates (marked as not built), this step's lists (emptied here).
-    m_fluid_verlet.clear();
-    m_boundary_verlet.clear();
-    m_fluid_nbrs = NeighborList{};
-    m_boundary_nbrs = NeighborList{};
-}
-
-void World::check_energy_gain(Real dt) const {
-    if (!(m_energy_scale > 0) || m_fluid.empty()) return;
-    const Real energy = mechanical_energy(m_fluid.x, m_fluid.v, m_constants.mass, m_params.gravity) + m_stats.escaped_energy;
-    const Real gain = (energy - m_energy0) / m_energy_scale;
-    if (!(gain > OutflowRule::kEnergyGainBound)) return;
-    std::size_t fastest = 0;
-    for (std::size_t i = 1; i < m_fluid.size(); ++i)
-        if (m_fluid.v[i].squaredNorm() > m_fluid.v[fastest].squaredNorm()) fastest = i;
-    std::ostringstream why;
-    why.precision(6);
-    why << ", the fastest; the fluid's mechanical energy, with the " << m_stats.escaped_energy
-        << " J its escaped particles carried out, has risen by " << gain
-        << " of its initial potential range (" << m_energy_scale << " J) since t = 0, more than the bound "
-        << OutflowRule::kEnergyGainBound << " of outflow = 'remove'";
-    report_blow_up(fastest, dt, why.str());
+    m_search.clear();
 }
 
 void World::report_blow_up(std::size_t i, Real dt, const std::string& why) const {

@@ -17,9 +17,10 @@
 #include "core/parallel.hpp"
 #include "sph/fluid_state.hpp"
 #include "neighbors/neighbor_grid.hpp"
-#include "neighbors/verlet_lists.hpp"
+#include "neighbors/neighbor_search.hpp"
 #include "core/params.hpp"
 #include "rigid/body_coupling.hpp"
+#include "rigid/body_log.hpp"
 #include "scenes/scene_setup.hpp"
 #include "stepping/scheme.hpp"
 #include "stepping/time_stepping.hpp"
@@ -70,12 +71,6 @@ struct RunStats {
 };
 
 struct WorldCheckpoint;  // checkpoint.hpp
-
-/// Columns of the per-body time series (World::take_body_log), one row per body per step:
-/// the state after the step `step` (1-based count of steps taken) at time `time`, and the
-/// fluid force and torque applied during it (Eqs. 13–14). SI units, quaternion (w, x, y, z).
-constexpr int kBodyLogColumns = 22;
-extern const char* const kBodyLogNames[kBodyLogColumns];
 
 class World {
    public:
@@ -157,11 +152,11 @@ class World {
     FluidState& fluid() { return m_fluid; }
     const FluidState& fluid() const { return m_fluid; }
     const BoundarySet& boundary() const { return m_boundary; }
-    const NeighborGrid& fluid_grid() const { return *m_fluid_grid; }
-    const NeighborList& fluid_neighbors() const { return m_fluid_nbrs; }
-    const NeighborList& boundary_neighbors() const { return m_boundary_nbrs; }
+    const NeighborGrid& fluid_grid() const { return m_search.fluid_grid(); }
+    const NeighborList& fluid_neighbors() const { return m_search.fluid_neighbors(); }
+    const NeighborList& boundary_neighbors() const { return m_search.boundary_neighbors(); }
     /// Verlet lists rebuilt so far (every step without a skin).
-    std::uint64_t list_builds() const { return m_list_builds; }
+    std::uint64_t list_builds() const { return m_search.list_builds(); }
     /// Bytes of the neighbour lists, candidates and reference positions (not the grids).
     std::size_t neighbor_bytes() const;
     const SteppingScheme& scheme() const { return *m_scheme; }
@@ -179,10 +174,10 @@ class World {
     const BulletWorld* rigid_bodies() const { return m_bodies ? &m_bodies->bullet() : nullptr; }
 
     /// The per-body rows recorded since the last take (row-major, kBodyLogColumns per row);
-    /// recording is on by default and happens only when the scene has bodies.
-    std::vector<Real> take_body_log();
-    bool recording_body_log() const { return m_record_body_log; }
-    void set_recording_body_log(bool on) { m_record_body_log = on; }
+    /// recording is on by default and happens only when the scene has bodies (rigid/body_log.hpp).
+    std::vector<Real> take_body_log() { return m_body_log.take(); }
+    bool recording_body_log() const { return m_body_log.recording(); }
+    void set_recording_body_log(bool on) { m_body_log.set_recording(on); }
 
     /// The complete dynamic state (io/checkpoint.cpp): a World built from the same params and
     /// scene and given it continues bit for bit as this one would.
@@ -194,51 +189,29 @@ class World {
     void init_boundary(std::vector<Vec3> xb);
     /// The outflow rule, the count of particles created and the energy bound's reference.
     void init_outflow();
-    void log_bodies();
     /// BlowUpError naming particle i, with `why` (the broken rule) when given.
     [[noreturn]] void report_blow_up(std::size_t i, Real dt, const std::string& why = {}) const;
     /// Take out the particles whose fate is Escaped (World::integrate found some).
     void remove_escaped();
-    /// outflow = remove: the fluid's mechanical energy, with the escaped particles', against its start.
-    void check_energy_gain(Real dt) const;
     /// Permute the fluid arrays (and the scheme's) into the grid's locality order.
     void permute_fluid();
-    bool reorder_due() const;
-    /// With a skin: no lists yet, or some particle moved half the skin since they were built.
-    bool verlet_due() const;
-    /// With a skin: candidates of every fluid particle and the reference positions, now.
-    void build_verlet_lists();
-    /// After a checkpoint: the candidates rebuilt from the positions of their build (none: at the next step).
-    void restore_verlet_lists(const std::vector<Vec3>& x_ref, const std::vector<Vec3>& body_x_ref);
 
     SimParams m_params;
     WcsphConstants m_constants;
     Box m_domain;
     OutflowRule m_outflow;
-    std::size_t m_created = 0;  ///< fluid particles at construction
-    Real m_energy0 = 0;         ///< mechanical energy of the fluid at construction [J]
-    Real m_energy_scale = 0;    ///< its potential range at construction [J]
+    EnergyBound m_energy_bound;  ///< outflow = remove: the fluid's energy at construction
+    std::size_t m_created = 0;   ///< fluid particles at construction
     FluidState m_fluid;
     BoundarySet m_boundary;
     SolidGeometry m_solids;
-    std::unique_ptr<NeighborGrid> m_fluid_grid;
-    std::unique_ptr<NeighborGrid> m_boundary_grid;
-    NeighborList m_fluid_nbrs, m_boundary_nbrs;  ///< rows: all particles (global) or the active ones (individual)
-    /// Verlet candidates (neighbor_skin > 0): fluid–fluid and fluid–boundary.
-    VerletLists m_fluid_verlet, m_boundary_verlet;
-    std::vector<Vec3> m_x_ref;       ///< fluid positions at the lists' build [m], (N,) (empty: none)
-    std::vector<Vec3> m_body_x_ref;  ///< body particles' positions at the build [m], (B − static,)
-    bool m_lists_due = true;         ///< this step rebuilds the candidates
-    std::uint64_t m_reordered_step = kNever;  ///< step of the last reordering under a skin
-    std::uint64_t m_list_builds = 0;
-    static constexpr std::uint64_t kNever = ~std::uint64_t(0);
+    NeighborSearch m_search;     ///< grids, Verlet candidates and this step's fluid and boundary lists
     std::vector<Index> m_wall_rows;              ///< 0 .. static_count − 1, with wall_pressure = extrapolated
     NeighborList m_wall_nbrs;                    ///< the fluid neighbours of every static boundary particle
     std::unique_ptr<BodyCoupling> m_bodies;      ///< null without dynamic bodies
     std::unique_ptr<SteppingScheme> m_scheme;
     std::unique_ptr<DfsphSolver> m_dfsph;        ///< null under pressure_solver = wcsph
-    std::vector<Real> m_body_log;                ///< rows of kBodyLogColumns not yet taken
-    bool m_record_body_log = true;
+    BodyLog m_body_log;                          ///< rows per body per step, not yet taken
     Real m_time = 0;
     StepReport m_report;
     RunStats m_stats;
@@ -279,7 +252,10 @@ void World::integrate(Real dt, Move&& move, Restart&& restart) {
     if (first_bad != std::numeric_limits<Index>::max()) report_blow_up(first_bad, dt);
     m_report.escaped = escaped;
     if (escaped) remove_escaped();
-    if (m_outflow.remove) check_energy_gain(dt);
+    if (!m_outflow.remove) return;
+    std::size_t fastest = 0;
+    const std::string why = m_energy_bound.check(m_fluid.x, m_fluid.v, m_stats.escaped_energy, fastest);
+    if (!why.empty()) report_blow_up(fastest, dt, why);
 }
 
 }  // namespace itsph
