@@ -38,10 +38,12 @@ add_library(itsph_engine STATIC
   cpp/sph/boundary.cpp
   cpp/sph/wcsph.cpp
   cpp/sph/dfsph.cpp
+  cpp/sph/dfsph_parameters.cpp
   cpp/sph/density_model.cpp
   cpp/sph/released_pressure.cpp
   cpp/stepping/time_stepping.cpp
   cpp/stepping/scheme.cpp
+  cpp/stepping/stepping_parameters.cpp
   cpp/stepping/constant_scheme.cpp
   cpp/stepping/global_scheme.cpp
   cpp/stepping/individual_scheme.cpp
@@ -52,6 +54,7 @@ add_library(itsph_engine STATIC
   cpp/rigid/mesh_shape.cpp
   cpp/world/world.cpp
   cpp/world/outflow.cpp
+  cpp/world/settings.cpp
   cpp/scenes/probe_settings.cpp
   cpp/scenes/scene_setup.cpp
   cpp/scenes/scenes.cpp

@@ -19,6 +19,7 @@
 #include "core/parallel.hpp"
 #include "neighbors/distance_filter.hpp"
 #include "scenes/scenes.hpp"
+#include "world/settings.hpp"
 #include "world/world.hpp"
 
 using namespace itsph;

@@ -1,7 +1,8 @@
 """Write the docs' settings table (docs/settings.md) from the engine's parameter table.
 
-The table lives once, in C++ (cpp/core/params.cpp, parameter_table()); this script
-renders it as Markdown between the marker comments in docs/settings.md:
+The table lives once, in C++ (parameter_table(), cpp/world/settings.cpp, from the rows each
+component declares next to its code); this script renders it as Markdown between the
+marker comments in docs/settings.md:
 
     python scripts/param_table.py           # rewrite the table in docs/settings.md
     python scripts/param_table.py --check   # exit 1 if docs/settings.md is out of date

@@ -1,4 +1,4 @@
-"""The parameter table (cpp/core/params.cpp, parameter_table()) against what it describes.
+"""The parameter table (parameter_table(), cpp/world/settings.cpp) against what it describes.
 
 The table is the one place that gives each setting its unit, rule and doc; the
 properties, validate(), itsph.PARAMETERS, the command line and the docs' settings table are

@@ -3,6 +3,7 @@
 
 #include "core/params.hpp"
 #include "scenes/scenes.hpp"
+#include "world/settings.hpp"
 #include "arrays.hpp"
 
 namespace py = pybind11;

@@ -81,4 +81,18 @@ class SmoothingKernel {
     Real m_h, m_inv_h, m_h2, m_sigma, m_grad_sigma;
 };
 
+/// The rows of parameter_table() (world/settings.hpp) for the smoothing kernel and its support, in
+/// table order.
+inline std::vector<ParamInfo> kernel_parameters() {
+    using P = SimParams;
+    using R = ParamRule;
+    return {
+        {"kernel", &P::kernel, "", R::none(),
+         "the smoothing kernel W: cubic (the cubic spline, Monaghan 1992) or wendland (Wendland C2)"},
+        {"support_factor", &P::support_factor, "d", R::within(1.5, 4),
+         "kernel support h in spacings d = 2r (2: h = 4r); the neighbour search, the time-step conditions "
+         "(λ h) and the viscosity (α h c) follow h"},
+    };
+}
+
 }  // namespace itsph

@@ -1,9 +1,11 @@
 // itsph — simulation settings (immutable while a World runs).
 //
 // Settings are kept apart from the mutable state: a World copies its SimParams
-// at construction. The struct's initialisers are the defaults; parameter_table()
-// gives every field's unit, valid range and doc once, and validate() checks the
-// ranges, naming the field, the value and the rule of anything out of range.
+// at construction. The struct's initialisers are the defaults; each component declares
+// the rows of its fields (unit, valid range, doc) next to its code, with the checks
+// between its fields, and world/settings.hpp puts them together: parameter_table() gives
+// every field's row once, and validate() checks the ranges, naming the field, the value
+// and the rule of anything out of range, then each component's checks.
 #pragma once
 
 #include <limits>
@@ -131,9 +133,9 @@ inline bool is_individual(Scheme s) { return s == Scheme::Individual || s == Sch
 
 /// The settings. The initialisers are the defaults (the only place they are written);
 /// each field's unit, valid range and one-line doc are its row of parameter_table()
-/// below, from which validate(), the Python properties, itsph.PARAMETERS, the command
-/// line and the README's settings table are all derived. The notes here say why a
-/// default is what it is.
+/// (world/settings.hpp, from the rows each component declares), from which validate(),
+/// the Python properties, itsph.PARAMETERS, the command line and the settings page are
+/// all derived. The notes here say why a default is what it is.
 struct SimParams {
     Real particle_radius = 0.01;
     Real rest_density = 1000;
@@ -228,6 +230,22 @@ struct ParamRule {
     bool admits(Real v) const;
     /// "finite and > 0", "in [0, 2]", "finite", ">= 0 [steps] (0: never)" with `unit` ("-" and "" not shown)
     std::string text(const char* unit = nullptr) const;
+
+    /// finite and > lo
+    static ParamRule above(Real lo, const char* note = nullptr) { return ParamRule{lo, kInf, false, true, true, note}; }
+    /// finite and >= lo
+    static ParamRule at_least(Real lo, const char* note = nullptr) { return ParamRule{lo, kInf, true, true, true, note}; }
+    /// in [lo, hi]
+    static ParamRule within(Real lo, Real hi) { return ParamRule{lo, hi, true, true, true, nullptr}; }
+    /// >= lo, for an int (always finite)
+    static ParamRule count_from(Real lo, const char* note) { return ParamRule{lo, kInf, true, true, false, note}; }
+    /// no bound but finiteness (Vec3 components)
+    static ParamRule finite_only() { return ParamRule{}; }
+    /// none at all (bool, choice)
+    static ParamRule none() { return ParamRule{-kInf, kInf, true, true, false, nullptr}; }
+
+   private:
+    static constexpr Real kInf = std::numeric_limits<Real>::infinity();
 };
 
 /// The field a table row describes; its type follows from the member, so a row can
@@ -270,18 +288,6 @@ struct ParamInfo {
     std::string rule_text() const;  ///< the rule of any type, as validate() states it
 };
 
-/// Every SimParams field once, in declaration order, with its unit, rule and doc.
-///
-/// A table of records with pointers to members, rather than an X-macro that would
-/// declare the struct too: SimParams stays a plain struct that the engine, the
-/// debugger and an editor read as it is, its initialisers stay the defaults, and the
-/// table is ordinary data that validate(), the bindings and Python iterate at run time.
-/// C++17 cannot list a struct's fields, so nothing here catches a field missing from
-/// the table; tests/test_params.py compares the table with the fields declared above.
-/// The defaults of lambda_v, lambda_f and lambda_c depend on the scheme
-/// (apply_scheme_defaults); the table's default column is the global scheme's.
-const std::vector<ParamInfo>& parameter_table();
-
 /// Every scheme, in the order of the enum.
 const std::vector<Scheme>& all_schemes();
 
@@ -314,11 +320,5 @@ constexpr Real kDfsphStepRatio = 2;
 /// and under every scheme λ_v becomes kDfsphLambdaV, λ_f the global default (apply_scheme_defaults
 /// likewise under dfsph) and step_ratio kDfsphStepRatio.
 void apply_pressure_solver_defaults(SimParams& p, PressureSolver s);
-
-/// Throws std::invalid_argument naming the first field (in table order) out of its
-/// rule, its value and the rule: "dt_max must be finite and > 0 [s], got -1"; then the
-/// rules between fields (pressure_solver = dfsph: summation density, no
-/// extrapolated walls; each minimum iteration count at most its maximum).
-void validate(const SimParams& p);
 
 }  // namespace itsph

@@ -134,4 +134,18 @@ void NeighborSearch::restore(const FieldSet& in, const std::vector<Vec3>& xb_now
     m_body_x_ref = body_x_ref;
 }
 
+std::vector<ParamInfo> neighbor_parameters() {
+    using P = SimParams;
+    using R = ParamRule;
+    return {
+        {"reorder_every", &P::reorder_every, "steps", R::count_from(0, "0: never"),
+         "steps between Z-order reorderings of the particle arrays, for locality (with neighbor_skin > 0: at the "
+         "first rebuild of the lists after that many steps)"},
+        {"neighbor_skin", &P::neighbor_skin, "r", R::within(0, 4),
+         "Verlet skin in particle radii: neighbour candidates within h + skin are found on the grid and reused "
+         "until some fluid or body particle has moved half the skin; each step's lists are the candidates within "
+         "h (0: a grid search every step)"},
+    };
+}
+
 }  // namespace itsph

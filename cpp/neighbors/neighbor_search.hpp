@@ -109,4 +109,8 @@ class NeighborSearch {
     std::uint64_t m_list_builds = 0;
 };
 
+/// The rows of parameter_table() (world/settings.hpp) for the neighbour search: the reorder
+/// schedule and the Verlet skin, in table order.
+std::vector<ParamInfo> neighbor_parameters();
+
 }  // namespace itsph

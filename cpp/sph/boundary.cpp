@@ -161,4 +161,30 @@ std::vector<Vec3> wall_normals(const std::vector<Vec3>& x, const std::vector<Rea
     return normal;
 }
 
+std::vector<ParamInfo> boundary_parameters() {
+    using P = SimParams;
+    using R = ParamRule;
+    return {
+        {"boundary_friction", &P::boundary_friction, "-", R::at_least(0),
+         "friction σ at solid boundaries (paper Eq. 11); below about 0.1 a tank at rest never settles"},
+        {"boundary_friction_model", &P::boundary_friction_model, "", R::none(),
+         "the velocity σ's Π_ik acts on at a static wall: eq11 (v_ik, the paper's: it damps the approach and the "
+         "slip) or normal (v_ik's component along the wall's normal n_k: the approach only, a free-slip wall); "
+         "body particles keep eq11"},
+        {"boundary_volume_factor", &P::boundary_volume_factor, "-", R::above(0),
+         "γ_b in Ψ_b = γ_b ρ0 V_b (paper Eq. 8); 0.7 puts the density at a wall within 1.5% of ρ0"},
+        {"body_layer_depth", &P::body_layer_depth, "r", R::at_least(0),
+         "depth of a rigid body's boundary-particle layer behind its surface, in particle radii"},
+        {"extrapolate_body_pressure", &P::extrapolate_body_pressure, "", R::none(),
+         "a body's boundary particle carries the pressure extrapolated from the fluid around it (Adami et al. "
+         "2012); false: the fluid particle's own, mirrored (paper Eq. 10)"},
+        {"wall_pressure", &P::wall_pressure, "", R::none(),
+         "the pressure a static wall's boundary particle carries into Eq. 10: mirrored (the fluid particle's own "
+         "p_i, the paper's) or extrapolated from the fluid around it (Adami et al. 2012)"},
+        {"clamp_negative_pressure", &P::clamp_negative_pressure, "", R::none(), "set p < 0 to 0 (no tensile state)"},
+        {"adhesion", &P::adhesion, "-", R::within(0, 2),
+         "k of paper Eq. 10 for p < 0 at boundaries (with clamp_negative_pressure false)"},
+    };
+}
+
 }  // namespace itsph

@@ -103,4 +103,9 @@ std::vector<Real> akinci_volumes(const std::vector<Vec3>& x, const SmoothingKern
 std::vector<Vec3> wall_normals(const std::vector<Vec3>& x, const std::vector<Real>& volume,
                                const SmoothingKernel& kernel);
 
+/// The rows of parameter_table() (world/settings.hpp) for the boundary model (Akinci et al. 2012,
+/// paper Eqs. 8–12): friction, volumes, the bodies' layer and pressure, the walls' pressure,
+/// negative pressure and adhesion, in table order.
+std::vector<ParamInfo> boundary_parameters();
+
 }  // namespace itsph

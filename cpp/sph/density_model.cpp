@@ -54,4 +54,24 @@ void update_pressures(FluidState& fluid, const WcsphConstants& k) {
     });
 }
 
+std::vector<ParamInfo> density_model_parameters() {
+    using P = SimParams;
+    using R = ParamRule;
+    return {
+        {"density_model", &P::density_model, "", R::none(),
+         "summation: ρ from the kernel sum every step (Eq. 9); continuity: ρ integrated from dρ/dt (Eq. 1) with "
+         "the schemes' Euler step, from initial_pressure at t = 0; setting it sets lambda_c to the scheme's default "
+         "under it"},
+        {"density_diffusion", &P::density_diffusion, "", R::none(),
+         "continuity only: density diffusion in dρ/dt, none, molteni (Molteni & Colagrossi 2009) or fourtakas "
+         "(its hydrostatic part removed, Fourtakas et al. 2019)"},
+        {"delta", &P::delta, "-", R::at_least(0), "δ of the density diffusion term, δ (h/2) c Σ_j ψ_ij·∇W_ij m/ρ_j"},
+        {"initial_pressure", &P::initial_pressure, "", R::none(),
+         "continuity only: the state at t = 0, zero (ρ = ρ0), hydrostatic (p = ρ0 |g| times the depth below the "
+         "top particle of the column + r, ρ from Tait) or released (the pressure at the instant a column is "
+         "released: Laplace's equation on the initial lattice, p = 0 on every free face, ∂p/∂n = ρ0 g·n at walls; "
+         "hydrostatic behind a dam-break column, zero at its open face)"},
+    };
+}
+
 }  // namespace itsph

@@ -162,4 +162,8 @@ void initialize_density(FluidState& fluid, const SimParams& params, const WcsphC
 /// ρ_i held at or above m W(0), then p_i from ρ_i (Tait), for every particle: the continuity model's density stage.
 void update_pressures(FluidState& fluid, const WcsphConstants& k);
 
+/// The rows of parameter_table() (world/settings.hpp) for the density model: summation or
+/// continuity, its diffusion and its start, in table order.
+std::vector<ParamInfo> density_model_parameters();
+
 }  // namespace itsph

@@ -76,4 +76,21 @@ struct ViscosityTerms {
 #endif
 };
 
+/// The rows of parameter_table() (world/settings.hpp) for the viscosity between fluid particles, in
+/// table order.
+inline std::vector<ParamInfo> viscosity_parameters() {
+    using P = SimParams;
+    using R = ParamRule;
+    return {
+        {"viscosity", &P::viscosity, "-", R::at_least(0),
+         "artificial viscosity α between fluid particles (paper Eq. 11), under either viscosity_model"},
+        {"viscosity_model", &P::viscosity_model, "", R::none(),
+         "the viscosity between fluid particles: artificial (α alone, on approaching pairs) or laminar (ν ∇²v "
+         "with kinematic_viscosity, Morris et al. 1997, on every pair, added to α's; viscosity 0 for it alone); "
+         "σ at the boundaries either way"},
+        {"kinematic_viscosity", &P::kinematic_viscosity, "m^2/s", R::at_least(0),
+         "ν of the laminar viscosity; water's at 20 °C (1.0016 mPa s / 998.2 kg/m^3, IAPWS 2008)"},
+    };
+}
+
 }  // namespace itsph

@@ -462,4 +462,19 @@ void compute_density_rates(const FluidState& fluid, const BoundarySet& boundary,
     });
 }
 
+std::vector<ParamInfo> fluid_parameters() {
+    using P = SimParams;
+    using R = ParamRule;
+    return {
+        {"particle_radius", &P::particle_radius, "m", R::above(0),
+         "particle radius r; spacing d = 2r, kernel support h = support_factor d (a scene sets it from its particle "
+         "count)"},
+        {"rest_density", &P::rest_density, "kg/m^3", R::above(0), "rest density ρ0"},
+        {"speed_of_sound", &P::speed_of_sound, "m/s", R::above(0),
+         "c of the Tait equation p = B((ρ/ρ0)^γ − 1), B = ρ0 c²/γ; a scene with fluid sets it to 10 √(2gH), "
+         "H the fluid's height"},
+        {"gamma", &P::gamma, "-", R::at_least(1), "Tait exponent γ"},
+    };
+}
+
 }  // namespace itsph

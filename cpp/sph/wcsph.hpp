@@ -97,4 +97,8 @@ void compute_density_rates(const FluidState& fluid, const BoundarySet& boundary,
                            const NeighborList& boundary_nbrs, const std::vector<Index>* rows,
                            const WcsphConstants& k, std::vector<Real>& drho);
 
+/// The rows of parameter_table() (world/settings.hpp) for the fluid and its Tait equation: r, ρ0,
+/// c, γ, in table order.
+std::vector<ParamInfo> fluid_parameters();
+
 }  // namespace itsph

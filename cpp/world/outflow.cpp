@@ -54,4 +54,16 @@ std::string EnergyBound::check(const std::vector<Vec3>& x, const std::vector<Vec
     return why.str();
 }
 
+std::vector<ParamInfo> outflow_parameters() {
+    using P = SimParams;
+    using R = ParamRule;
+    return {
+        {"outflow", &P::outflow, "", R::none(),
+         "a fluid particle that ends a step outside the domain: error (a BlowUpError) or remove (taken out of "
+         "the simulation, counted in stats['escaped'], with its mass, when it left through the domain's top face "
+         "over an open top; through another face, or at speed_of_sound or faster, or the fluid's mechanical "
+         "energy up by half its initial potential range, a BlowUpError)"},
+    };
+}
+
 }  // namespace itsph

@@ -85,4 +85,7 @@ Real mechanical_energy(const std::vector<Vec3>& x, const std::vector<Vec3>& v, R
 /// Σ_i m |g| (height_i − lowest height), height along −g [J]: the normalisation of the energy bound.
 Real potential_range(const std::vector<Vec3>& x, Real mass, const Vec3& g);
 
+/// The rows of parameter_table() (world/settings.hpp) for the outflow rule, in table order.
+std::vector<ParamInfo> outflow_parameters();
+
 }  // namespace itsph

@@ -7,6 +7,7 @@
 #include "core/format.hpp"
 #include "core/parallel.hpp"
 #include "sph/extrapolated_pressure.hpp"
+#include "world/settings.hpp"
 
 namespace itsph {
 

@@ -24,7 +24,7 @@ from . import _core
 
 Vec3 = Sequence[float]
 
-#: Every setting once, as declared in C++ (cpp/core/params.cpp, parameter_table()): a dict per
+#: Every setting once, as declared in C++ (parameter_table(), cpp/world/settings.cpp): a dict per
 #: setting with name, type, default, unit, rule, doc and the rule as data (min, max, ...).
 PARAMETER_TABLE: tuple[dict, ...] = tuple(_core.parameter_table())
 
