@@ -31,25 +31,31 @@ add_library(itsph_engine STATIC
   cpp/core/params.cpp
   cpp/neighbors/distance_filter.cpp
   cpp/neighbors/neighbor_grid.cpp
+  cpp/neighbors/neighbor_search.cpp
   cpp/neighbors/persistent_lists.cpp
   cpp/neighbors/verlet_lists.cpp
   cpp/sph/fluid_state.cpp
   cpp/sph/boundary.cpp
   cpp/sph/wcsph.cpp
   cpp/sph/dfsph.cpp
+  cpp/sph/dfsph_parameters.cpp
   cpp/sph/density_model.cpp
   cpp/sph/released_pressure.cpp
   cpp/stepping/time_stepping.cpp
   cpp/stepping/scheme.cpp
+  cpp/stepping/stepping_parameters.cpp
   cpp/stepping/constant_scheme.cpp
   cpp/stepping/global_scheme.cpp
   cpp/stepping/individual_scheme.cpp
   cpp/stepping/individual_binned_scheme.cpp
   cpp/rigid/bullet_world.cpp
   cpp/rigid/body_coupling.cpp
+  cpp/rigid/body_log.cpp
   cpp/rigid/mesh_shape.cpp
   cpp/world/world.cpp
   cpp/world/outflow.cpp
+  cpp/world/settings.cpp
+  cpp/scenes/probe_settings.cpp
   cpp/scenes/scene_setup.cpp
   cpp/scenes/scenes.cpp
   cpp/io/checkpoint.cpp
