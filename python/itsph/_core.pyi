@@ -104,7 +104,7 @@ class SimParams:
     @property
     def dfsph_chebyshev(self) -> float:
         """
-        dfsph: the spectral radius ρ the Chebyshev acceleration of both solves' relaxed Jacobi iterations assumes (Wang 2015): from the second iteration on, π ← max(ω_k (π_Jacobi − π_prev) + π_prev, 0), ω_2 = 2/(2 − ρ²), ω_k+1 = 4/(4 − ρ² ω_k); 0: plain relaxed Jacobi [-]
+        dfsph: the spectral radius ρ the Chebyshev acceleration of the density solve's relaxed Jacobi iterations assumes (Wang 2015): from the third iteration on, π ← max(ω_k (π_Jacobi − π_prev) + π_prev, 0), ω_2 = 2/(2 − ρ²), ω_k+1 = 4/(4 − ρ² ω_k); 0: plain relaxed Jacobi (the divergence solve's, always) [-]
         """
     @dfsph_chebyshev.setter
     def dfsph_chebyshev(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
