@@ -77,7 +77,9 @@ def test_restored_floating_box_is_bit_exact(scheme):
     assert np.array_equal(ha[-len(hb):], hb)  # the whole per-step series after the restore
 
 
-TIGHT = dict(dfsph_max_error=0.01, dfsph_min_iterations=1)  # stops decided by the errors, not the minimum
+# stops decided by the errors, not the minimum (at 0.01% the Chebyshev-weighted solves of this run
+# stop where they would without the sleeping particles' errors: zeroing them changed nothing)
+TIGHT = dict(dfsph_max_error=0.005, dfsph_min_iterations=1)
 
 
 @pytest.mark.parametrize("scene, particles, until, scheme, field, settings", [
