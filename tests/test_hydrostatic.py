@@ -13,12 +13,13 @@ G = 9.81
 @pytest.mark.parametrize("scheme", [
     "global", "individual",
     # "dfsph:<scheme>": under pressure_solver = dfsph, whose oracle is the same (incompressible) column
-    pytest.param("dfsph:global", marks=pytest.mark.xfail(strict=True, reason=(
-        "DFSPH, measured 2026-12-24: bins +1.6 / +1.4 / +5.1%, a particle at 0.83 m/s in the last second; "
-        "the solve stops on the average error (docs/pressure-solvers.md, the tank at rest)"))),
+    # (measured 2026-12-25 with Chebyshev's weights: bins -1.7 / -0.1 / +1.2%, level +0.03 r; with
+    # plain Jacobi, 2026-12-24, +1.6 / +1.4 / +5.1%, a strict xfail then)
+    "dfsph:global",
     pytest.param("dfsph:individual-binned", marks=pytest.mark.xfail(strict=True, reason=(
-        "DFSPH, individual steps, measured 2026-12-24: bins -9.2 / -6.6 / -7.9%, 86% active "
-        "(the wall friction's bound keeps the walls' neighbours short; issue 28)"))),
+        "DFSPH, individual steps, measured 2026-12-25: bins -3.3 / -2.4 / -3.4% (2026-12-24, plain Jacobi: "
+        "-9.2 / -6.6 / -7.9%), but 86% active (the wall friction's bound keeps the walls' neighbours short; "
+        "issue 28)"))),
 ])
 def test_tank_at_rest_has_hydrostatic_pressure(scheme):
     """Averaged over the last second of three: p = rho0 g d within 5% in three depth bins

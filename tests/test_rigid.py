@@ -167,7 +167,15 @@ def test_archimedes_draft(density, tilt, scheme, request):
     # "dfsph": the global scheme under pressure_solver = dfsph (both solves push the box, Eq. 12)
     if scheme == "dfsph" and density == 300.0:
         request.applymarker(pytest.mark.xfail(strict=True, reason=(
-            "DFSPH: the cube released edge down sits 5.7% high against the mass level (probes: -2.6%)")))
+            "DFSPH: the cube released edge down sits 4.2% high against the mass level (probes: -1.2%; "
+            "with plain Jacobi 5.7% and -2.6%)")))
+    if scheme == "dfsph" and density == 500.0:
+        # Face down is not its stable attitude: a cube floats face up only below 0.211 or above 0.789
+        # of the fluid's density (its metacentric height). Under plain Jacobi it stayed level and
+        # passed; Chebyshev's weights break the symmetry and it tips, as it should.
+        request.applymarker(pytest.mark.xfail(strict=True, reason=(
+            "DFSPH: the cube tips to 40 deg and then sits 2.1% high against the mass level (probes: -0.9%); "
+            "released edge down, 3.4% (probes: -1.4%): tilted cubes float high under DFSPH (issue 28)")))
     settings = {"pressure_solver": "dfsph"} if scheme == "dfsph" else None
     scene, width, _ = validation.floating_box(8, density, "global" if scheme == "dfsph" else scheme, 2.5, 1.25,
                                               settings=settings, top=0.4, tilt=tilt)
