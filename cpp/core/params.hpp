@@ -212,9 +212,9 @@ struct SimParams {
     int dfsph_min_iterations_v = 1;
     int dfsph_max_iterations_v = 100;
     /// ρ of the Chebyshev acceleration of the density solve's Jacobi iterations (Wang 2015). Measured on
-    /// dam-break-obstacle under global (bench/results/README.md, issue 28 third session): 0.9 took
-    /// the density solve from 10.3 to 5.4 iterations a step at 32K (0.5 s) and from 20.5 to 8.9 at
-    /// 98K (0.1 s); 0.98 overshoots (12.7 at 32K, 0.3 s).
+    /// dam-break-obstacle under global beside SPlisHSPlasH (bench/results/README.md, 2026-12-25): 0.9 took
+    /// the density solve from 10.7 to 5.9 iterations a step at 32K (0.5 s) and from 17.7 to 8.8 at
+    /// 98K (0.2 s); 0.98 overshoots (12.7 against 15.5 at 32K to 0.3 s).
     Real dfsph_chebyshev = 0.9;
 
     Real spacing() const { return 2 * particle_radius; }        ///< d [m]
