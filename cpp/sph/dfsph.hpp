@@ -134,7 +134,8 @@ class DfsphSolver {
     /// Relaxed Jacobi with Chebyshev's weights on (A π) = s with τ_r = m_tau[r]; returns the report; π in
     /// m_pi, a^p in m_ap.
     /// `chebyshev`: the weights' ρ (0: plain Jacobi; the divergence solve's, which mostly stops after
-    /// one iteration: with 0.9 SPHERIC at 15K took 5896 divergence iterations in 3000 steps, against 3000).
+    /// one iteration: weighted with 0.9 from its second iteration, SPHERIC at 15K took 5896
+    /// divergence iterations in 3000 steps, against 3000).
     /// Rows flagged in `fixed` stay at π = 0 (they feel their neighbours' pressure, have none).
     /// `last_error`: each particle's error when last solved (N,), the sleeping ones' in the average.
     /// `row_grad`: the ∇W_ij the rows' sums read a neighbour's m_ap through (m_row_grad under the
