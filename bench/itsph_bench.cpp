@@ -28,7 +28,7 @@ namespace {
 
 void usage(std::ostream& out) {
     out << "usage: itsph-bench [--scene NAME] [--particles N] [--scheme constant|global|individual|individual-binned] [--until T]\n"
-           "                   [--dt SECONDS] [--skin R] [--set NAME=VALUE ...] [--quiet]\n\n"
+           "                   [--dt SECONDS] [--skin R] [--set NAME=VALUE ...] [--without-obstacles] [--quiet]\n\n"
            "Runs a built-in scene and prints one line of JSON with timings on stdout.\n\n"
            "  --scene NAME      built-in scene (default dam-break):";
     for (const std::string& n : builtin_scene_names()) out << " " << n;
@@ -41,6 +41,8 @@ void usage(std::ostream& out) {
            "  --skin R          neighbor_skin, the Verlet skin in particle radii (default: the engine's)\n"
            "  --set NAME=VALUE  any setting of the parameter table (README), after the scene's and the\n"
            "                    scheme's defaults; repeatable: --set density_model=summation\n"
+           "  --without-obstacles  the scene with its static obstacles taken out (dam-break-obstacle\n"
+           "                    without its box is the peer harness's dfsph_* and wcsph_* tank)\n"
            "  --quiet           no progress lines on stderr\n"
            "  --table1          the paper's Table I: dam-break-obstacle with constant, global and\n"
            "                    individual steps to --until (JSON line per run, then the table)\n"
@@ -178,7 +180,8 @@ RunResult run(const BuiltinScene& scene, Real t_end, bool quiet) {
     std::ostringstream j;
     j.precision(9);
     const double steps_or_1 = s.steps ? static_cast<double>(s.steps) : 1.0;
-    j << "{\"scene\": \"" << json_escape(scene.name) << "\", \"scheme\": \"" << scheme
+    j << "{\"scene\": \"" << json_escape(scene.name) << "\", \"obstacles\": " << scene.setup.obstacles.size()
+      << ", \"scheme\": \"" << scheme
       << "\", \"pressure_solver\": \"" << choice_name(scene.params.pressure_solver)
       << "\", \"density_iterations_per_step\": " << static_cast<double>(s.density_iterations) / steps_or_1
       << ", \"divergence_iterations_per_step\": " << static_cast<double>(s.divergence_iterations) / steps_or_1
@@ -256,7 +259,7 @@ int table1(std::size_t particles, Real until, Real skin, bool quiet) {
 int main(int argc, char** argv) {
     std::string scene_name = "dam-break", scheme = "global";
     double particles = 0, until = -1, dt = -1, skin = -1;
-    bool quiet = false, table = false;
+    bool quiet = false, table = false, without_obstacles = false;
     std::vector<std::string> sets;
     for (int k = 1; k < argc; ++k) {
         const std::string a = argv[k];
@@ -285,6 +288,8 @@ int main(int argc, char** argv) {
             sets.push_back(value());
         } else if (a == "--quiet") {
             quiet = true;
+        } else if (a == "--without-obstacles") {
+            without_obstacles = true;
         } else if (a == "--table1") {
             table = true;
         } else {
@@ -294,8 +299,13 @@ int main(int argc, char** argv) {
     }
     try {
         if (table && !sets.empty()) fail("--table1 runs the scene's own settings; it takes no --set");
+        if (table && without_obstacles) fail("--table1 runs dam-break-obstacle as the paper does; it takes no --without-obstacles");
         if (table) return table1(static_cast<std::size_t>(particles), until, skin, quiet);
         BuiltinScene scene = builtin_scene(scene_name, static_cast<std::size_t>(particles));
+        if (without_obstacles) {
+            if (scene.setup.obstacles.empty()) fail("--without-obstacles: the scene '" + scene_name + "' has no obstacles");
+            scene.setup.obstacles.clear();
+        }
         apply_scheme_defaults(scene.params, parse_scheme(scheme));
         if (dt > 0) scene.params.dt_fixed = dt;
         if (skin >= 0) scene.params.neighbor_skin = skin;

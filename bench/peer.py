@@ -21,10 +21,12 @@ The ratios are peer / itsph, so > 1 means itsph is faster:
 
 The scenes: the peer builds the tank mirrored in x relative to itsph's
 dam-break-obstacle (water at x = 0, flowing to +x) and, in its wcsph_*/dfsph_*
-configurations, without the box obstacle; itsph's scene keeps it (a few thousand more
-boundary particles and a splash against it after ~0.4 s, both on itsph's side of the
-ratio). The peer times only its stepping loop after one warm-up step; itsph-bench times
-every step including the first.
+configurations, without the box obstacle. itsph runs the same tank: dam-break-obstacle with
+its obstacle taken out (itsph-bench ``--without-obstacles``). ``--with-obstacle`` keeps the
+box on itsph's side only, as the records before 2026-12-25 did (a few thousand more boundary
+particles and a splash against it after ~0.4 s: 172 steps against 160 under dfsph at 32K).
+The peer times only its stepping loop after one warm-up step; itsph-bench times every step
+including the first.
 
 Without the peer harness, its venv or itsph-bench, says which is missing and exits 2;
 nothing in the project needs the peer to build or test.
@@ -186,8 +188,10 @@ def run_peer(peer_dir: str, peer_python: str, size: str, t_end: float, threads: 
 
 
 def run_itsph(bench: str, scheme: str, particles: int, t_end: float, threads: int, skin: float | None,
-              sets: list[str] = ()) -> dict:
+              sets: list[str] = (), obstacle: bool = False) -> dict:
     cmd = [bench, "--scene", ITSPH_SCENE, "--particles", str(particles), "--scheme", scheme, "--until", str(t_end), "--quiet"]
+    if not obstacle:
+        cmd.append("--without-obstacles")  # the peer's tank
     if skin is not None:
         cmd += ["--skin", f"{skin:g}"]
     for t in sets:
@@ -217,8 +221,10 @@ def markdown(result: dict) -> str:
     for s, r in rat.items():
         lines.append(f"| {s} | {r['wcsph']['per_particle_step']:.2f}× | {r['wcsph']['per_simulated_second']:.2f}× | "
                      f"{r['dfsph']['per_simulated_second']:.2f}× |")
+    tank = "with the obstacle (the peer's tank has none)" if result.get("itsph_obstacle", True) else \
+        "without its obstacle, the same tank"
     lines += ["", "The peer runs its wcsph/dfsph configurations (no obstacle, tank mirrored in x); itsph runs "
-              f"`{ITSPH_SCENE}` with the obstacle. See bench/peer.py's docstring.", ""]
+              f"`{ITSPH_SCENE}` {tank}. See bench/peer.py's docstring.", ""]
     return "\n".join(lines)
 
 
@@ -238,6 +244,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--variant", action="append", default=[], metavar="LABEL:NAME=VALUE,...",
                     help="every scheme once more with these settings (repeatable), e.g. "
                          "'summation:density_model=summation,density_diffusion=none'")
+    ap.add_argument("--with-obstacle", action="store_true",
+                    help="itsph keeps dam-break-obstacle's box, which the peer's tank does not have (default: without)")
     ap.add_argument("--timeout", type=float, default=1800, help="per peer run [s]")
     ap.add_argument("--out", default=os.path.join(REPO, "bench", "results"), help="folder for the JSON and markdown")
     args = ap.parse_args(argv)
@@ -266,12 +274,12 @@ def main(argv: list[str] | None = None) -> int:
     command = "python3 bench/peer.py " + " ".join(shlex.quote(a) for a in (argv if argv is not None else sys.argv[1:]))
     peer = run_peer(args.peer_dir, args.peer_python, size, t_end, args.threads, args.timeout)
     particles = peer["wcsph"]["fluid_particles"]
-    itsph = {run_name(s, skin, label): run_itsph(bench, s, particles, t_end, args.threads, skin, sets)
+    itsph = {run_name(s, skin, label): run_itsph(bench, s, particles, t_end, args.threads, skin, sets, args.with_obstacle)
              for label, sets in variants for s in schemes for skin in skins}
     result = {"date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%MZ"), "commit": git_commit(),
               "command": command, "machine": before, "load_avg_after": list(os.getloadavg()), "size": size,
               "t_end": t_end, "threads": args.threads, "omp_wait_policy": omp_env(args.threads)["OMP_WAIT_POLICY"],
-              "itsph_scene": ITSPH_SCENE, "peer": peer, "itsph": itsph,
+              "itsph_scene": ITSPH_SCENE, "itsph_obstacle": args.with_obstacle, "peer": peer, "itsph": itsph,
               "ratios": ratios(peer, itsph)}
     os.makedirs(args.out, exist_ok=True)
     stem = os.path.join(args.out, f"peer-{size}-{t_end:g}s")

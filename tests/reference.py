@@ -196,11 +196,28 @@ def friction_acceleration(x, v, rho, xb, vb, psi, h, c, sigma, normals=None):
     return -np.einsum("ij,ijk->ik", pi * psi[None, :], _grads(xik, h))
 
 
-def density_rate(x, v, xb, vb, psi, mass, h):
-    """Eq. 1 in SPH form: sum_j m (v_i - v_j).grad W_ij + sum_k Psi_k (v_i - v_k).grad W_ik."""
-    rate = mass * np.einsum("ijk,ijk->i", pair_offsets(v, v), _grads(pair_offsets(x, x), h))
+def stored(g):
+    """A kernel gradient as DFSPH's solves keep it per pair: rounded to single precision
+    (sph/dfsph.hpp, Grad3), every sum over it taken in double."""
+    return np.asarray(g, np.float32).astype(np.float64)
+
+
+def _boundary_grads(x, xb, psi, h, rounded=False):
+    """Psi_k grad W_ik (N, B, 3); rounded per pair as DFSPH stores it."""
+    gb = psi[None, :, None] * _grads(pair_offsets(x, xb), h)
+    return stored(gb) if rounded else gb
+
+
+def density_rate(x, v, xb, vb, psi, mass, h, rounded=False):
+    """Eq. 1 in SPH form: sum_j m (v_i - v_j).grad W_ij + sum_k Psi_k (v_i - v_k).grad W_ik;
+    rounded: with DFSPH's stored gradients."""
+    g = _grads(pair_offsets(x, x), h)
+    rate = mass * np.einsum("ijk,ijk->i", pair_offsets(v, v), stored(g) if rounded else g)
     if len(xb):
-        rate = rate + np.einsum("ijk,ijk,j->i", pair_offsets(v, vb), _grads(pair_offsets(x, xb), h), psi)
+        if rounded:
+            rate = rate + np.einsum("ijk,ijk->i", pair_offsets(v, vb), _boundary_grads(x, xb, psi, h, True))
+        else:
+            rate = rate + np.einsum("ijk,ijk,j->i", pair_offsets(v, vb), _grads(pair_offsets(x, xb), h), psi)
     return rate
 
 
@@ -420,16 +437,21 @@ def compressible_column(mass_per_area, rest_density, speed_of_sound, gamma, g, s
     return rest[0], np.array(depths), np.array(pressures)
 
 
-def dfsph_operator(x, xb, psi, mass, h, kb=2.0):
+def dfsph_operator(x, xb, psi, mass, h, kb=2.0, rounded=False):
     """DFSPH's linear operator as dense matrices, from the pressure acceleration and Eq. 1:
     a^p = -M pi (3N x N) with a^p_i = -sum_j m (pi_i + pi_j) grad W_ij - kb pi_i sum_k Psi_k grad W_ik,
     and the density change the accelerations cause, K a (N x 3N), with
     (K a)_i = a_i . D_i - sum_j m a_j . grad W_ij, D_i = sum_j m grad W_ij + sum_k Psi_k grad W_ik.
     A = -tau K M is the matrix both solves invert (tau = dt^2, or 1 for the divergence solve); with
-    kb = 1, K = M^T (the engine takes kb = 2, the paper's)."""
+    kb = 1, K = M^T (the engine takes kb = 2, the paper's). rounded: from the gradients as the
+    engine stores them (stored)."""
     n = len(x)
     g = _grads(pair_offsets(x, x), h)  # (N, N, 3), g[i, j] = grad_i W_ij
-    b = np.einsum("j,ijk->ik", psi, _grads(pair_offsets(x, xb), h)) if len(xb) else np.zeros((n, 3))
+    if rounded:
+        g = stored(g)
+        b = _boundary_grads(x, xb, psi, h, True).sum(axis=1) if len(xb) else np.zeros((n, 3))
+    else:
+        b = np.einsum("j,ijk->ik", psi, _grads(pair_offsets(x, xb), h)) if len(xb) else np.zeros((n, 3))
     d = mass * g.sum(axis=1) + b
     M = np.zeros((n, 3, n))
     for i in range(n):
@@ -485,11 +507,11 @@ def dfsph_step(x, v, xb, psi, mass, h, dt, a_np, p_warm, pv_warm, rho0=1000.0, m
     Returns dict(x, v, p, pv, rho, iterations_v, iterations)."""
     vb = np.zeros_like(xb)
     rho = density(x, xb, psi, mass, h)
-    M, K = dfsph_operator(x, xb, psi, mass, h)
+    M, K = dfsph_operator(x, xb, psi, mass, h, rounded=True)
     rho2 = rho**2
     out = {"rho": rho}
     # divergence solve
-    rate = density_rate(x, v, xb, vb, psi, mass, h)
+    rate = density_rate(x, v, xb, vb, psi, mass, h, rounded=True)
     count = within_support(x, x, h).sum(axis=1) - 1
     source = np.where(count < 20, 0.0, -rate)
     tol_v = max_error_v / 100 * rho0 / (dt_tolerance or dt)
@@ -502,7 +524,7 @@ def dfsph_step(x, v, xb, psi, mass, h, dt, a_np, p_warm, pv_warm, rho0=1000.0, m
         out["iterations_v"], out["pv"] = 0, np.array(pv_warm, float)
     # density solve
     vstar = v + dt * (a_np(v) if callable(a_np) else a_np)
-    rho_star = rho + dt * density_rate(x, vstar, xb, vb, psi, mass, h)
+    rho_star = rho + dt * density_rate(x, vstar, xb, vb, psi, mass, h, rounded=True)
     pi, out["iterations"], _ = dfsph_jacobi(-dt * dt * (K @ M), rho0 - rho_star, p_warm / rho2,
                                             max_error / 100 * rho0, *iterations, chebyshev=chebyshev)
     out["v"] = vstar - dt * (M @ pi).reshape(-1, 3)
@@ -533,7 +555,7 @@ def dfsph_active_step(x, v, a_held, active, horizon, remaining, rho_held, xb, ps
     A, S = np.flatnonzero(act), np.flatnonzero(~act)
     vb = np.zeros_like(xb)
     rho = density(x, xb, psi, mass, h)[A]
-    M, K = dfsph_operator(x, xb, psi, mass, h)
+    M, K = dfsph_operator(x, xb, psi, mass, h, rounded=True)
     M3 = M.reshape(n, 3, n)
     K3 = K.reshape(n, n, 3)
     MA = M3[:, :, A].reshape(3 * n, len(A))  # every row's response to the active pi
@@ -541,7 +563,7 @@ def dfsph_active_step(x, v, a_held, active, horizon, remaining, rho_held, xb, ps
     out = {"rho": rho}
     rho2 = rho**2
     # divergence solve: the sleeping hold no P and take the reaction once
-    rate = density_rate(x, v, xb, vb, psi, mass, h)[A]
+    rate = density_rate(x, v, xb, vb, psi, mass, h, rounded=True)[A]
     count = within_support(x, x, h).sum(axis=1)[A] - 1
     sparse = count < 20
     tol_v = max_error_v / 100 * rho0 / (dt_tolerance or dt)
@@ -555,7 +577,7 @@ def dfsph_active_step(x, v, a_held, active, horizon, remaining, rho_held, xb, ps
     # density solve: row i sees v*_j = v_j + h_i a_j, a_j the active's a_np or the sleeping's held a
     acc = np.where(act[:, None], a_np, a_held)
     hA = horizon[A]
-    rate = np.array([density_rate(x, v1 + horizon[i] * acc, xb, vb, psi, mass, h)[i] for i in A])
+    rate = np.array([density_rate(x, v1 + horizon[i] * acc, xb, vb, psi, mass, h, rounded=True)[i] for i in A])
     tau = hA**2
     pi_s = p_warm[S] / np.asarray(rho_held)[S] ** 2
     pi0 = p_warm[A] / rho2

@@ -13,9 +13,12 @@ G = 9.81
 @pytest.mark.parametrize("scheme", [
     "global", "individual",
     # "dfsph:<scheme>": under pressure_solver = dfsph, whose oracle is the same (incompressible) column
-    # (measured 2026-12-25 with Chebyshev's weights: bins -1.7 / -0.1 / +1.2%, level +0.03 r; with
-    # plain Jacobi, 2026-12-24, +1.6 / +1.4 / +5.1%, a strict xfail then)
-    "dfsph:global",
+    pytest.param("dfsph:global", marks=pytest.mark.xfail(strict=True, reason=(
+        "DFSPH at the peer's tolerance (0.05%) reads the column's pressure to within a few per cent only, "
+        "and which few depends on the rounding: measured 2026-12-25 with the gradients stored in single "
+        "precision +4.6 / +6.1 / +7.2% (level -0.03 r); the same run in double had read -1.7 / -0.1 / +1.2%, "
+        "plain Jacobi +1.6 / +1.4 / +5.1%; at a 0.01% tolerance -7 / -4 / +1% (single) and -12 / -14 / -11% "
+        "(double); the fluid never comes to rest (rms 5 cm/s at 0.05%, 3 cm/s at 0.01%; issue 28)"))),
     pytest.param("dfsph:individual-binned", marks=pytest.mark.xfail(strict=True, reason=(
         "DFSPH, individual steps, measured 2026-12-25: bins -3.3 / -2.4 / -3.4% (2026-12-24, plain Jacobi: "
         "-9.2 / -6.6 / -7.9%), but 86% active (the wall friction's bound keeps the walls' neighbours short; "

@@ -64,29 +64,35 @@ void DfsphSolver::compute_factors(FluidState& fluid, const BoundarySet& boundary
     parallel_for_dynamic(m_count, 512, [&](std::size_t r) {
         const Index i = particle(r);
         const Vec3 xi = fluid.x[i];
-        Vec3 sum_grad = Vec3::Zero();
-        Real sum_sq = 0, sum_w = 0, boundary_w = 0;
+        Real sum_w = 0, boundary_w = 0;
         for (Index e = fluid_nbrs.begin(r); e < fluid_nbrs.end(r); ++e) {
-            const Index j = fluid_nbrs.indices[e];
-            const Vec3 xij = xi - fluid.x[j];
-            const Real r2 = xij.squaredNorm();
-            const auto [w, f] = W.w_and_grad_factor(r2);
+            const Vec3 xij = xi - fluid.x[fluid_nbrs.indices[e]];
+            const auto [w, f] = W.w_and_grad_factor(xij.squaredNorm());
             sum_w += w;
-            const Vec3 g = xij * f;
-            m_grad[e] = g;
-            sum_grad += g;
-            sum_sq += g.squaredNorm();
+            m_grad[e] = stored(xij * f);
         }
-        Vec3 b = Vec3::Zero(), bk = Vec3::Zero();  // Σ_k Ψ_k ∇W_ik, and each term times its k_b
         for (Index e = boundary_nbrs.begin(r); e < boundary_nbrs.end(r); ++e) {
             const Index k = boundary_nbrs.indices[e];
             const Vec3 xik = xi - boundary.x[k];
             const auto [w, f] = W.w_and_grad_factor(xik.squaredNorm());
             boundary_w += boundary.psi[k] * w;
-            const Vec3 g = boundary.psi[k] * (xik * f);
-            m_bgrad[e] = g;
+            m_bgrad[e] = stored(boundary.psi[k] * (xik * f));
+        }
+        // The sums over the stored gradients, read back (GCC 12 carried the unrounded doubles of
+        // a packed pair into sums beside the store), so that D, B, the diagonal and the pair terms
+        // are one operator's
+        Vec3 sum_grad = Vec3::Zero();
+        Real sum_sq = 0;
+        for (Index e = fluid_nbrs.begin(r); e < fluid_nbrs.end(r); ++e) {
+            const Vec3 g = widened(m_grad[e]);
+            sum_grad += g;
+            sum_sq += g.squaredNorm();
+        }
+        Vec3 b = Vec3::Zero(), bk = Vec3::Zero();  // Σ_k Ψ_k ∇W_ik, and each term times its k_b
+        for (Index e = boundary_nbrs.begin(r); e < boundary_nbrs.end(r); ++e) {
+            const Vec3 g = widened(m_bgrad[e]);
             b += g;
-            bk += (k < boundary.static_count ? kDfsphBoundaryFactor : kDfsphBodyFactor) * g;
+            bk += (boundary_nbrs.indices[e] < boundary.static_count ? kDfsphBoundaryFactor : kDfsphBodyFactor) * g;
         }
         // Eq. 9 in the same pass, with the sums in the order of compute_density_pressure (the same bits)
         fluid.rho[i] = m * sum_w + boundary_w;
@@ -145,7 +151,7 @@ Vec3 DfsphSolver::response(std::size_t t) const {
     Vec3 sum = Vec3::Zero();
     for (Index k = m_touch_offsets[t]; k < m_touch_offsets[t + 1]; ++k) {
         const Index i = particle(m_touch_row[k]);
-        sum += (m_pi[i] - m_pi0[i]) * m_grad[m_touch_entry[k]];  // −Δπ_i ∇W_ji = Δπ_i ∇W_ij
+        sum += (m_pi[i] - m_pi0[i]) * widened(m_grad[m_touch_entry[k]]);  // −Δπ_i ∇W_ji = Δπ_i ∇W_ij
     }
     return (m_remaining ? (*m_remaining)[m_touched[t]] : Real(1)) * (m_mass * sum);
 }
@@ -158,9 +164,9 @@ void DfsphSolver::density_rates(const Velocity& velocity, const BoundarySet& bou
         const Vec3 vi = velocity(r, particle(r));
         Real fluid_sum = 0, boundary_sum = 0;
         for (Index e = fluid_nbrs.begin(r); e < fluid_nbrs.end(r); ++e)
-            fluid_sum += (vi - velocity(r, fluid_nbrs.indices[e])).dot(m_grad[e]);
+            fluid_sum += (vi - velocity(r, fluid_nbrs.indices[e])).dot(widened(m_grad[e]));
         for (Index e = boundary_nbrs.begin(r); e < boundary_nbrs.end(r); ++e)
-            boundary_sum += (vi - boundary.v[boundary_nbrs.indices[e]]).dot(m_bgrad[e]);
+            boundary_sum += (vi - boundary.v[boundary_nbrs.indices[e]]).dot(widened(m_bgrad[e]));
         m_rate[r] = m_mass * fluid_sum + boundary_sum;  // Eq. 1
     });
 }
@@ -171,7 +177,7 @@ void DfsphSolver::pressure_accelerations(const NeighborList& fluid_nbrs) {
         const Real pi = m_pi[i];
         Vec3 sum = Vec3::Zero();
         for (Index e = fluid_nbrs.begin(r); e < fluid_nbrs.end(r); ++e)
-            sum += (pi + m_pi[fluid_nbrs.indices[e]]) * m_grad[e];
+            sum += (pi + m_pi[fluid_nbrs.indices[e]]) * widened(m_grad[e]);
         m_ap[i] = -m_mass * sum - pi * m_b[r];  // Eqs. 5 and 10, each boundary term with its k_b
     });
     // The sleeping neighbours' answer to the active particles' π (their own π is held): an impulse
@@ -199,20 +205,21 @@ void DfsphSolver::sleeping_diagonal(const NeighborList& fluid_nbrs) {
         for (Index e = fluid_nbrs.begin(r); e < fluid_nbrs.end(r); ++e) {
             const Index j = fluid_nbrs.indices[e];
             if (active[j]) {
-                m_row_grad[e] = m_grad[e];
+                m_row_grad[e] = widened(m_grad[e]);
                 continue;
             }
-            m_row_grad[e] = m_grad[e] / m_step[r];
+            m_row_grad[e] = widened(m_grad[e]) / m_step[r];
             const Real remaining = m_remaining ? (*m_remaining)[j] : Real(1);
-            extra += (remaining / m_step[r] - 1) * m_grad[e].squaredNorm();
+            extra += (remaining / m_step[r] - 1) * widened(m_grad[e]).squaredNorm();
         }
         m_diag_sleeping[r] = m_mass * m_mass * extra;
     });
 }
 
+template <class Grad>
 SolveReport DfsphSolver::iterate(const NeighborList& fluid_nbrs, Real tolerance, int min_iterations,
                                  int max_iterations, Real chebyshev, std::vector<Real>& last_error,
-                                 const std::vector<Vec3>& row_grad, const std::vector<std::uint8_t>* fixed) {
+                                 const std::vector<Grad>& row_grad, const std::vector<std::uint8_t>* fixed) {
     SolveReport report;
     Real average = 0;
     // The stopping rule averages over the fluid, as under the global schemes: a sleeping particle
@@ -236,7 +243,7 @@ SolveReport DfsphSolver::iterate(const NeighborList& fluid_nbrs, Real tolerance,
             const Index i = particle(r);
             Real sum = 0;  // a sleeping j's m_ap is an impulse, Δv_j / h_r over row r's step: in row_grad
             for (Index e = fluid_nbrs.begin(r); e < fluid_nbrs.end(r); ++e)
-                sum += m_ap[fluid_nbrs.indices[e]].dot(row_grad[e]);
+                sum += m_ap[fluid_nbrs.indices[e]].dot(widened(row_grad[e]));
             const Real a_pi = m_tau[r] * (m_ap[i].dot(m_d[r]) - m_mass * sum);  // (A π)_i
             const Real residual = m_source[r] - a_pi;                          // > 0: expansion predicted
             // The error of the complementarity the solve asks for: a particle under pressure
@@ -318,10 +325,11 @@ SolveReport DfsphSolver::solve_density(FluidState& fluid, const BoundarySet& bou
     });
     sleeping_diagonal(fluid_nbrs);
     const Real tolerance = m_params.dfsph_max_error / 100 * m_rest_density;
-    const SolveReport report =
-        iterate(fluid_nbrs, tolerance, m_params.dfsph_min_iterations, m_params.dfsph_max_iterations,
-                m_params.dfsph_chebyshev, m_error_p,
-                m_rows.rows ? m_row_grad : m_grad);
+    const auto solve = [&](const auto& row_grad) {
+        return iterate(fluid_nbrs, tolerance, m_params.dfsph_min_iterations, m_params.dfsph_max_iterations,
+                       m_params.dfsph_chebyshev, m_error_p, row_grad);
+    };
+    const SolveReport report = m_rows.rows ? solve(m_row_grad) : solve(m_grad);
     parallel_for(m_count, [&](std::size_t r) {
         const Index i = particle(r);
         fluid.a[i] += m_ap[i];

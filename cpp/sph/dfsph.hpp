@@ -86,6 +86,19 @@ struct SolveRows {
     const std::vector<std::uint8_t>* active = nullptr;  ///< per particle, 1 when active; null: all
 };
 
+/// A kernel gradient as the solves store it, one per pair: in single precision. The iterations
+/// are bound by reading the pairs' gradients, and half the bytes took the density solve at 32K
+/// from 5.45–5.95 s to 4.36–4.79 s (bench/results/README.md); the rounding (6e-8 of the value)
+/// is far below the solves' tolerances (5e-4 of ρ0), and every sum is taken in double from the
+/// rounded values, so the operator, its diagonal and the rates are one matrix's.
+using Grad3 = Eigen::Matrix<float, 3, 1>;
+/// g rounded to a Grad3, and a stored gradient (or a double one) as a Vec3.
+inline Grad3 stored(const Vec3& g) {
+    return Grad3(static_cast<float>(g[0]), static_cast<float>(g[1]), static_cast<float>(g[2]));
+}
+inline Vec3 widened(const Grad3& g) { return Vec3(g[0], g[1], g[2]); }
+inline const Vec3& widened(const Vec3& g) { return g; }
+
 class DfsphSolver {
    public:
     DfsphSolver(const SimParams& params, const WcsphConstants& constants);
@@ -140,8 +153,9 @@ class DfsphSolver {
     /// `last_error`: each particle's error when last solved (N,), the sleeping ones' in the average.
     /// `row_grad`: the ∇W_ij the rows' sums read a neighbour's m_ap through (m_row_grad under the
     /// density solve with sleeping neighbours, m_grad otherwise).
+    template <class Grad>
     SolveReport iterate(const NeighborList& fluid_nbrs, Real tolerance, int min_iterations, int max_iterations,
-                        Real chebyshev, std::vector<Real>& last_error, const std::vector<Vec3>& row_grad,
+                        Real chebyshev, std::vector<Real>& last_error, const std::vector<Grad>& row_grad,
                         const std::vector<std::uint8_t>* fixed = nullptr);
     /// a^p of every row from m_pi (the sleeping particles' a^p stays 0).
     void pressure_accelerations(const NeighborList& fluid_nbrs);
@@ -169,8 +183,8 @@ class DfsphSolver {
     SolveRows m_rows;             ///< the step's rows
     const std::vector<Real>* m_horizon = nullptr;  ///< the density solve's horizons (null: Δt)
     std::size_t m_count = 0;      ///< rows
-    std::vector<Vec3> m_grad;     ///< ∇W_ij per fluid pair of the lists [1/m^4]
-    std::vector<Vec3> m_bgrad;    ///< Ψ_k ∇W_ik per boundary pair [kg/m^4]
+    std::vector<Grad3> m_grad;    ///< ∇W_ij per fluid pair of the lists [1/m^4]
+    std::vector<Grad3> m_bgrad;   ///< Ψ_k ∇W_ik per boundary pair [kg/m^4]
     std::vector<Vec3> m_d;        ///< D_i [kg/m^4], per row
     std::vector<Vec3> m_b;        ///< B_i = Σ_k k_b Ψ_k ∇W_ik [kg/m^4], per row
     std::vector<Real> m_diag;     ///< −A_ii / τ [kg^2/m^8], per row
@@ -179,7 +193,7 @@ class DfsphSolver {
     std::vector<Real> m_tau;      ///< τ of the solve, per row
     std::vector<Real> m_step;     ///< h_r of the solve (τ = h_r²), per row
     std::vector<Real> m_diag_sleeping;  ///< the sleeping neighbours' change to −A_rr/τ, per row
-    std::vector<Vec3> m_row_grad;  ///< ∇W_ij, over h_r for a sleeping j: the iterations' row sums, per pair
+    std::vector<Vec3> m_row_grad;  ///< ∇W_ij, over h_r for a sleeping j: the iterations' row sums, per pair (double: h_r is not rounded into it)
     std::vector<Real> m_pi0;      ///< π_i at the solve's start, what the sleeping neighbours hold, (N,)
     const std::vector<Real>* m_remaining = nullptr;  ///< the density solve's sleeping times to update
     std::vector<std::uint8_t> m_sparse;  ///< fewer than 20 fluid neighbours: out of the divergence solve, per row
