@@ -120,3 +120,32 @@ def test_a_case_runs_on_the_engine_defaults_or_the_scene_settings_it_names():
     assert base_for("dam-break", "scene") == "engine"
     with pytest.raises(ValueError, match="base must be 'engine' or 'scene', got 'mine'"):
         base_for("dam-break", "mine")
+
+
+def test_the_dfsph_column_runs_each_scheme_under_dfsph_over_the_step_factor():
+    """solvers = ("wcsph", "dfsph"): the WCSPH cases as before plus each scheme under DFSPH at
+    λ scales 0.5, 1, 2 of DFSPH's own factors (λ_v 0.2), with no cap setting, and a case run
+    actually is a DFSPH run (it reports density iterations). Catches a DFSPH column that runs WCSPH
+    (the solver dropped from the settings), scales WCSPH's factors, or sets the acoustic cap, and
+    old records (no solver field) read back as anything but WCSPH."""
+    from itsph.sweep import case_from_dict, cases, run_case, settings
+    wcsph = cases("dam-break-obstacle", 300, UNTIL)
+    both = cases("dam-break-obstacle", 300, UNTIL, solvers=("wcsph", "dfsph"))
+    dfsph = [c for c in both if c.pressure_solver == "dfsph"]
+    assert [c for c in both if c.pressure_solver == "wcsph"] == wcsph
+    assert sorted((c.scheme, c.lambda_scale) for c in dfsph) == sorted(
+        (s, k) for s in ("global", "individual", "individual-binned") for k in (0.5, 1, 2))
+    s = settings(next(c for c in dfsph if c.scheme == "individual" and c.lambda_scale == 2))
+    assert s["pressure_solver"] == "dfsph" and s["lambda_v"] == pytest.approx(0.4) and "lambda_c" not in s
+    assert next(c for c in dfsph).name.startswith("dfsph ")
+    old = dataclasses.asdict(Case("dam-break", 300, UNTIL, "global"))
+    del old["pressure_solver"]
+    assert case_from_dict(old).pressure_solver == "wcsph" and "pressure_solver" not in settings(case_from_dict(old))
+    with pytest.raises(ValueError, match="solvers must name wcsph and/or dfsph, got \\('iisph',\\)"):
+        cases("dam-break", 300, UNTIL, solvers=("iisph",))
+    import itsph
+    run = run_case(Case("dam-break", 300, UNTIL, "global", pressure_solver="dfsph"))
+    assert run["steps"] > 0 and "blew_up" not in run
+    sim = itsph.Simulation(itsph.Scene.builtin("dam-break", particles=300, **settings(dfsph[0])))
+    sim.advance(0.01)
+    assert sim.stats["density_iterations"] > 0

@@ -88,7 +88,7 @@ struct SolveRows {
 
 /// A kernel gradient as the solves store it, one per pair: in single precision. The iterations
 /// are bound by reading the pairs' gradients, and half the bytes took the density solve at 32K
-/// from 5.45–5.95 s to 4.36–4.79 s (bench/results/README.md); the rounding (6e-8 of the value)
+/// from 5.94–6.12 s to 5.08–5.52 s (bench/results/README.md); the rounding (6e-8 of the value)
 /// is far below the solves' tolerances (5e-4 of ρ0), and every sum is taken in double from the
 /// rounded values, so the operator, its diagonal and the rates are one matrix's.
 using Grad3 = Eigen::Matrix<float, 3, 1>;

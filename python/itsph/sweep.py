@@ -2,7 +2,8 @@
 
 For a scene, a converged reference run (constant steps, small Δt, the same particles) and a
 sweep over scheme × step factor (λ_v and λ_f scaled together from the scheme's defaults) ×
-acoustic cap (on/off) × Δt_max; every case records its wall time, steps, active fraction
+acoustic cap (on/off) × Δt_max, and with ``solvers`` including "dfsph" the same schemes under
+DFSPH (whose step has no acoustic cap) over the step factor; every case records its wall time, steps, active fraction
 and the error metrics of :mod:`itsph.metrics` against the reference. The cases are
 independent runs, sent through any ``concurrent.futures.Executor``: a local process pool by
 default, or a Dask cluster (a ``LocalCluster``, a scheduler you started, or Slurm jobs
@@ -22,6 +23,7 @@ Command line (``itsph sweep`` or ``python -m itsph.sweep``; writes SCENE-N.jsonl
 the Pareto plots into --out)::
 
     itsph sweep --scene dam-break-obstacle --particles 8000 --until 1.0 --workers 2 --quick
+    itsph sweep ... --solvers wcsph,dfsph                # and the DFSPH column
     itsph sweep ... --scheduler tcp://head:8786          # on a running Dask scheduler
     itsph sweep ... --dask-workers 4                     # on a Dask LocalCluster of 4 processes
     itsph sweep --report-only --out DIR                  # re-plot from the results files
@@ -64,6 +66,7 @@ class Case:
     #: brings (every case recorded before the scenes had settings of their own reads back so), or
     #: "scene", the scene's own (docs/settings.md, "Built-in scenes and their settings")
     base: str = "engine"
+    pressure_solver: str = "wcsph"  # "dfsph": the scheme under DFSPH (cap: None)
 
     @property
     def name(self) -> str:
@@ -72,7 +75,8 @@ class Case:
         cap = {None: "", True: " cap", False: " nocap"}[self.cap]
         scale = f"x{self.lambda_scale:g}" if self.lambda_f_scale is None else \
             f"v x{self.lambda_scale:g} f x{self.lambda_f_scale:g}"
-        return f"{self.scheme} {scale}{cap} dtmax={self.dt_max:g}"
+        solver = "dfsph " if self.pressure_solver == "dfsph" else ""
+        return f"{solver}{self.scheme} {scale}{cap} dtmax={self.dt_max:g}"
 
     def key(self) -> str:
         """The case as a JSON text with every field, to match it against a results file."""
@@ -98,10 +102,12 @@ def settings(case: Case) -> dict:
     from .scene import engine_defaults_for
     s: dict = engine_defaults_for(case.scene) if case.base == "engine" else {}
     s["scheme"] = case.scheme
+    if case.pressure_solver != "wcsph":
+        s["pressure_solver"] = case.pressure_solver
     if case.scheme == "constant":
         s["dt_fixed"] = case.dt_fixed
         return s
-    base = itsph.make_params(scheme=case.scheme)
+    base = itsph.make_params(scheme=case.scheme, pressure_solver=case.pressure_solver)
     s["lambda_v"] = base.lambda_v * case.lambda_scale
     s["lambda_f"] = base.lambda_f * (case.lambda_scale if case.lambda_f_scale is None else case.lambda_f_scale)
     if case.cap is not None:
@@ -158,11 +164,22 @@ def errors(ref: dict, run: dict) -> dict:
     return e
 
 
-def cases(scene: str, particles: int, until: float, quick: bool = False, base: str = "scene") -> list[Case]:
+def cases(scene: str, particles: int, until: float, quick: bool = False, base: str = "scene",
+          solvers: Iterable[str] = ("wcsph",)) -> list[Case]:
     """The sweep: scheme × λ scale × cap × Δt_max (quick: a subset that spans each axis), on the
-    scene's own settings or (base "engine") the engine's defaults."""
+    scene's own settings or (base "engine") the engine's defaults; with "dfsph" in `solvers`, each
+    scheme under DFSPH at λ scales 0.5, 1 and 2 (quick: 1 and 2) and Δt_max 5 ms."""
     base = base_for(scene, base)
+    solvers = tuple(solvers)
+    bad = [v for v in solvers if v not in ("wcsph", "dfsph")]
+    if bad or not solvers:
+        raise ValueError(f"solvers must name wcsph and/or dfsph, got {solvers!r}")
     out = []
+    if "dfsph" in solvers:
+        for scheme, k in itertools.product(("global", "individual", "individual-binned"), (1, 2) if quick else (0.5, 1, 2)):
+            out.append(Case(scene, particles, until, scheme, k, None, 5e-3, base=base, pressure_solver="dfsph"))
+    if "wcsph" not in solvers:
+        return out
     scales = (0.5, 1, 2, 4)
     caps = (True, False)
     dt_maxes = (5e-3, 1e-3)
@@ -316,8 +333,13 @@ def pareto(points: list[tuple[float, float]]) -> list[int]:
     return best
 
 
-def report(results: list[dict], out_dir: Path) -> tuple[str, list[str]]:
+def report(results: list[dict], out_dir: Path, stem: str | None = None) -> tuple[str, list[str]]:
+    """The table and the Pareto plots pareto_STEM_METRIC.png (STEM: the results file's, by default
+    SCENE-N[-scene-settings] from the reference case)."""
     ref = next(r for r in results if r["case"]["scheme"] == "constant")
+    if stem is None:
+        own = ref["case"].get("base") == "scene"
+        stem = f"{ref['case']['scene']}-{ref['case']['particles']}{'-scene-settings' if own else ''}"
     rows = [r for r in results if r is not ref]
     for r in rows:
         r["errors"] = errors(ref, r)
@@ -347,10 +369,14 @@ def report(results: list[dict], out_dir: Path) -> tuple[str, list[str]]:
             if not pts:
                 continue
             fig, ax = plt.subplots(figsize=(6.4, 4.2))
-            for scheme, mark in (("global", "o"), ("individual", "s"), ("individual-binned", "^")):
-                sel = [(r["wall_s"], r["errors"][m]) for r in ok if r["case"]["scheme"] == scheme and m in r["errors"]]
-                if sel:
-                    ax.scatter(*zip(*sel), marker=mark, label=scheme)
+            for solver in ("wcsph", "dfsph"):  # DFSPH's cases as open red markers
+                for scheme, mark in (("global", "o"), ("individual", "s"), ("individual-binned", "^")):
+                    sel = [(r["wall_s"], r["errors"][m]) for r in ok if r["case"]["scheme"] == scheme and m in r["errors"]
+                           and r["case"].get("pressure_solver", "wcsph") == solver]
+                    if not sel:
+                        continue
+                    style = dict(facecolors="none", edgecolors="C3") if solver == "dfsph" else {}
+                    ax.scatter(*zip(*sel), marker=mark, label=scheme if solver == "wcsph" else f"dfsph {scheme}", **style)
             front = sorted(pareto(pts), key=lambda i: pts[i][0])
             ax.plot([pts[i][0] for i in front], [pts[i][1] for i in front], "k--", lw=0.8, label="Pareto front")
             if min(y for _, y in pts) > 0:
@@ -362,7 +388,7 @@ def report(results: list[dict], out_dir: Path) -> tuple[str, list[str]]:
                          f"particles, to {ref['case']['until']} s")
             ax.legend(fontsize=8)
             fig.tight_layout()
-            name = f"pareto_{ref['case']['scene']}-{ref['case']['particles']}{'-scene-settings' if own else ''}_{m}.png"
+            name = f"pareto_{stem}_{m}.png"
             fig.savefig(out_dir / name, dpi=110)
             plt.close(fig)
             plots.append(name)
@@ -397,7 +423,7 @@ def _executor(args):
 
 def write_report(results: list[dict], out: Path, stem: str) -> str:
     """STEM-table.md and the Pareto plots in `out`; returns the table."""
-    table, plots = report(results, out)
+    table, plots = report(results, out, stem)
     atomic_write(out / f"{stem}-table.md", lambda tmp: Path(tmp).write_text(table + "\n"))
     for p in plots:
         print(f"plot: {out / p}", file=sys.stderr)
@@ -419,6 +445,8 @@ def main(argv=None, default_out: str = "sweep") -> int:
                     help="the settings under the step factors: the scene's own (default) or the engine's defaults "
                          "(how the committed dam-break-obstacle results were made); results/SCENE-N-scene-settings.jsonl "
                          "for a scene's own where they differ")
+    ap.add_argument("--solvers", default="wcsph", help="pressure solvers swept, comma-separated: wcsph (default), "
+                    "dfsph, or wcsph,dfsph (DFSPH's column: each scheme over the step factor)")
     ap.add_argument("--out", default=default_out, help=f"folder of the results (default {default_out})")
     ap.add_argument("--report-only", action="store_true")
     args = ap.parse_args(argv)
@@ -433,7 +461,11 @@ def main(argv=None, default_out: str = "sweep") -> int:
     path = out / f"{stem}.jsonl"
     if not args.report_only:
         todo = [reference_case(args.scene, args.particles, args.until, args.reference_dt, base)]
-        todo += cases(args.scene, args.particles, args.until, quick=args.quick, base=base)
+        solvers = [v.strip() for v in args.solvers.split(",") if v.strip()]
+        try:
+            todo += cases(args.scene, args.particles, args.until, quick=args.quick, base=base, solvers=solvers)
+        except ValueError as e:
+            raise SystemExit(f"itsph sweep: error: --solvers: {e}")
         before = len(Results(path).done() & {c.key() for c in todo})
         start = time.perf_counter()
 
