@@ -60,7 +60,7 @@ def render(core=None) -> str:
         from itsph import _core as core
     by_scheme = _scheme_defaults(core)
     lines = [BEGIN,
-             "<!-- written by scripts/param_table.py from parameter_table() in cpp/core/params.cpp; do not edit -->",
+             "<!-- written by scripts/param_table.py from parameter_table() in cpp/world/settings.cpp; do not edit -->",
              "",
              "| setting | default | unit | valid | meaning |",
              "|---|---|---|---|---|"]

@@ -213,6 +213,25 @@ def test_bench_executable_runs_the_scene_settings_and_set_changes_them():
         assert bad.returncode == 2 and field in bad.stderr, (arg, bad.stderr)
 
 
+def test_bench_without_obstacles_runs_the_peers_tank():
+    """itsph-bench --without-obstacles takes dam-break-obstacle's box out (the peer harness's tank,
+    what bench/peer.py runs by default): the record says 0 obstacles, the box's boundary particles
+    are gone and the fluid is the same; a scene without obstacles and --table1 refuse it by name.
+    Catches a flag that is parsed but not applied (the box's particles stay), one that drops fluid
+    with the box, and a comparison silently run on another scene."""
+    exe = shutil.which("itsph-bench", path=sysconfig.get_path("scripts")) or shutil.which("itsph-bench")
+    base = [exe, "--scene", "dam-break-obstacle", "--particles", "1000", "--until", "0.002", "--quiet"]
+    runs = [json.loads(subprocess.run(base + extra, capture_output=True, text=True, check=True).stdout.strip()
+                       .splitlines()[-1]) for extra in ([], ["--without-obstacles"])]
+    assert runs[0]["obstacles"] == 1 and runs[1]["obstacles"] == 0
+    assert runs[1]["fluid_particles"] == runs[0]["fluid_particles"]
+    assert runs[1]["boundary_particles"] < runs[0]["boundary_particles"]
+    for args, text in ((["--scene", "dam-break", "--without-obstacles"], "the scene 'dam-break' has no obstacles"),
+                       (["--table1", "--without-obstacles"], "takes no --without-obstacles")):
+        bad = subprocess.run([exe, *args, "--until", "0.002", "--quiet"], capture_output=True, text=True)
+        assert bad.returncode == 2 and text in bad.stderr, (args, bad.stderr)
+
+
 def test_the_acoustic_cap_default_follows_the_scheme_and_the_density_model():
     """lambda_c's default: 0.2 under global; under the individual schemes 0 with summation density
     (a particle at rest sleeps to dt_max) and 0.2 with continuity density (its integrated rho
