@@ -59,7 +59,7 @@ void DfsphSolver::compute_factors(FluidState& fluid, const BoundarySet& boundary
     const SmoothingKernel& W = m_constants.kernel;
     m_grad.resize(fluid_nbrs.indices.size());
     m_bgrad.resize(boundary_nbrs.indices.size());
-    m_d.resize(m_count), m_b.resize(m_count), m_diag.resize(m_count), m_rho2.resize(m_count);
+    m_d.resize(m_count), m_b.resize(m_count), m_diag.resize(m_count), m_rho2.resize(m_count), m_rate.resize(m_count);
     const Real m = m_mass;
     parallel_for_dynamic(m_count, 512, [&](std::size_t r) {
         const Index i = particle(r);
@@ -80,20 +80,26 @@ void DfsphSolver::compute_factors(FluidState& fluid, const BoundarySet& boundary
         }
         // The sums over the stored gradients, read back (GCC 12 carried the unrounded doubles of
         // a packed pair into sums beside the store), so that D, B, the diagonal and the pair terms
-        // are one operator's
+        // are one operator's; and Dρ/Dt of the velocities now, the divergence solve's source
+        // (density_rates' sums, in its order: the same bits, one pass over the pairs fewer)
         Vec3 sum_grad = Vec3::Zero();
-        Real sum_sq = 0;
+        Real sum_sq = 0, fluid_rate = 0, boundary_rate = 0;
+        const Vec3 vi = fluid.v[i];
         for (Index e = fluid_nbrs.begin(r); e < fluid_nbrs.end(r); ++e) {
             const Vec3 g = widened(m_grad[e]);
             sum_grad += g;
             sum_sq += g.squaredNorm();
+            fluid_rate += (vi - fluid.v[fluid_nbrs.indices[e]]).dot(g);
         }
         Vec3 b = Vec3::Zero(), bk = Vec3::Zero();  // Σ_k Ψ_k ∇W_ik, and each term times its k_b
         for (Index e = boundary_nbrs.begin(r); e < boundary_nbrs.end(r); ++e) {
+            const Index k = boundary_nbrs.indices[e];
             const Vec3 g = widened(m_bgrad[e]);
             b += g;
-            bk += (boundary_nbrs.indices[e] < boundary.static_count ? kDfsphBoundaryFactor : kDfsphBodyFactor) * g;
+            bk += (k < boundary.static_count ? kDfsphBoundaryFactor : kDfsphBodyFactor) * g;
+            boundary_rate += (vi - boundary.v[k]).dot(g);
         }
+        m_rate[r] = m * fluid_rate + boundary_rate;  // Eq. 1
         // Eq. 9 in the same pass, with the sums in the order of compute_density_pressure (the same bits)
         fluid.rho[i] = m * sum_w + boundary_w;
         const Vec3 d = m * sum_grad + b;
@@ -271,12 +277,10 @@ SolveReport DfsphSolver::iterate(const NeighborList& fluid_nbrs, Real tolerance,
     return report;
 }
 
-SolveReport DfsphSolver::solve_divergence(FluidState& fluid, const BoundarySet& boundary,
-                                          const NeighborList& fluid_nbrs, const NeighborList& boundary_nbrs, Real dt) {
+SolveReport DfsphSolver::solve_divergence(FluidState& fluid, const NeighborList& fluid_nbrs, Real dt) {
     const std::size_t n = fluid.size();
     if (m_params.dfsph_max_iterations_v == 0) return {};
-    density_rates([&](std::size_t, Index j) { return fluid.v[j]; }, boundary, fluid_nbrs, boundary_nbrs);
-    start_solve(n);
+    start_solve(n);  // the source, Dρ/Dt of v, came with the factors (m_rate)
     m_sparse.resize(m_count);
     if (m_rows.rows) std::fill(m_pi.begin(), m_pi.end(), Real(0));  // the sleeping: no impulse
     parallel_for(m_count, [&](std::size_t r) {

@@ -103,13 +103,14 @@ class DfsphSolver {
    public:
     DfsphSolver(const SimParams& params, const WcsphConstants& constants);
 
-    /// ρ (Eq. 9, into fluid.rho), ∇W_ij and Ψ_k ∇W_ik of the lists, D_i, B_i and the diagonal
-    /// of A, at the current x, in one pass over the pairs of the rows (the lists' rows).
+    /// ρ (Eq. 9, into fluid.rho), ∇W_ij and Ψ_k ∇W_ik of the lists, D_i, B_i, the diagonal of A
+    /// and Dρ/Dt of the current v (Eq. 1, the divergence solve's source), at the current x, in one
+    /// pass over the pairs of the rows (the lists' rows).
     void compute_factors(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
                          const NeighborList& boundary_nbrs, const SolveRows& rows = {});
-    /// The divergence solve on v of the rows: v += a^p(P). `dt` is the tolerance's Δt (the last step's).
-    SolveReport solve_divergence(FluidState& fluid, const BoundarySet& boundary, const NeighborList& fluid_nbrs,
-                                 const NeighborList& boundary_nbrs, Real dt);
+    /// The divergence solve on v of the rows: v += a^p(P), from the source compute_factors found
+    /// (called right after it, v unchanged between). `dt` is the tolerance's Δt (the last step's).
+    SolveReport solve_divergence(FluidState& fluid, const NeighborList& fluid_nbrs, Real dt);
     /// The density solve of the rows for the step dt (each row over its horizon): a += a^p(p)
     /// with v* = v + Δt a (a: the non-pressure acceleration of the rows, the held one of the
     /// sleeping); fluid.p becomes the pressure that acts over the horizon, p + P/Δt (both

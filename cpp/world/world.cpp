@@ -213,7 +213,7 @@ void World::solve_divergence(const SolveRows& rows) {
     const Real dt = m_report.dt > 0 ? m_report.dt
                                     : (m_params.scheme == Scheme::Constant ? m_params.dt_fixed : m_params.dt_max);
     m_report.divergence_solve =
-        m_dfsph->solve_divergence(m_fluid, m_boundary, fluid_neighbors(), boundary_neighbors(), dt);
+        m_dfsph->solve_divergence(m_fluid, fluid_neighbors(), dt);
 }
 
 void World::compute_accelerations(const std::vector<Index>* rows, std::vector<Real>* rate) {
