@@ -581,12 +581,14 @@ def dfsph_active_step(x, v, a_held, active, horizon, remaining, rho_held, xb, ps
     tau = hA**2
     pi_s = p_warm[S] / np.asarray(rho_held)[S] ** 2
     pi0 = p_warm[A] / rho2
-    K_AA, K_AS = K3[A][:, A, :], K3[A][:, S, :]
+    K_AA = K3[A][:, A, :]
     M_AA = M3[A][:, :, A]
     TM_SA = np.asarray(remaining)[S][:, None, None] * M3[S][:, :, A]  # the sleeping's impulse per unit pi
     held = -np.einsum("jkl,l->jk", M3[A][:, :, S], pi_s)  # the active rows feel the sleeping's held pressure
-    KM = np.einsum("ijk,jkl->il", K_AA, M_AA) + np.einsum("ijk,jkl->il", K_AS, TM_SA) / hA[:, None]
-    const = np.einsum("ijk,jk->i", K_AA, held) + np.einsum("ijk,jk->i", K_AS, np.einsum("jkl,l->jk", TM_SA, pi0)) / hA
+    # row i reads a sleeping j's impulse through grad W_ij / h_i, stored rounded as a gradient is
+    K_ASh = -mass * stored(stored(_grads(pair_offsets(x, x), h))[A][:, S] / hA[:, None, None])
+    KM = np.einsum("ijk,jkl->il", K_AA, M_AA) + np.einsum("ijk,jkl->il", K_ASh, TM_SA)
+    const = np.einsum("ijk,jk->i", K_AA, held) + np.einsum("ijk,jk->i", K_ASh, np.einsum("jkl,l->jk", TM_SA, pi0))
     source = rho0 - (rho + hA * rate) - tau * const
     pi, out["iterations"], _, rows = dfsph_jacobi(-tau[:, None] * KM, source, pi0, max_error / 100 * rho0,
                                                   *iterations, others=(np.sum(error[S]), n), chebyshev=chebyshev)

@@ -203,29 +203,29 @@ void DfsphSolver::sleeping_diagonal(const NeighborList& fluid_nbrs) {
     if (!m_rows.rows) return;
     const std::vector<std::uint8_t>& active = *m_rows.active;
     // A sleeping j answers π_i by the impulse T_j m π_i ∇W_ij, Δv_j / h_i over row i's step:
-    // its part of the diagonal is m² |∇W_ij|² T_j / h_i (1 in compute_factors' sum), and the
-    // iterations read its m_ap through ∇W_ij / h_i (row_grad: no branch in their pair loop)
+    // the iterations read its m_ap through ĝ = ∇W_ij / h_i, stored as a gradient is (row_grad: no
+    // branch in their pair loop), and its part of the diagonal is m² T_j ĝ·∇W_ij (1 · |∇W_ij|² in
+    // compute_factors' sum). ĝ is read back for that (as in compute_factors: GCC 12 kept the
+    // unrounded doubles beside a store), so the diagonal is the operator's.
     m_row_grad.resize(m_grad.size());
     parallel_for(m_count, [&](std::size_t r) {
+        for (Index e = fluid_nbrs.begin(r); e < fluid_nbrs.end(r); ++e)
+            m_row_grad[e] = active[fluid_nbrs.indices[e]] ? m_grad[e] : stored(widened(m_grad[e]) / m_step[r]);
         Real extra = 0;
         for (Index e = fluid_nbrs.begin(r); e < fluid_nbrs.end(r); ++e) {
             const Index j = fluid_nbrs.indices[e];
-            if (active[j]) {
-                m_row_grad[e] = widened(m_grad[e]);
-                continue;
-            }
-            m_row_grad[e] = widened(m_grad[e]) / m_step[r];
+            if (active[j]) continue;
+            const Vec3 g = widened(m_grad[e]);
             const Real remaining = m_remaining ? (*m_remaining)[j] : Real(1);
-            extra += (remaining / m_step[r] - 1) * widened(m_grad[e]).squaredNorm();
+            extra += remaining * widened(m_row_grad[e]).dot(g) - g.squaredNorm();
         }
         m_diag_sleeping[r] = m_mass * m_mass * extra;
     });
 }
 
-template <class Grad>
 SolveReport DfsphSolver::iterate(const NeighborList& fluid_nbrs, Real tolerance, int min_iterations,
                                  int max_iterations, Real chebyshev, std::vector<Real>& last_error,
-                                 const std::vector<Grad>& row_grad, const std::vector<std::uint8_t>* fixed) {
+                                 const std::vector<Grad3>& row_grad, const std::vector<std::uint8_t>* fixed) {
     SolveReport report;
     Real average = 0;
     // The stopping rule averages over the fluid, as under the global schemes: a sleeping particle
@@ -329,11 +329,9 @@ SolveReport DfsphSolver::solve_density(FluidState& fluid, const BoundarySet& bou
     });
     sleeping_diagonal(fluid_nbrs);
     const Real tolerance = m_params.dfsph_max_error / 100 * m_rest_density;
-    const auto solve = [&](const auto& row_grad) {
-        return iterate(fluid_nbrs, tolerance, m_params.dfsph_min_iterations, m_params.dfsph_max_iterations,
-                       m_params.dfsph_chebyshev, m_error_p, row_grad);
-    };
-    const SolveReport report = m_rows.rows ? solve(m_row_grad) : solve(m_grad);
+    const SolveReport report =
+        iterate(fluid_nbrs, tolerance, m_params.dfsph_min_iterations, m_params.dfsph_max_iterations,
+                m_params.dfsph_chebyshev, m_error_p, m_rows.rows ? m_row_grad : m_grad);
     parallel_for(m_count, [&](std::size_t r) {
         const Index i = particle(r);
         fluid.a[i] += m_ap[i];

@@ -97,7 +97,6 @@ inline Grad3 stored(const Vec3& g) {
     return Grad3(static_cast<float>(g[0]), static_cast<float>(g[1]), static_cast<float>(g[2]));
 }
 inline Vec3 widened(const Grad3& g) { return Vec3(g[0], g[1], g[2]); }
-inline const Vec3& widened(const Vec3& g) { return g; }
 
 class DfsphSolver {
    public:
@@ -154,9 +153,8 @@ class DfsphSolver {
     /// `last_error`: each particle's error when last solved (N,), the sleeping ones' in the average.
     /// `row_grad`: the ∇W_ij the rows' sums read a neighbour's m_ap through (m_row_grad under the
     /// density solve with sleeping neighbours, m_grad otherwise).
-    template <class Grad>
     SolveReport iterate(const NeighborList& fluid_nbrs, Real tolerance, int min_iterations, int max_iterations,
-                        Real chebyshev, std::vector<Real>& last_error, const std::vector<Grad>& row_grad,
+                        Real chebyshev, std::vector<Real>& last_error, const std::vector<Grad3>& row_grad,
                         const std::vector<std::uint8_t>* fixed = nullptr);
     /// a^p of every row from m_pi (the sleeping particles' a^p stays 0).
     void pressure_accelerations(const NeighborList& fluid_nbrs);
@@ -194,7 +192,7 @@ class DfsphSolver {
     std::vector<Real> m_tau;      ///< τ of the solve, per row
     std::vector<Real> m_step;     ///< h_r of the solve (τ = h_r²), per row
     std::vector<Real> m_diag_sleeping;  ///< the sleeping neighbours' change to −A_rr/τ, per row
-    std::vector<Vec3> m_row_grad;  ///< ∇W_ij, over h_r for a sleeping j: the iterations' row sums, per pair (double: h_r is not rounded into it)
+    std::vector<Grad3> m_row_grad;  ///< ∇W_ij, over h_r for a sleeping j (rounded again): the iterations' row sums, per pair
     std::vector<Real> m_pi0;      ///< π_i at the solve's start, what the sleeping neighbours hold, (N,)
     const std::vector<Real>* m_remaining = nullptr;  ///< the density solve's sleeping times to update
     std::vector<std::uint8_t> m_sparse;  ///< fewer than 20 fluid neighbours: out of the divergence solve, per row
