@@ -214,10 +214,7 @@ def density_rate(x, v, xb, vb, psi, mass, h, rounded=False):
     g = _grads(pair_offsets(x, x), h)
     rate = mass * np.einsum("ijk,ijk->i", pair_offsets(v, v), stored(g) if rounded else g)
     if len(xb):
-        if rounded:
-            rate = rate + np.einsum("ijk,ijk->i", pair_offsets(v, vb), _boundary_grads(x, xb, psi, h, True))
-        else:
-            rate = rate + np.einsum("ijk,ijk,j->i", pair_offsets(v, vb), _grads(pair_offsets(x, xb), h), psi)
+        rate = rate + np.einsum("ijk,ijk->i", pair_offsets(v, vb), _boundary_grads(x, xb, psi, h, rounded))
     return rate
 
 
@@ -447,11 +444,8 @@ def dfsph_operator(x, xb, psi, mass, h, kb=2.0, rounded=False):
     engine stores them (stored)."""
     n = len(x)
     g = _grads(pair_offsets(x, x), h)  # (N, N, 3), g[i, j] = grad_i W_ij
-    if rounded:
-        g = stored(g)
-        b = _boundary_grads(x, xb, psi, h, True).sum(axis=1) if len(xb) else np.zeros((n, 3))
-    else:
-        b = np.einsum("j,ijk->ik", psi, _grads(pair_offsets(x, xb), h)) if len(xb) else np.zeros((n, 3))
+    g = stored(g) if rounded else g
+    b = _boundary_grads(x, xb, psi, h, rounded).sum(axis=1) if len(xb) else np.zeros((n, 3))
     d = mass * g.sum(axis=1) + b
     M = np.zeros((n, 3, n))
     for i in range(n):
