@@ -92,7 +92,7 @@ struct SolveRows {
 /// is far below the solves' tolerances (5e-4 of ρ0), and every sum is taken in double from the
 /// rounded values, so the operator, its diagonal and the rates are one matrix's.
 using Grad3 = Eigen::Matrix<float, 3, 1>;
-/// g rounded to a Grad3, and a stored gradient (or a double one) as a Vec3.
+/// g rounded to a Grad3, and a stored gradient as a Vec3.
 inline Grad3 stored(const Vec3& g) {
     return Grad3(static_cast<float>(g[0]), static_cast<float>(g[1]), static_cast<float>(g[2]));
 }
